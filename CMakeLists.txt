@@ -37,6 +37,12 @@ find_package(Threads REQUIRED)
 
 set(ARMTWIN_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models)
 
+# Every part includes headers by their path from the repository root: #include "sim/truth/...".
+add_library(armtwin_root INTERFACE)
+add_library(armtwin::root ALIAS armtwin_root)
+target_include_directories(armtwin_root INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(armtwin_root INTERFACE ARMTWIN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
 add_subdirectory(models)
 add_subdirectory(fusion)
 add_subdirectory(sim)

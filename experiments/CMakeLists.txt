@@ -1,1 +1,6 @@
-# experiments: see README
+# experiments/: scenario files, the runner, scoring, reports, and the armtwin CLI.
+add_library(armtwin_experiments_scenario
+  scenario/quantity.cpp
+  scenario/toml_reader.cpp)
+add_library(armtwin::experiments_scenario ALIAS armtwin_experiments_scenario)
+target_link_libraries(armtwin_experiments_scenario PUBLIC armtwin::root tomlplusplus::tomlplusplus Eigen3::Eigen)

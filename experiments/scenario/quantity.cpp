@@ -1,0 +1,101 @@
+#include "experiments/scenario/quantity.hpp"
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <numbers>
+
+namespace armtwin::experiments {
+namespace {
+
+struct UnitDef {
+  Dimension dim;
+  std::string_view name;
+  double to_si;
+};
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The one table of accepted units. "u" stands in for the micro sign, which is accepted too.
+constexpr std::array<UnitDef, 21> kUnits{{
+    {Dimension::kAngle, "deg", kDeg},         {Dimension::kAngle, "rad", 1.0},
+    {Dimension::kAngularRate, "deg/s", kDeg}, {Dimension::kAngularRate, "rad/s", 1.0},
+    {Dimension::kAngularRate, "dps", kDeg},   {Dimension::kTime, "s", 1.0},
+    {Dimension::kTime, "ms", 1e-3},           {Dimension::kTime, "us", 1e-6},
+    {Dimension::kTime, "min", 60.0},          {Dimension::kLength, "m", 1.0},
+    {Dimension::kLength, "cm", 1e-2},         {Dimension::kLength, "mm", 1e-3},
+    {Dimension::kMagneticField, "uT", 1.0},   {Dimension::kMagneticField, "\xC2\xB5T", 1.0},  // µT
+    {Dimension::kMagneticField, "nT", 1e-3},  {Dimension::kMagneticField, "mT", 1e3},
+    {Dimension::kMagneticField, "G", 100.0},  // gauss
+    {Dimension::kFrequency, "Hz", 1.0},       {Dimension::kFrequency, "kHz", 1e3},
+    {Dimension::kDimensionless, "", 1.0},     {Dimension::kDimensionless, "%", 1e-2},
+}};
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+}  // namespace
+
+std::string_view si_unit(Dimension d) {
+  switch (d) {
+    case Dimension::kAngle:
+      return "rad";
+    case Dimension::kAngularRate:
+      return "rad/s";
+    case Dimension::kTime:
+      return "s";
+    case Dimension::kLength:
+      return "m";
+    case Dimension::kMagneticField:
+      return "uT";
+    case Dimension::kFrequency:
+      return "Hz";
+    case Dimension::kDimensionless:
+      return "";
+  }
+  return "";
+}
+
+std::string accepted_units(Dimension d) {
+  std::string out;
+  for (const auto& u : kUnits) {
+    if (u.dim != d || u.name.empty()) continue;
+    if (!out.empty()) out += ", ";
+    out += u.name;
+  }
+  return out.empty() ? "a plain number" : out;
+}
+
+std::optional<double> parse_quantity(std::string_view text, Dimension d, std::string* why) {
+  const std::string_view s = trim(text);
+  double value = 0.0;
+  const char* begin = s.data();
+  const char* end = s.data() + s.size();
+  if (!s.empty() && *begin == '+') ++begin;  // from_chars rejects a leading '+'
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ec != std::errc() || !std::isfinite(value)) {
+    if (why)
+      *why = "expected a number followed by a unit (" + accepted_units(d) + "), got \"" +
+             std::string(text) + "\"";
+    return std::nullopt;
+  }
+  const std::string_view unit = trim(std::string_view(ptr, static_cast<size_t>(end - ptr)));
+  for (const auto& u : kUnits) {
+    if (u.name == unit && u.dim == d) return value * u.to_si;
+  }
+  if (why) {
+    if (unit.empty()) {
+      *why =
+          "\"" + std::string(text) + "\" has no unit; write it with one of: " + accepted_units(d);
+    } else {
+      *why = "unit \"" + std::string(unit) +
+             "\" is not a unit of this quantity; expected one of: " + accepted_units(d);
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace armtwin::experiments

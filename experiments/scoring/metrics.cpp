@@ -1,0 +1,89 @@
+#include "experiments/scoring/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace armtwin::experiments {
+
+double wrap_pi(double a_rad) {
+  constexpr double kTwoPi = 2.0 * std::numbers::pi;
+  double a = std::fmod(a_rad + std::numbers::pi, kTwoPi);
+  if (a <= 0.0) a += kTwoPi;
+  return a - std::numbers::pi;
+}
+
+void RunningStats::add(double x) {
+  ++n_;
+  const double d = x - mean_;
+  mean_ += d / static_cast<double>(n_);
+  m2_ += d * (x - mean_);
+  sum_sq_ += x * x;
+  max_abs_ = std::max(max_abs_, std::abs(x));
+}
+
+double RunningStats::rms() const {
+  return n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0;
+}
+
+double RunningStats::stddev() const {
+  return n_ ? std::sqrt(std::max(0.0, m2_ / static_cast<double>(n_))) : 0.0;
+}
+
+AttitudeError attitude_error(const Eigen::Quaterniond& q_est_WS,
+                             const Eigen::Quaterniond& q_true_WS) {
+  const Eigen::Quaterniond e = q_est_WS.normalized() * q_true_WS.normalized().conjugate();
+  const double w = std::abs(e.w());
+  // Keep the sign of z relative to a non-negative w; only magnitudes are used below.
+  const double z = e.w() < 0 ? -e.z() : e.z();
+  AttitudeError out;
+  out.total_rad = 2.0 * std::acos(std::min(1.0, w));
+  out.heading_rad = 2.0 * std::atan(std::abs(z) / std::max(w, 1e-300));
+  out.inclination_rad = 2.0 * std::acos(std::min(1.0, std::sqrt(w * w + z * z)));
+  return out;
+}
+
+StepResponse step_response(const std::vector<double>& t_s, const std::vector<double>& angle_rad,
+                           double from_rad, double to_rad, double band_rad) {
+  StepResponse r;
+  if (t_s.empty() || t_s.size() != angle_rad.size()) return r;
+  const double dir = to_rad >= from_rad ? 1.0 : -1.0;
+  double worst = 0.0;
+  for (double a : angle_rad) worst = std::max(worst, dir * (a - to_rad));
+  r.overshoot_rad = worst;
+  // Settled from the sample after the last one outside the band.
+  size_t last_out = t_s.size();
+  for (size_t i = t_s.size(); i-- > 0;) {
+    if (std::abs(angle_rad[i] - to_rad) > band_rad) {
+      last_out = i;
+      break;
+    }
+  }
+  if (last_out == t_s.size()) {
+    r.settled = true;
+    r.settling_time_s = 0.0;
+  } else if (last_out + 1 < t_s.size()) {
+    r.settled = true;
+    r.settling_time_s = t_s[last_out + 1] - t_s.front();
+  }
+  return r;
+}
+
+void DriftFit::add(double t_s, double y) {
+  if (n_ == 0) t0_ = t_s;
+  const double t = t_s - t0_;
+  ++n_;
+  st_ += t;
+  sy_ += y;
+  stt_ += t * t;
+  sty_ += t * y;
+}
+
+double DriftFit::slope_per_s() const {
+  const double n = static_cast<double>(n_);
+  const double den = n * stt_ - st_ * st_;
+  if (n_ < 2 || den <= 0.0) return 0.0;
+  return (n * sty_ - st_ * sy_) / den;
+}
+
+}  // namespace armtwin::experiments

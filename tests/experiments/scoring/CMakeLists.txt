@@ -1,0 +1,3 @@
+armtwin_add_test(NAME experiments_scoring_test
+  SOURCES metrics_test.cpp
+  LIBS armtwin::experiments_scoring)

@@ -1,1 +1,41 @@
-# firmware: see README
+# firmware/: the node program for the STM32F405 and its host port (docs/firmware.md).
+#   armtwin::firmware       portable core: HAL interfaces, drivers, frames, record/replay, node program
+#   armtwin::firmware_host  host port: virtual chips, simulated serial lines, SimulatedSystem
+#   ports/stm32f405/        the cross-built target images (an ExternalProject, ARMTWIN_BUILD_TARGET)
+
+set(ARMTWIN_FIRMWARE_CORE_SOURCES
+    drivers/icm20602.cpp
+    drivers/ak8975.cpp
+    link/frames.cpp
+    link/decoder.cpp)
+set(ARMTWIN_FIRMWARE_NODE_SOURCES
+    node/node_core.cpp
+    node/roles.cpp
+    node/joint_angles.cpp)
+
+add_library(armtwin_firmware STATIC ${ARMTWIN_FIRMWARE_CORE_SOURCES})
+add_library(armtwin::firmware ALIAS armtwin_firmware)
+target_link_libraries(armtwin_firmware PUBLIC armtwin::root)
+# The same warnings the target build uses; no double may sneak into the float code.
+target_compile_options(armtwin_firmware PRIVATE -Wdouble-promotion)
+
+set(ARMTWIN_FIRMWARE_HAS_NODE OFF)
+if(TARGET armtwin::fusion AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/node_core.cpp)
+  set(ARMTWIN_FIRMWARE_HAS_NODE ON)
+  target_sources(armtwin_firmware PRIVATE ${ARMTWIN_FIRMWARE_NODE_SOURCES})
+  target_link_libraries(armtwin_firmware PUBLIC armtwin::fusion)
+endif()
+set(ARMTWIN_FIRMWARE_HAS_NODE ${ARMTWIN_FIRMWARE_HAS_NODE} PARENT_SCOPE)
+
+if(ARMTWIN_FIRMWARE_HAS_NODE AND TARGET armtwin::sim_bus)
+  add_library(armtwin_firmware_host STATIC ports/host/simulated_system.cpp ports/host/recorder.cpp)
+  add_library(armtwin::firmware_host ALIAS armtwin_firmware_host)
+  target_link_libraries(armtwin_firmware_host PUBLIC armtwin::firmware armtwin::sim_bus)
+  if(TARGET armtwin::sim_truth)
+    target_link_libraries(armtwin_firmware_host PUBLIC armtwin::sim_truth)
+  endif()
+endif()
+
+if(ARMTWIN_BUILD_TARGET AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ports/stm32f405/target.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/ports/stm32f405/target.cmake)
+endif()

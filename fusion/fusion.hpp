@@ -1,0 +1,9 @@
+// All of the fusion part: include this one header.
+#pragma once
+
+#include "fusion/euler_ekf.hpp"
+#include "fusion/mahony.hpp"
+#include "fusion/mahony_ekf.hpp"
+#include "fusion/portable_math.hpp"
+#include "fusion/quaternion.hpp"
+#include "fusion/scalar.hpp"

@@ -1,0 +1,201 @@
+// Mahony's complementary filter in the standard PI form (docs/fusion.md):
+//   omega' = omega_S + kp * e + ki * integral(e dt),   q_WS <- q_WS * exp(omega' * dt / 2),
+// 9-axis (gravity + magnetic error), falling back to 6-axis (gravity only) when the magnetometer
+// is switched off, its sample is stale, or its norm is outside a plausible band.
+//
+// Mapping of the paper's eq 15, delta_omega = kp * (1 + ki * di) * e with di = 1 us: read as the
+// ideal PI form kp_paper * (e + ki_paper * integral(e di)), it is ours with kp = kp_paper and
+// ki = kp_paper * ki_paper. Taken literally (the integral over one di), it is a pure P gain
+// kp_paper * (1 + ki_paper * 1e-6) ~= kp_paper with no integral action.
+// The widely copied Mahony C code adds twoKp * halfe with halfe = e / 2 (it works on half vectors),
+// so its "twoKp"/"twoKi" are 2 * our kp / ki: our kp = twoKp / 2, our ki = twoKi / 2.
+//
+// Frames: world ENU. Gravity reference +z (up: a level, resting accelerometer reads +g on z);
+// the horizontal magnetic reference points to magnetic north, i.e. +y (geographic north) turned
+// by the declination towards east (+x).
+#pragma once
+
+#include "fusion/portable_math.hpp"
+#include "fusion/quaternion.hpp"
+#include "fusion/scalar.hpp"
+
+namespace armtwin::fusion {
+
+template <typename T>
+struct MahonyParams {
+  T kp = T(1);                          // proportional gain [rad/s per unit error]
+  T ki = T(0.02);                       // integral gain [rad/s^2 per unit error]
+  T integral_limit_rad_s = T(0.1745);   // anti-windup: |ki * integral(e)| per axis [rad/s]
+  bool use_magnetometer = true;         // false: always 6-axis
+  T accel_min_mps2 = T(0.5 * 9.80665);  // accel used only if |f_S| in [min, max] [m/s^2]
+  T accel_max_mps2 = T(1.5 * 9.80665);  // [m/s^2]
+  T mag_min_uT = T(20);                 // magnetometer used only if |m_S| in [min, max] [uT]
+  T mag_max_uT = T(80);                 // [uT]
+  T mag_max_age_s = T(0.05);            // a magnetometer sample older than this is not used [s]
+  T declination_rad = T(0);             // magnetic declination, positive east [rad]
+};
+
+template <typename T>
+struct MahonyState {
+  Quat<T> q_WS{};                        // attitude, sensor to world
+  Vec3<T> integral_e = Vec3<T>::Zero();  // integral of e dt [unit error * s]
+  bool initialised = false;              // false until the first valid accelerometer sample
+  T mag_age_s = T(1e9);                  // time since the last fresh magnetometer sample [s]
+};
+
+// Derived from Params and the nominal sample period by setup().
+template <typename T>
+struct MahonyCoefficients {
+  T dt_s = T(0.001);
+  T accel_min2 = T(0);  // squared gates
+  T accel_max2 = T(0);
+  T mag_min2 = T(0);
+  T mag_max2 = T(0);
+  T sin_decl = T(0);
+  T cos_decl = T(1);
+};
+
+template <typename T>
+class Mahony {
+ public:
+  using Params = MahonyParams<T>;
+  using State = MahonyState<T>;
+  using Coefficients = MahonyCoefficients<T>;
+
+  Mahony() { setup(Params{}, T(0.001)); }
+  Mahony(const Params& params, T dt_s) { setup(params, dt_s); }
+
+  // Store params and compute the derived coefficients; keeps the state.
+  void setup(const Params& params, T dt_s) {
+    params_ = params;
+    coeffs_.dt_s = dt_s;
+    coeffs_.accel_min2 = params.accel_min_mps2 * params.accel_min_mps2;
+    coeffs_.accel_max2 = params.accel_max_mps2 * params.accel_max_mps2;
+    coeffs_.mag_min2 = params.mag_min_uT * params.mag_min_uT;
+    coeffs_.mag_max2 = params.mag_max_uT * params.mag_max_uT;
+    pm::sinCos(params.declination_rad, coeffs_.sin_decl, coeffs_.cos_decl);
+  }
+
+  void reset() { state_ = State{}; }
+  const State& getState() const { return state_; }
+  void setState(const State& s) { state_ = s; }
+  const Params& params() const { return params_; }
+  const Coefficients& coefficients() const { return coeffs_; }
+
+  // Attitude from one resting sample (the paper's level power-up): roll and pitch from gravity,
+  // yaw from the tilt-compensated field if the magnetometer is used and valid, else yaw = 0.
+  // Clears the integral. Returns false (state unchanged) if the accelerometer sample is invalid.
+  bool initialise(const Vec3<T>& f_S, const Vec3<T>& m_S, bool m_valid = true) {
+    if (!accelValid(f_S)) {
+      return false;
+    }
+    EulerAngles<T> e;
+    e.roll_rad = pm::atan2(f_S.y(), f_S.z());
+    e.pitch_rad = pm::atan2(-f_S.x(), pm::sqrt(f_S.y() * f_S.y() + f_S.z() * f_S.z()));
+    e.yaw_rad = T(0);
+    if (m_valid && params_.use_magnetometer && magValid(m_S)) {
+      // Level the field: m_L = Ry(pitch) Rx(roll) m_S, then m_W = Rz(yaw) m_L.
+      T sr, cr, sp, cp;
+      pm::sinCos(e.roll_rad, sr, cr);
+      pm::sinCos(e.pitch_rad, sp, cp);
+      const T my1 = cr * m_S.y() - sr * m_S.z();
+      const T mz1 = sr * m_S.y() + cr * m_S.z();
+      const T mxl = cp * m_S.x() + sp * mz1;
+      const T myl = my1;
+      // Magnetic north in ENU is at angle (pi/2 - declination) from +x.
+      const T alpha = pm::atan2(myl, mxl);
+      e.yaw_rad = pm::wrapPi((pm::Consts<T>::pio2_hi - params_.declination_rad) - alpha);
+    }
+    state_.q_WS = fromEuler(e);
+    state_.integral_e = Vec3<T>::Zero();
+    state_.initialised = true;
+    return true;
+  }
+
+  // One step. omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s]; m_fresh: m_S is a new sample
+  // (a repeated old one ages, and is dropped after mag_max_age_s). Until initialised, the first
+  // valid accelerometer sample initialises the attitude (and that step does not integrate).
+  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
+              bool m_fresh = true) {
+    if (m_fresh) {
+      state_.mag_age_s = T(0);
+    } else if (state_.mag_age_s < T(1e9)) {
+      state_.mag_age_s += dt_s;
+    }
+    const bool accel_ok = accelValid(f_S);
+    const bool mag_ok =
+        params_.use_magnetometer && state_.mag_age_s <= params_.mag_max_age_s && magValid(m_S);
+    last_accel_used_ = accel_ok;
+    last_mag_used_ = mag_ok;
+    if (!state_.initialised) {
+      initialise(f_S, m_S, mag_ok);
+      last_error_ = Vec3<T>::Zero();
+      return;
+    }
+    const Quat<T>& q = state_.q_WS;
+    Vec3<T> e = Vec3<T>::Zero();
+    if (accel_ok) {
+      // Eq 11: world up seen in S (third row of R(q_WS)); eqs 12-14: e_g = v_meas x v_pred.
+      const Vec3<T> v_pred(T(2) * (q.x * q.z - q.w * q.y), T(2) * (q.y * q.z + q.w * q.x),
+                           T(1) - T(2) * (q.x * q.x + q.y * q.y));
+      const Vec3<T> v_meas = f_S * (T(1) / pm::sqrt(f_S.squaredNorm()));
+      e += cross(v_meas, v_pred);
+    }
+    if (mag_ok) {
+      // Measured direction to W; keep its horizontal magnitude and vertical component, place the
+      // horizontal part on magnetic north, rotate back to S and compare.
+      const Vec3<T> m_meas = m_S * (T(1) / pm::sqrt(m_S.squaredNorm()));
+      const Vec3<T> h_W = rotate(q, m_meas);
+      const T b_h = pm::sqrt(h_W.x() * h_W.x() + h_W.y() * h_W.y());
+      const Vec3<T> b_W(b_h * coeffs_.sin_decl, b_h * coeffs_.cos_decl, h_W.z());
+      const Vec3<T> m_pred = rotateInverse(q, b_W);
+      e += cross(m_meas, m_pred);
+    }
+    if (params_.ki > T(0) && (accel_ok || mag_ok)) {
+      state_.integral_e += e * dt_s;
+      // Anti-windup: bound the integral's contribution ki * integral per axis.
+      const T lim = params_.integral_limit_rad_s / params_.ki;
+      for (int i = 0; i < 3; ++i) {
+        if (state_.integral_e[i] > lim) {
+          state_.integral_e[i] = lim;
+        } else if (state_.integral_e[i] < -lim) {
+          state_.integral_e[i] = -lim;
+        }
+      }
+    }
+    const Vec3<T> omega_c = omega_S + params_.kp * e + params_.ki * state_.integral_e;
+    state_.q_WS = normalized(multiply(q, expRotationVector<T>(omega_c * dt_s)));
+    last_error_ = e;
+  }
+
+  // Same with the nominal period given to setup().
+  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S) {
+    update(omega_S, f_S, m_S, coeffs_.dt_s, true);
+  }
+
+  const Quat<T>& quat_WS() const { return state_.q_WS; }
+  EulerAngles<T> euler() const { return toEuler(state_.q_WS); }
+  // Diagnostics of the last update (not part of the State: recomputed every step).
+  const Vec3<T>& lastError() const { return last_error_; }
+  bool lastAccelUsed() const { return last_accel_used_; }
+  bool lastMagUsed() const { return last_mag_used_; }
+
+ private:
+  bool accelValid(const Vec3<T>& f_S) const {
+    const T n2 = f_S.squaredNorm();
+    return n2 >= coeffs_.accel_min2 && n2 <= coeffs_.accel_max2 && n2 > T(0);
+  }
+  bool magValid(const Vec3<T>& m_S) const {
+    const T n2 = m_S.squaredNorm();
+    return n2 >= coeffs_.mag_min2 && n2 <= coeffs_.mag_max2 && n2 > T(0);
+  }
+
+  Params params_{};
+  Coefficients coeffs_{};
+  State state_{};
+  Vec3<T> last_error_ = Vec3<T>::Zero();
+  bool last_accel_used_ = false;
+  bool last_mag_used_ = false;
+};
+
+}  // namespace armtwin::fusion

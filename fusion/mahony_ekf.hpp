@@ -1,0 +1,91 @@
+// The paper's Mahony-EKF: Mahony's quaternion filter runs on gyro, accelerometer and
+// magnetometer; its output as z-y-x Euler angles is the measurement z of the Euler-angle EKF,
+// whose prediction is driven by the same gyro sample. Both outputs are exposed:
+// "before correction" (Mahony alone) and "after correction" (Mahony-EKF).
+#pragma once
+
+#include "fusion/euler_ekf.hpp"
+#include "fusion/mahony.hpp"
+#include "fusion/quaternion.hpp"
+#include "fusion/scalar.hpp"
+
+namespace armtwin::fusion {
+
+template <typename T>
+struct MahonyEkfParams {
+  MahonyParams<T> mahony{};
+  EulerEkfParams<T> ekf{};
+};
+
+template <typename T>
+struct MahonyEkfState {
+  MahonyState<T> mahony{};
+  EulerEkfState<T> ekf{};
+};
+
+template <typename T>
+class MahonyEkf {
+ public:
+  using Params = MahonyEkfParams<T>;
+  using State = MahonyEkfState<T>;
+
+  MahonyEkf() { setup(Params{}, T(0.001)); }
+  MahonyEkf(const Params& params, T dt_s) { setup(params, dt_s); }
+
+  // Params and nominal sample period [s]; computes both filters' coefficients, keeps the state.
+  void setup(const Params& params, T dt_s) {
+    params_ = params;
+    mahony_.setup(params.mahony, dt_s);
+    ekf_.setup(params.ekf, dt_s);
+  }
+
+  void reset() {
+    mahony_.reset();
+    ekf_.reset();
+    z_rad_ = Vec3<T>::Zero();
+  }
+  State getState() const { return State{mahony_.getState(), ekf_.getState()}; }
+  void setState(const State& s) {
+    mahony_.setState(s.mahony);
+    ekf_.setState(s.ekf);
+    z_rad_ = toVector(toEuler(s.mahony.q_WS));
+  }
+  const Params& params() const { return params_; }
+
+  // One node update: omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s], m_fresh as in Mahony.
+  // The EKF starts on the step Mahony initialises (x = Mahony's Euler angles, P = P0).
+  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
+              bool m_fresh = true) {
+    mahony_.update(omega_S, f_S, m_S, dt_s, m_fresh);
+    if (!mahony_.getState().initialised) {
+      return;
+    }
+    z_rad_ = toVector(toEuler(mahony_.quat_WS()));
+    ekf_.update(omega_S, z_rad_, f_S, dt_s);
+  }
+
+  // Same with the nominal period given to setup().
+  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S) {
+    update(omega_S, f_S, m_S, mahony_.coefficients().dt_s, true);
+  }
+
+  bool initialised() const { return ekf_.getState().initialised; }
+
+  // Before correction: Mahony alone.
+  const Quat<T>& quatBefore_WS() const { return mahony_.quat_WS(); }
+  EulerAngles<T> eulerBefore() const { return toEulerAngles(z_rad_); }
+  // After correction: the EKF state, and the same as q_WS (computed on call).
+  EulerAngles<T> eulerAfter() const { return ekf_.euler(); }
+  Quat<T> quatAfter_WS() const { return fromEuler(ekf_.euler()); }
+
+  const Mahony<T>& mahony() const { return mahony_; }
+  const EulerEkf<T>& ekf() const { return ekf_; }
+
+ private:
+  Params params_{};
+  Mahony<T> mahony_{};
+  EulerEkf<T> ekf_{};
+  Vec3<T> z_rad_ = Vec3<T>::Zero();  // last measurement = Mahony's Euler angles
+};
+
+}  // namespace armtwin::fusion

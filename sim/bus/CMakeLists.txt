@@ -1,0 +1,7 @@
+# sim/bus: SPI / I2C interfaces and register-level virtual ICM-20602 and AK8975 chips.
+add_library(armtwin_sim_bus
+  i2c.cpp
+  virtual_ak8975.cpp
+  virtual_icm20602.cpp)
+add_library(armtwin::sim_bus ALIAS armtwin_sim_bus)
+target_link_libraries(armtwin_sim_bus PUBLIC armtwin::root armtwin::sim_sensors)

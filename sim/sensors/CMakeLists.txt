@@ -1,0 +1,13 @@
+# sim/sensors: chip-level models of the ICM-20602 and AK8975 and their parameter files.
+add_library(armtwin_sim_sensors
+  ak8975.cpp
+  allan.cpp
+  dlpf.cpp
+  icm20602.cpp
+  param_file.cpp)
+add_library(armtwin::sim_sensors ALIAS armtwin_sim_sensors)
+target_link_libraries(armtwin_sim_sensors PUBLIC armtwin::root Eigen3::Eigen tomlplusplus::tomlplusplus)
+
+if(ARMTWIN_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

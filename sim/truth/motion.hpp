@@ -65,8 +65,8 @@ struct RigSwing {
 
 using MotionSpec = std::variant<Rest, Hold, ElbowRamp, SmoothRandom, RigSwing>;
 
-// Natural length of a motion [s].
-double motion_duration_s(const MotionSpec& motion);
+// Natural length of a motion [s]. RigSwing needs the rig's stepper (nullptr: default stepper).
+double motion_duration_s(const MotionSpec& motion, const models::RigParams* rig = nullptr);
 
 // Throws std::invalid_argument naming the field (and for joints the joint and the limit in deg)
 // if the motion is not possible: unknown joint, angle outside the limits, rate <= 0, ...

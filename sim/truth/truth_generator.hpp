@@ -54,10 +54,11 @@ class TruthGenerator {
   int substeps_per_sample() const;
   const TruthConfig& config() const;
 
-  // The live MuJoCo model and data. After next(), data() holds the sensors (when mujoco_sensors)
-  // and kinematics of the sample just returned (its qpos/qvel have already been advanced).
+  // The live MuJoCo model and data (data() has already been stepped past the last sample).
   const mjModel* model() const;
   const mjData* data() const;
+  // With mujoco_sensors: a copy of d->sensordata at the sample just returned (else empty).
+  const std::vector<double>& sample_sensordata() const;
   // Rig only: commanded shaft angle at the sample just returned [rad].
   double rig_command_rad() const;
 

@@ -1,4 +1,5 @@
-// One 1 kHz ground-truth sample for both sensor nodes (frames and units: README, "Frames and units").
+// One 1 kHz ground-truth sample for both sensor nodes (frames and units: README, "Frames and
+// units").
 #pragma once
 
 #include <Eigen/Geometry>
@@ -17,18 +18,18 @@ struct NodeTruth {
   Eigen::Quaterniond q_WS = Eigen::Quaterniond::Identity();  // rotates S-frame vectors into W
   Eigen::Vector3d p_WS_W = Eigen::Vector3d::Zero();          // sensor origin in W [m]
   Eigen::Vector3d v_WS_W = Eigen::Vector3d::Zero();          // its velocity in W [m/s]
-  Eigen::Vector3d omega_S = Eigen::Vector3d::Zero();         // angular velocity of S in W, in S [rad/s]
-  Eigen::Vector3d alpha_S = Eigen::Vector3d::Zero();         // angular acceleration, in S [rad/s^2]
-  Eigen::Vector3d f_S = Eigen::Vector3d::Zero();             // specific force a - g, in S [m/s^2]
-  Eigen::Vector3d m_S = Eigen::Vector3d::Zero();             // magnetic flux density, in S [uT]
-  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();             // paper's z-y-x Euler angles of q_WS [rad]
+  Eigen::Vector3d omega_S = Eigen::Vector3d::Zero();  // angular velocity of S in W, in S [rad/s]
+  Eigen::Vector3d alpha_S = Eigen::Vector3d::Zero();  // angular acceleration, in S [rad/s^2]
+  Eigen::Vector3d f_S = Eigen::Vector3d::Zero();      // specific force a - g, in S [m/s^2]
+  Eigen::Vector3d m_S = Eigen::Vector3d::Zero();      // magnetic flux density, in S [uT]
+  Eigen::Vector3d rpy = Eigen::Vector3d::Zero();      // paper's z-y-x Euler angles of q_WS [rad]
 };
 
 struct TruthSample {
-  int64_t k = 0;        // sample index; t = k * period exactly
-  int64_t t_ns = 0;     // time stamp [ns]
+  int64_t k = 0;     // sample index; t = k * period exactly
+  int64_t t_ns = 0;  // time stamp [ns]
   std::array<NodeTruth, kNodeCount> node{};
-  int joint_count = 0;  // number of valid entries in q_joint / qd_joint
+  int joint_count = 0;                        // number of valid entries in q_joint / qd_joint
   std::array<double, kMaxJoints> q_joint{};   // joint angles [rad], in the model's joint order
   std::array<double, kMaxJoints> qd_joint{};  // joint rates [rad/s]
 

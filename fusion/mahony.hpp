@@ -24,7 +24,7 @@ namespace armtwin::fusion {
 template <typename T>
 struct MahonyParams {
   T kp = T(1);                          // proportional gain [rad/s per unit error]
-  T ki = T(0.02);                       // integral gain [rad/s^2 per unit error]
+  T ki = T(0.1);                        // integral gain [rad/s^2 per unit error]
   T integral_limit_rad_s = T(0.1745);   // anti-windup: |ki * integral(e)| per axis [rad/s]
   bool use_magnetometer = true;         // false: always 6-axis
   T accel_min_mps2 = T(0.5 * 9.80665);  // accel used only if |f_S| in [min, max] [m/s^2]

@@ -8,9 +8,11 @@
 // length is chosen per scalar type so that truncation is far below one ulp.
 //
 // Accuracy (checked in tests/fusion/portable_math_test.cpp against std:: in a wider type):
-//   float : sin, cos, atan2, asin within 2 ulp of the true value, or 1e-7 absolute near zero
-//           crossings of sin/cos; wrapPi exact to within 1 ulp of 2*pi.
-//   double: the same within 2 ulp (1e-15 absolute near zeros).
+//   sin, cos: within 2 ulp of the true value (or 1e-7 / 1e-15 absolute for float / double
+//             where the result is near zero);
+//   atan2, asin: within 3 ulp (measured worst on a dense grid: 2.4 / 2.7 ulp);
+//   wrapPi: congruent to x modulo 2*pi within a few ulp of x.
+//   The same bounds hold for float and double (each has its own series length).
 // Valid range: sin/cos/tan/wrapPi for |x| <= 1e4 rad (reduction uses 3-part constants); beyond
 // that, or for NaN, they return a defined value (no UB) but lose accuracy.
 #pragma once
@@ -35,9 +37,11 @@ struct Consts<float> {
   static constexpr float pi_lo = -8.74227800037248300e-8f;
   static constexpr float pio2_hi = 1.57079637050628662109f;
   static constexpr float pio2_lo = -4.37113900018624150e-8f;
-  static constexpr float pio6 = 0.52359877559829887308f;
+  static constexpr float pio6_hi = 0.5235987901687622f;
+  static constexpr float pio6_lo = -1.457046305830545e-08f;
   static constexpr float tan_pio12 = 0.26794919243112270647f;
-  static constexpr float inv_sqrt3 = 0.57735026918962576451f;
+  static constexpr float inv_sqrt3_hi = 0.5773502588272095f;
+  static constexpr float inv_sqrt3_lo = 1.0362416702491828e-08f;
   static constexpr float two_over_pi = 0.63661977236758134308f;
 };
 
@@ -51,9 +55,11 @@ struct Consts<double> {
   static constexpr double pi_lo = 1.22464679914735317720e-16;
   static constexpr double pio2_hi = 1.57079632679489655800e+00;
   static constexpr double pio2_lo = 6.12323399573676588610e-17;
-  static constexpr double pio6 = 0.52359877559829887308;
+  static constexpr double pio6_hi = 0.5235987755982989;
+  static constexpr double pio6_lo = -5.360408832255455e-17;
   static constexpr double tan_pio12 = 0.26794919243112270647;
-  static constexpr double inv_sqrt3 = 0.57735026918962576451;
+  static constexpr double inv_sqrt3_hi = 0.5773502691896257;
+  static constexpr double inv_sqrt3_lo = 3.3450280739356345e-17;
   static constexpr double two_over_pi = 0.63661977236758134308;
 };
 
@@ -137,18 +143,18 @@ inline T atanKernel(T t) {
         z * (T(1.0 / 5.0) + z * (T(-1.0 / 7.0) + z * (T(1.0 / 9.0) + z * T(-1.0 / 11.0))));
   } else {
     // Truncation after t^27: < 4e-18 relative.
-    p = T(1.0 / 27.0);
-    p = T(-1.0 / 25.0) + z * p;
-    p = T(1.0 / 23.0) + z * p;
-    p = T(-1.0 / 21.0) + z * p;
-    p = T(1.0 / 19.0) + z * p;
-    p = T(-1.0 / 17.0) + z * p;
-    p = T(1.0 / 15.0) + z * p;
-    p = T(-1.0 / 13.0) + z * p;
-    p = T(1.0 / 11.0) + z * p;
-    p = T(-1.0 / 9.0) + z * p;
-    p = T(1.0 / 7.0) + z * p;
-    p = T(-1.0 / 5.0) + z * p;
+    p = T(-1.0 / 27.0);
+    p = T(1.0 / 25.0) + z * p;
+    p = T(-1.0 / 23.0) + z * p;
+    p = T(1.0 / 21.0) + z * p;
+    p = T(-1.0 / 19.0) + z * p;
+    p = T(1.0 / 17.0) + z * p;
+    p = T(-1.0 / 15.0) + z * p;
+    p = T(1.0 / 13.0) + z * p;
+    p = T(-1.0 / 11.0) + z * p;
+    p = T(1.0 / 9.0) + z * p;
+    p = T(-1.0 / 7.0) + z * p;
+    p = T(1.0 / 5.0) + z * p;
     p = T(-1.0 / 3.0) + z * p;
   }
   return t + t * (z * p);
@@ -161,10 +167,10 @@ inline T atanUnit(T a) {
   if (a <= C::tan_pio12) {
     return atanKernel(a);
   }
-  // atan(a) = pi/6 + atan((a - 1/sqrt3) / (1 + a/sqrt3)); the numerator has no cancellation
-  // error beyond the rounding of 1/sqrt3.
-  const T t = (a - C::inv_sqrt3) / (T(1) + a * C::inv_sqrt3);
-  return C::pio6 + atanKernel(t);
+  // atan(a) = pi/6 + atan((a - 1/sqrt3) / (1 + a/sqrt3)); 1/sqrt3 and pi/6 carry a low part
+  // so that neither constant's rounding shows in the result.
+  const T t = ((a - C::inv_sqrt3_hi) - C::inv_sqrt3_lo) / (T(1) + a * C::inv_sqrt3_hi);
+  return C::pio6_hi + (C::pio6_lo + atanKernel(t));
 }
 
 }  // namespace detail

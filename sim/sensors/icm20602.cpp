@@ -1,5 +1,7 @@
 #include "sim/sensors/icm20602.hpp"
 
+#include "sim/sensors/noise.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -154,10 +156,12 @@ void Icm20602Model::derive_path(const InertialErrorParams& e, const InertialChip
                                 const DlpfSetting& f, PathCoeffs& c) const {
   c.period_ns = f.period_ns;
   const double dt = static_cast<double>(f.period_ns) * 1e-9;
-  c.white_sigma = e.noise_density / std::sqrt(dt);
-  c.gm_phi = e.bias_instability_tau_s > 0.0 ? std::exp(-dt / e.bias_instability_tau_s) : 0.0;
-  c.gm_drive = e.bias_instability_sigma * std::sqrt(1.0 - c.gm_phi * c.gm_phi);
-  c.rw_drive = e.random_walk * std::sqrt(dt);
+  c.white_sigma = white_noise_sigma(e.noise_density, dt);
+  const GaussMarkovCoeffs gm =
+      gauss_markov_coeffs(e.bias_instability_sigma, e.bias_instability_tau_s, dt);
+  c.gm_phi = gm.phi;
+  c.gm_drive = gm.drive;
+  c.rw_drive = random_walk_drive(e.random_walk, dt);
   c.filter = e.enable.dlpf
                  ? butterworth_lowpass(f.bandwidth_Hz, 1e9 / static_cast<double>(f.period_ns))
                  : BiquadCoeffs{};

@@ -17,19 +17,40 @@ struct UnitDef {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The one table of accepted units. "u" stands in for the micro sign, which is accepted too.
-constexpr std::array<UnitDef, 21> kUnits{{
-    {Dimension::kAngle, "deg", kDeg},         {Dimension::kAngle, "rad", 1.0},
-    {Dimension::kAngularRate, "deg/s", kDeg}, {Dimension::kAngularRate, "rad/s", 1.0},
-    {Dimension::kAngularRate, "dps", kDeg},   {Dimension::kTime, "s", 1.0},
-    {Dimension::kTime, "ms", 1e-3},           {Dimension::kTime, "us", 1e-6},
-    {Dimension::kTime, "min", 60.0},          {Dimension::kLength, "m", 1.0},
-    {Dimension::kLength, "cm", 1e-2},         {Dimension::kLength, "mm", 1e-3},
-    {Dimension::kMagneticField, "uT", 1.0},   {Dimension::kMagneticField, "\xC2\xB5T", 1.0},  // µT
-    {Dimension::kMagneticField, "nT", 1e-3},  {Dimension::kMagneticField, "mT", 1e3},
+constexpr auto kUnits = std::to_array<UnitDef>({
+    // clang-format off
+    {Dimension::kAngle, "deg", kDeg},
+    {Dimension::kAngle, "rad", 1.0},
+    {Dimension::kAngularRate, "deg/s", kDeg},
+    {Dimension::kAngularRate, "rad/s", 1.0},
+    {Dimension::kAngularRate, "dps", kDeg},
+    {Dimension::kTime, "s", 1.0},
+    {Dimension::kTime, "ms", 1e-3},
+    {Dimension::kTime, "us", 1e-6},
+    {Dimension::kTime, "min", 60.0},
+    {Dimension::kLength, "m", 1.0},
+    {Dimension::kLength, "cm", 1e-2},
+    {Dimension::kLength, "mm", 1e-3},
+    {Dimension::kMagneticField, "uT", 1.0},
+    {Dimension::kMagneticField, "\xC2\xB5T", 1.0},  // µT
+    {Dimension::kMagneticField, "nT", 1e-3},
+    {Dimension::kMagneticField, "mT", 1e3},
     {Dimension::kMagneticField, "G", 100.0},  // gauss
-    {Dimension::kFrequency, "Hz", 1.0},       {Dimension::kFrequency, "kHz", 1e3},
-    {Dimension::kDimensionless, "", 1.0},     {Dimension::kDimensionless, "%", 1e-2},
-}};
+    {Dimension::kFrequency, "Hz", 1.0},
+    {Dimension::kFrequency, "kHz", 1e3},
+    {Dimension::kMass, "kg", 1.0},
+    {Dimension::kMass, "g", 1e-3},
+    {Dimension::kTorque, "N m", 1.0},
+    {Dimension::kTorque, "mN m", 1e-3},
+    {Dimension::kInertia, "kg m^2", 1.0},
+    {Dimension::kInertia, "g cm^2", 1e-7},
+    {Dimension::kRotaryDamping, "N m s/rad", 1.0},
+    {Dimension::kStepRate, "steps/s", 1.0},
+    {Dimension::kStepAccel, "steps/s^2", 1.0},
+    {Dimension::kDimensionless, "", 1.0},
+    {Dimension::kDimensionless, "%", 1e-2},
+    // clang-format on
+});
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -53,6 +74,18 @@ std::string_view si_unit(Dimension d) {
       return "uT";
     case Dimension::kFrequency:
       return "Hz";
+    case Dimension::kMass:
+      return "kg";
+    case Dimension::kTorque:
+      return "N m";
+    case Dimension::kInertia:
+      return "kg m^2";
+    case Dimension::kRotaryDamping:
+      return "N m s/rad";
+    case Dimension::kStepRate:
+      return "steps/s";
+    case Dimension::kStepAccel:
+      return "steps/s^2";
     case Dimension::kDimensionless:
       return "";
   }

@@ -15,10 +15,16 @@ enum class Dimension {
   kLength,
   kMagneticField,
   kFrequency,
-  kDimensionless
+  kMass,
+  kTorque,
+  kInertia,
+  kRotaryDamping,
+  kStepRate,
+  kStepAccel,
+  kDimensionless,
 };
 
-// The SI unit a dimension converts to, for messages: "rad", "rad/s", "s", "m", "uT", "Hz", "".
+// The SI unit a dimension converts to, for messages: "rad", "rad/s", "s", "m", "uT", "Hz", ...
 std::string_view si_unit(Dimension d);
 // The units accepted for a dimension, for messages: "deg, rad".
 std::string accepted_units(Dimension d);

@@ -1,3 +1,3 @@
 armtwin_add_test(NAME experiments_scenario_test
-  SOURCES quantity_test.cpp toml_reader_test.cpp
-  LIBS armtwin::experiments_scenario)
+  SOURCES quantity_test.cpp toml_reader_test.cpp scenario_test.cpp
+  LIBS armtwin::experiments)

@@ -1,0 +1,137 @@
+#include "experiments/cli/commands.hpp"
+
+#include "experiments/cli/truth_command.hpp"
+#include "experiments/scenario/scenario.hpp"
+#include "models/scene.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
+
+namespace armtwin::experiments::cli {
+namespace {
+
+std::map<const CLI::App*, std::function<int()>>& actions() {
+  static std::map<const CLI::App*, std::function<int()>> a;
+  return a;
+}
+
+void add(CLI::App* sub, std::function<int()> run) {
+  actions()[sub] = std::move(run);
+}
+
+// Writes text to path through a temporary file and a rename.
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string default_scenario_dir() {
+  if (std::filesystem::exists("experiments/scenarios")) return "experiments/scenarios";
+  return std::string(ARMTWIN_SOURCE_DIR) + "/experiments/scenarios";
+}
+
+}  // namespace
+
+void register_commands(CLI::App& app) {
+  {
+    auto opts = std::make_shared<TruthOptions>();
+    auto* sub = app.add_subcommand(
+        "truth",
+        "Run a scenario's physics and write its 1 kHz ground truth for both nodes as CSV.");
+    sub->add_option("scenario", opts->scenario, "Scenario file (TOML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_option("-o,--output", opts->output,
+                    "Output CSV (default: out/<scenario name>/truth.csv); written to a temporary "
+                    "file and renamed, so an earlier output is never half-overwritten");
+    sub->add_flag("-q,--quiet", opts->quiet, "Print no summary");
+    add(sub, [opts] { return run_truth(*opts); });
+  }
+  {
+    auto files = std::make_shared<std::vector<std::string>>();
+    auto* sub = app.add_subcommand(
+        "check", "Validate scenario files (keys, units, joint ranges) without running them.");
+    sub->add_option("scenarios", *files, "Scenario files (TOML)")->required();
+    add(sub, [files] {
+      int bad = 0;
+      for (const auto& f : *files) {
+        try {
+          const Scenario sc = load_scenario(f);
+          std::printf("ok      %s (%s)\n", f.c_str(), sc.name.c_str());
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "invalid %s\n", e.what());
+          ++bad;
+        }
+      }
+      return bad == 0 ? 0 : 1;
+    });
+  }
+  {
+    struct SceneOpts {
+      std::string urdf = "models/arm.urdf", output, kind = "arm", axis = "z";
+    };
+    auto o = std::make_shared<SceneOpts>();
+    auto* sub = app.add_subcommand(
+        "scene", "Write the MuJoCo scene (MJCF) derived from an arm URDF, or the stepper rig's.");
+    sub->add_option("--urdf", o->urdf, "Arm URDF (another subject's arm)")->capture_default_str();
+    sub->add_option("--kind", o->kind, "arm or rig")
+        ->check(CLI::IsMember({"arm", "rig"}))
+        ->capture_default_str();
+    sub->add_option("--axis", o->axis, "Rig axis of W: x, y or z")
+        ->check(CLI::IsMember({"x", "y", "z"}))
+        ->capture_default_str();
+    sub->add_option("-o,--output", o->output, "Output MJCF file (default: standard output)");
+    add(sub, [o] {
+      models::SceneOptions so;
+      std::string xml;
+      if (o->kind == "arm") {
+        xml = models::arm_scene_mjcf(models::load_arm_urdf(o->urdf), so);
+      } else {
+        models::RigParams rig;
+        rig.axis = o->axis == "x"   ? models::RigAxis::kX
+                   : o->axis == "y" ? models::RigAxis::kY
+                                    : models::RigAxis::kZ;
+        xml = models::rig_scene_mjcf(rig, so);
+      }
+      models::load_mjcf_string(xml, o->kind + " scene");  // the scene must compile
+      if (o->output.empty()) {
+        std::fwrite(xml.data(), 1, xml.size(), stdout);
+      } else {
+        write_file_atomically(o->output, xml);
+        std::printf("wrote %s\n", o->output.c_str());
+      }
+      return 0;
+    });
+  }
+  {
+    auto o = std::make_shared<MainOptions>();
+    o->scenario_dir = default_scenario_dir();
+    auto* sub = app.add_subcommand(
+        "main", "The main job: run every default scenario (experiments/scenarios) and summarise.");
+    sub->add_option("--scenarios", o->scenario_dir, "Directory of scenario files")
+        ->capture_default_str();
+    sub->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
+    add(sub, [o] { return run_main(*o); });
+  }
+}
+
+int run_selected(CLI::App& app) {
+  for (CLI::App* sub : app.get_subcommands()) {
+    auto it = actions().find(sub);
+    if (it != actions().end()) return it->second();
+  }
+  return 2;
+}
+
+}  // namespace armtwin::experiments::cli

@@ -1,0 +1,29 @@
+// A scenario file: one experiment's truth (scene, mounts, motion, field) plus its seed. Text in
+// TOML, every quantity with its unit; see docs/scenarios.md for the keys.
+#pragma once
+
+#include "experiments/scenario/toml_reader.hpp"
+#include "sim/truth/truth_generator.hpp"
+
+#include <cstdint>
+#include <string>
+
+namespace armtwin::experiments {
+
+struct Scenario {
+  std::string path;         // the file it was read from
+  std::string name;         // [scenario] name, default: the file's stem
+  std::string description;  // [scenario] description
+  uint64_t seed = 1;        // [scenario] seed: every random stream of the run derives from it
+  sim::TruthConfig truth;
+  toml::table source;  // the parsed file, kept for later stages (sensors, fusion) and for records
+};
+
+// Reads and validates a scenario file: unknown keys, wrong units, joint angles outside the arm's
+// limits and impossible motions throw ScenarioError naming the file, line and key.
+Scenario load_scenario(const std::string& path);
+
+// The same from TOML text; `path` names it in errors and resolves relative model paths.
+Scenario parse_scenario(std::string_view toml_text, const std::string& path);
+
+}  // namespace armtwin::experiments

@@ -1,0 +1,134 @@
+#include "experiments/scenario/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <numbers>
+
+namespace armtwin::experiments {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+template <typename F>
+ScenarioError error_of(F&& f) {
+  try {
+    f();
+  } catch (const ScenarioError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ScenarioError thrown";
+  return ScenarioError("", 0, 0, "", "");
+}
+
+const char* kHold = R"(# line 1
+[scenario]
+name = "hold"
+seed = 7
+
+[truth]
+scene = "arm"
+urdf = "models/arm.urdf"
+
+[motion]
+kind = "hold"
+duration = "2 s"
+
+[motion.joints]
+shoulder_flexion = "30 deg"
+elbow_flexion = "90 deg"
+)";
+
+TEST(Scenario, GivenValidHoldWhenParsedThenTruthConfigInSi) {
+  const Scenario sc = parse_scenario(kHold, "hold.toml");
+  EXPECT_EQ(sc.name, "hold");
+  EXPECT_EQ(sc.seed, 7u);
+  EXPECT_EQ(sc.truth.scene, sim::SceneKind::kArm);
+  const auto& hold = std::get<sim::Hold>(sc.truth.motion);
+  EXPECT_DOUBLE_EQ(hold.duration_s, 2.0);
+  EXPECT_DOUBLE_EQ(hold.q_rad.at("shoulder_flexion"), 30 * kDeg);
+  EXPECT_DOUBLE_EQ(hold.q_rad.at("elbow_flexion"), 90 * kDeg);
+}
+
+TEST(Scenario, GivenElbowBeyond140WhenParsedThenErrorNamesKeyLineAndRange) {
+  std::string text = kHold;
+  text.replace(text.find("\"90 deg\""), 8, "\"150 deg\"");
+  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  EXPECT_EQ(e.line(), 16);
+  EXPECT_EQ(e.key(), "motion.joints.elbow_flexion");
+  EXPECT_NE(std::string(e.what()).find("150 deg is outside"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("140 deg"), std::string::npos) << e.what();
+}
+
+TEST(Scenario, GivenWrongUnitWhenParsedThenErrorAtThatKey) {
+  std::string text = kHold;
+  text.replace(text.find("\"2 s\""), 5, "\"2 deg\"");
+  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  EXPECT_EQ(e.line(), 12);
+  EXPECT_EQ(e.key(), "motion.duration");
+}
+
+TEST(Scenario, GivenUnknownKeyWhenParsedThenErrorNamesIt) {
+  std::string text = kHold;
+  text.replace(text.find("scene = \"arm\""), 13, "scene = \"arm\"\nsceen = \"rig\"");
+  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  EXPECT_EQ(e.line(), 8);
+  EXPECT_EQ(e.key(), "truth.sceen");
+  EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos);
+}
+
+TEST(Scenario, GivenUnknownJointWhenParsedThenErrorListsJoints) {
+  std::string text = kHold;
+  text.replace(text.find("elbow_flexion"), 13, "knee_flexion");
+  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  EXPECT_EQ(e.key(), "motion.joints.knee_flexion");
+  EXPECT_NE(std::string(e.what()).find("forearm_pronation"), std::string::npos) << e.what();
+}
+
+TEST(Scenario, GivenRigMotionOnArmSceneWhenParsedThenError) {
+  const char* text = "[scenario]\n[truth]\nscene = \"arm\"\n[motion]\nkind = \"rig_swing\"\n";
+  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  EXPECT_EQ(e.key(), "motion.kind");
+}
+
+TEST(Scenario, GivenRigScenarioWhenParsedThenStepperAndAxisRead) {
+  const char* text = R"([scenario]
+[truth]
+scene = "rig"
+[truth.rig]
+axis = "y"
+[truth.rig.stepper]
+microsteps = 8
+holding_torque = "300 mN m"
+rotor_inertia = "57 g cm^2"
+[motion]
+kind = "rig_swing"
+amplitude = "30 deg"
+cycles = 2
+)";
+  const Scenario sc = parse_scenario(text, "rig.toml");
+  EXPECT_EQ(sc.name, "rig");  // the file's stem
+  EXPECT_EQ(sc.truth.rig.axis, models::RigAxis::kY);
+  EXPECT_EQ(sc.truth.rig.stepper.microsteps, 8);
+  EXPECT_DOUBLE_EQ(sc.truth.rig.stepper.holding_torque_Nm, 0.3);
+  EXPECT_NEAR(sc.truth.rig.stepper.rotor_inertia_kgm2, 5.7e-6, 1e-18);
+  EXPECT_EQ(std::get<sim::RigSwing>(sc.truth.motion).cycles, 2);
+}
+
+TEST(Scenario, GivenMissingFileWhenLoadedThenErrorNamesIt) {
+  const auto e = error_of([&] { load_scenario("no/such/file.toml"); });
+  EXPECT_EQ(e.file(), "no/such/file.toml");
+}
+
+TEST(Scenario, GivenEveryShippedScenarioWhenLoadedThenValid) {
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator("experiments/scenarios")) {
+    if (f.path().extension() != ".toml") continue;
+    EXPECT_NO_THROW(load_scenario(f.path().string())) << f.path();
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+}
+
+}  // namespace
+}  // namespace armtwin::experiments

@@ -8,6 +8,7 @@ set(ARMTWIN_FIRMWARE_CORE_SOURCES
     drivers/ak8975.cpp
     link/frames.cpp
     link/decoder.cpp)
+set(ARMTWIN_FIRMWARE_REPLAY_SOURCES record/replayer.cpp)
 set(ARMTWIN_FIRMWARE_NODE_SOURCES
     node/node_core.cpp
     node/roles.cpp
@@ -22,13 +23,13 @@ target_compile_options(armtwin_firmware PRIVATE -Wdouble-promotion)
 set(ARMTWIN_FIRMWARE_HAS_NODE OFF)
 if(TARGET armtwin::fusion AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/node_core.cpp)
   set(ARMTWIN_FIRMWARE_HAS_NODE ON)
-  target_sources(armtwin_firmware PRIVATE ${ARMTWIN_FIRMWARE_NODE_SOURCES})
+  target_sources(armtwin_firmware PRIVATE ${ARMTWIN_FIRMWARE_NODE_SOURCES} ${ARMTWIN_FIRMWARE_REPLAY_SOURCES})
   target_link_libraries(armtwin_firmware PUBLIC armtwin::fusion)
 endif()
 set(ARMTWIN_FIRMWARE_HAS_NODE ${ARMTWIN_FIRMWARE_HAS_NODE} PARENT_SCOPE)
 
 if(ARMTWIN_FIRMWARE_HAS_NODE AND TARGET armtwin::sim_bus)
-  add_library(armtwin_firmware_host STATIC ports/host/simulated_system.cpp ports/host/recorder.cpp)
+  add_library(armtwin_firmware_host STATIC ports/host/simulated_system.cpp ports/host/serial_line.cpp)
   add_library(armtwin::firmware_host ALIAS armtwin_firmware_host)
   target_link_libraries(armtwin_firmware_host PUBLIC armtwin::firmware armtwin::sim_bus)
   if(TARGET armtwin::sim_truth)

@@ -1,0 +1,24 @@
+// Joint angles of the elbow/forearm from the two nodes, computed two ways.
+#pragma once
+
+#include "fusion/quaternion.hpp"
+
+namespace armtwin::firmware::node {
+
+struct JointAngles {
+  // The paper's way: forearm minus upper-arm Euler angles (roll, pitch, yaw), each wrapped to
+  // +-pi. Correct only while the upper arm is level with zero roll.
+  float paper_rad[3] = {};
+  // Anatomically: the relative rotation q_UF = q_WU^-1 * q_WF between the segments, as z-y-x
+  // angles q_UF = Rz(c) Ry(b) Rx(a): a about the forearm's long axis x (pronation/supination),
+  // b about y, c about z (the two flexion planes of the elbow in the segment frame).
+  float relative_rad[3] = {};
+  fusion::Quat<float> q_UF{};
+};
+
+// Euler angles [rad] are z-y-x of q_WS (README "Frames and units"); nodes mounted without
+// misalignment, so S = segment frame.
+JointAngles joint_angles(const fusion::EulerAngles<float>& rpy_U,
+                         const fusion::EulerAngles<float>& rpy_F);
+
+}  // namespace armtwin::firmware::node

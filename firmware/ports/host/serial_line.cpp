@@ -1,0 +1,62 @@
+#include "firmware/ports/host/serial_line.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace armtwin::firmware::host {
+
+int64_t SerialLine::to_bits(int64_t t_ns) const {
+  // t_ns * baud fits in int64 for t below ~10^4 s at 921,600 bit/s; use 128 bits to be safe.
+  return static_cast<int64_t>(static_cast<__int128>(t_ns) * baud_ / 1000000000);
+}
+
+void SerialLine::advance(int64_t t_ns) {
+  if (t_ns < now_ns_) {
+    throw std::invalid_argument("SerialLine::advance: time went backwards to " +
+                                std::to_string(t_ns) + " ns");
+  }
+  now_ns_ = t_ns;
+  const int64_t now_bits = to_bits(t_ns);
+  while (!tx_.empty()) {
+    if (!in_flight_) {
+      // The line was idle: this byte starts now (at the last advance before it was queued).
+      line_free_bits_ = std::max(line_free_bits_, now_bits) + 10;
+      in_flight_ = true;
+    }
+    if (line_free_bits_ > now_bits) break;
+    rx_.push_back(tx_.front());
+    tx_.pop_front();
+    ++delivered_;
+    in_flight_ = false;
+    if (!tx_.empty()) {
+      line_free_bits_ += 10;  // back to back
+      in_flight_ = true;
+    }
+  }
+}
+
+std::size_t SerialLine::send(const uint8_t* data, std::size_t n) {
+  std::size_t k = 0;
+  const int64_t now_bits = to_bits(now_ns_);
+  for (; k < n && tx_.size() < tx_capacity_; ++k) {
+    if (tx_.empty() && !in_flight_) {
+      line_free_bits_ = std::max(line_free_bits_, now_bits) + 10;
+      in_flight_ = true;
+    }
+    tx_.push_back(data[k]);
+  }
+  refused_ += n - k;
+  return k;
+}
+
+std::size_t SerialLine::receive(uint8_t* data, std::size_t max) {
+  std::size_t k = 0;
+  for (; k < max && !rx_.empty(); ++k) {
+    data[k] = rx_.front();
+    rx_.pop_front();
+  }
+  return k;
+}
+
+}  // namespace armtwin::firmware::host

@@ -1,0 +1,95 @@
+// The two-node system on the host: virtual chips (sim/bus) behind the firmware's HAL, the
+// slave -> master UART and the master -> ESP-01S line as timed serial lines, and the host end of
+// the Wi-Fi link as a byte queue decoded by link::Decoder. step() advances everything by one
+// 1 kHz tick: truth -> chips -> firmware -> frames. Optionally records each node's raw bus bytes
+// (firmware/record/record_format.hpp) for replay on the target.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <vector>
+
+#include "firmware/link/budget.hpp"
+#include "firmware/link/decoder.hpp"
+#include "firmware/node/roles.hpp"
+#include "firmware/ports/host/serial_line.hpp"
+#include "sim/bus/virtual_ak8975.hpp"
+#include "sim/bus/virtual_icm20602.hpp"
+#include "sim/sensors/ak8975.hpp"
+#include "sim/sensors/icm20602.hpp"
+#include "sim/truth/truth_sample.hpp"
+
+namespace armtwin::firmware::host {
+
+struct NodeSetup {
+  sim::sensors::Icm20602Params imu{};  // the virtual chip (who_am_i can be overridden)
+  sim::sensors::Ak8975Params mag{};    // the virtual chip (wia can be overridden)
+  bool imu_attached = true;            // false: nothing answers on SPI (MISO reads 0xFF)
+  bool mag_attached = true;            // false: address 0x0C NACKs
+  node::NodeParams firmware{};         // the node program's parameters
+};
+
+struct SimulatedSystemParams {
+  uint64_t seed = 1;    // scenario seed; each node's chips get sensors::node_seed(seed, node)
+  NodeSetup node[2]{};  // index sim::Node: 0 upper arm (master), 1 forearm (slave)
+  uint32_t slave_uart_baud = link::kSlaveUartBaud;
+  uint32_t host_uart_baud = link::kHostUartBaud;
+  bool record = false;  // keep each node's raw bus bytes for replay
+};
+
+// A host frame as the host receives it.
+struct HostFrame {
+  link::FrameHeader header;
+  link::HostJointPayload payload;
+};
+
+class SimulatedSystem {
+ public:
+  explicit SimulatedSystem(const SimulatedSystemParams& params);
+  ~SimulatedSystem();
+  SimulatedSystem(const SimulatedSystem&) = delete;
+  SimulatedSystem& operator=(const SimulatedSystem&) = delete;
+
+  // One 1 kHz tick. The first call powers both nodes up: their chips see this sample held still
+  // while the drivers' start-up delays (about 110 ms) pass, and the nodes tick from the first
+  // sample after that. sample.t_ns must increase from call to call.
+  void step(const sim::TruthSample& sample);
+
+  // Host frames decoded so far (taken out of the queue), and the decoder's counters.
+  std::vector<HostFrame> take_host_frames();
+  const link::DecoderCounters& host_link() const { return host_decoder_.counters(); }
+
+  const node::NodeCore& core(sim::Node n) const;
+  const node::MasterNode& master() const;
+  const node::SlaveNode& slave() const;
+  drivers::Status power_up_status(sim::Node n) const;
+  bool booted() const;
+  const sim::bus::VirtualIcm20602* imu_chip(sim::Node n) const;
+  const sim::bus::VirtualAk8975* mag_chip(sim::Node n) const;
+
+  // The raw record of node n so far, completed with its end block (record_format.hpp).
+  std::vector<uint8_t> record(sim::Node n) const;
+
+ private:
+  struct NodeRig;
+  void advance_chips(int i, const sim::NodeTruth& truth, int64_t t_ns);
+  void power_up(const sim::TruthSample& s);
+
+  SimulatedSystemParams params_;
+  std::unique_ptr<NodeRig> rig_[2];
+  std::unique_ptr<node::MasterNode> master_;
+  std::unique_ptr<node::SlaveNode> slave_;
+  SerialLine* slave_to_master_ = nullptr;
+  SerialLine* master_to_host_ = nullptr;
+  std::unique_ptr<SerialLine> lines_[2];
+  std::unique_ptr<SerialPort> slave_port_, master_link_port_, master_host_port_;
+  link::Decoder host_decoder_;
+  std::vector<HostFrame> host_frames_;
+  bool powered_ = false;
+  int64_t boot_end_ns_ = 0;
+  int64_t last_t_ns_ = 0;
+  drivers::Status status_[2] = {drivers::Status::kNotInitialised, drivers::Status::kNotInitialised};
+};
+
+}  // namespace armtwin::firmware::host

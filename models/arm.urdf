@@ -36,8 +36,9 @@
     shoulder_rotation   axis +x  [-90, 110] deg  (internal/external rotation about the humerus)
     elbow_flexion       axis -y  [0, 140] deg    (+ lifts the forearm)
     forearm_pronation   axis +x  [-30, 180] deg  (0 = palm down, 180 = palm up)
-  Limits in rad: 150 deg = 2.617993878, 120 deg = 2.094395102, 110 deg = 1.919862177,
-  140 deg = 2.443460953, 180 deg = 3.141592654, 90 deg = 1.570796327, 30 deg = 0.523598776.
+  Limits in rad, rounded outwards at 1e-10 so that the exact angles are admitted:
+  150 deg = 2.6179938780, 120 deg = 2.0943951024, 110 deg = 1.9198621772, 140 deg = 2.4434609528,
+  180 deg = 3.1415926536, 90 deg = 1.5707963268, 30 deg = 0.5235987756.
   effort/velocity are placeholders required by the URDF schema (not used).
 -->
 <robot name="armtwin_arm">
@@ -88,7 +89,7 @@
     <child link="shoulder_flexion_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="-1.570796327" upper="2.617993878" effort="100" velocity="10"/>
+    <limit lower="-1.5707963268" upper="2.6179938780" effort="100" velocity="10"/>
   </joint>
 
   <joint name="shoulder_abduction" type="revolute">
@@ -96,7 +97,7 @@
     <child link="shoulder_abduction_link"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-2.094395102" upper="2.094395102" effort="100" velocity="10"/>
+    <limit lower="-2.0943951024" upper="2.0943951024" effort="100" velocity="10"/>
   </joint>
 
   <joint name="shoulder_rotation" type="revolute">
@@ -104,7 +105,7 @@
     <child link="upper_arm"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.570796327" upper="1.919862177" effort="100" velocity="10"/>
+    <limit lower="-1.5707963268" upper="1.9198621772" effort="100" velocity="10"/>
   </joint>
 
   <joint name="elbow_flexion" type="revolute">
@@ -112,7 +113,7 @@
     <child link="elbow_link"/>
     <origin xyz="0.3255 0 0" rpy="0 0 0"/>
     <axis xyz="0 -1 0"/>
-    <limit lower="0" upper="2.443460953" effort="100" velocity="10"/>
+    <limit lower="0" upper="2.4434609528" effort="100" velocity="10"/>
   </joint>
 
   <joint name="forearm_pronation" type="revolute">
@@ -120,7 +121,7 @@
     <child link="forearm"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.523598776" upper="3.141592654" effort="100" velocity="10"/>
+    <limit lower="-0.5235987756" upper="3.1415926536" effort="100" velocity="10"/>
   </joint>
 
   <joint name="wrist" type="fixed">

@@ -40,7 +40,7 @@ void check_angle(const models::ArmModel& arm, const std::string& name, double q,
                  const std::string& field) {
   const auto& j = joint_or_throw(arm, name, field);
   if (!std::isfinite(q)) bad(field + ": joint '" + name + "' angle is not finite");
-  if (q < j.lower_rad - 1e-12 || q > j.upper_rad + 1e-12)
+  if (q < j.lower_rad - 1e-9 || q > j.upper_rad + 1e-9)  // 1e-9 rad: rounding in the URDF
     bad(field + ": joint '" + name + "' = " + deg(q) + " deg is outside its limits [" +
         deg(j.lower_rad) + ", " + deg(j.upper_rad) + "] deg (" + arm.source_path + ")");
 }

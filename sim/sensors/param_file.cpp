@@ -305,17 +305,22 @@ class Reader {
 // Guards against one quantity set under two vocabularies ("noise_density" and "NoiseDensity").
 class Once {
  public:
-  explicit Once(Reader& r) : r_(r) {}
+  explicit Once(Reader& r) : r_(&r) {}
+  Reader* use(Reader& r) {  // errors point into the table being read; returns the previous one
+    Reader* prev = r_;
+    r_ = &r;
+    return prev;
+  }
   template <typename T>
   void set(std::string_view slot, std::string_view key, const std::optional<T>& v, T& out) {
     if (!v) return;
-    const auto [it, fresh] = by_.emplace(std::string(slot), std::string(key));
-    if (!fresh) r_.fail(key, "sets the same quantity as '" + r_.dotted(it->second) + "'");
+    const auto [it, fresh] = by_.emplace(std::string(slot), r_->dotted(key));
+    if (!fresh) r_->fail(key, "sets the same quantity as '" + it->second + "'");
     out = *v;
   }
 
  private:
-  Reader& r_;
+  Reader* r_;
   std::map<std::string, std::string> by_;
 };
 
@@ -366,6 +371,7 @@ void read_inertial(Reader& r, bool is_gyro, InertialErrorParams& e, Icm20602Para
   const Dim Urw = is_gyro ? Dim::kRateRandomWalk : Dim::kAccelRandomWalk;
   const Dim UK = is_gyro ? Dim::kRatePerK : Dim::kAccelPerK;
   const std::string s = is_gyro ? "gyro." : "accel.";
+  Reader* const outer = once.use(r);
 
   // Our own names.
   once.set(s + "noise_density", "noise_density", r.quantity("noise_density", Ud), e.noise_density);

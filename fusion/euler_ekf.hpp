@@ -43,41 +43,44 @@ template <typename T>
 struct EulerEkfCoefficients {
   T dt_s = T(0.001);
   Vec3<T> q_step_rad2 = Vec3<T>::Zero();  // q_rad2_s * dt_s
-  T cos_gimbal = T(0);                    // cos(gimbal_pitch_rad)
   T inv_g = T(1);
 };
 
-// W(x) of eq 21: Euler-angle rates = W * omega_S. Needs cos(pitch) != 0.
+// W(x) of eq 21 (Euler-angle rates = W * omega_S) and Phi of eq 23 (d/dx of
+// x + W(x) * omega_S * dt) from one evaluation of sin/cos. Needs cos(pitch) != 0.
 template <typename T>
-inline Mat3<T> eulerRateMatrix(const Vec3<T>& x_rad) {
+inline void predictionMatrices(const Vec3<T>& x_rad, const Vec3<T>& omega_S, T dt_s, Mat3<T>& w,
+                               Mat3<T>& phi) {
   T sr, cr, sp, cp;
   pm::sinCos(x_rad.x(), sr, cr);
   pm::sinCos(x_rad.y(), sp, cp);
   const T sec = T(1) / cp;
   const T tp = sp * sec;
-  Mat3<T> w;
   w << T(1), sr * tp, cr * tp,  //
       T(0), cr, -sr,            //
       T(0), sr * sec, cr * sec;
-  return w;
-}
-
-// Phi of eq 23: d/dx of x + W(x) * omega_S * dt. Needs cos(pitch) != 0.
-template <typename T>
-inline Mat3<T> predictionJacobian(const Vec3<T>& x_rad, const Vec3<T>& omega_S, T dt_s) {
-  T sr, cr, sp, cp;
-  pm::sinCos(x_rad.x(), sr, cr);
-  pm::sinCos(x_rad.y(), sp, cp);
-  const T sec = T(1) / cp;
-  const T tp = sp * sec;
   const T wy = omega_S.y();
   const T wz = omega_S.z();
-  const T a = sr * wy + cr * wz;  // appears in Phi12 and Phi32
+  const T a = sr * wy + cr * wz;  // appears in Phi12, Phi21 and Phi32
   const T b = cr * wy - sr * wz;  // appears in Phi11 (times tan) and Phi31
-  Mat3<T> phi;
   phi << T(1) + b * tp * dt_s, a * dt_s * sec * sec, T(0),  //
       -a * dt_s, T(1), T(0),                                //
       b * dt_s * sec, a * sp * dt_s * sec * sec, T(1);
+}
+
+template <typename T>
+inline Mat3<T> eulerRateMatrix(const Vec3<T>& x_rad) {
+  Mat3<T> w;
+  Mat3<T> phi;
+  predictionMatrices(x_rad, Vec3<T>::Zero().eval(), T(0), w, phi);
+  return w;
+}
+
+template <typename T>
+inline Mat3<T> predictionJacobian(const Vec3<T>& x_rad, const Vec3<T>& omega_S, T dt_s) {
+  Mat3<T> w;
+  Mat3<T> phi;
+  predictionMatrices(x_rad, omega_S, dt_s, w, phi);
   return phi;
 }
 
@@ -95,7 +98,6 @@ class EulerEkf {
     params_ = params;
     coeffs_.dt_s = dt_s;
     coeffs_.q_step_rad2 = params.q_rad2_s * dt_s;
-    coeffs_.cos_gimbal = pm::cos(params.gimbal_pitch_rad);
     coeffs_.inv_g = T(1) / params.gravity_mps2;
   }
 
@@ -120,13 +122,17 @@ class EulerEkf {
     return ex > T(0) ? T(1) + params_.r_accel_gain * ex * ex : T(1);
   }
 
-  // True if x or z is in the near-gimbal-lock band |pitch| > gimbal_pitch_rad.
-  bool nearGimbal(const Vec3<T>& v_rad) const { return pm::cos(v_rad.y()) < coeffs_.cos_gimbal; }
+  // True if v (a state or a measurement, pitch in [-pi/2, pi/2]) is in the near-gimbal-lock
+  // band |pitch| > gimbal_pitch_rad; NaN counts as inside (then x = z, nothing is amplified).
+  bool nearGimbal(const Vec3<T>& v_rad) const {
+    return !(pm::abs(v_rad.y()) <= params_.gimbal_pitch_rad);
+  }
 
   // Eq 21 and P- = Phi P Phi^T + Q. Caller guarantees the state is not near gimbal lock.
   void predict(const Vec3<T>& omega_S, T dt_s) {
-    const Mat3<T> w = eulerRateMatrix(state_.x_rad);
-    const Mat3<T> phi = predictionJacobian(state_.x_rad, omega_S, dt_s);
+    Mat3<T> w;
+    Mat3<T> phi;
+    predictionMatrices(state_.x_rad, omega_S, dt_s, w, phi);
     state_.x_rad += w * (omega_S * dt_s);
     const Vec3<T> q_step =
         dt_s == coeffs_.dt_s ? coeffs_.q_step_rad2 : Vec3<T>(params_.q_rad2_s * dt_s);

@@ -133,11 +133,12 @@ class Mahony {
       return;
     }
     const Quat<T>& q = state_.q_WS;
+    const Mat3<T> r_WS = toRotationMatrix(q);  // one evaluation for all three rotations below
     Vec3<T> e = Vec3<T>::Zero();
     if (accel_ok) {
-      // Eq 11: world up seen in S (third row of R(q_WS)); eqs 12-14: e_g = v_meas x v_pred.
-      const Vec3<T> v_pred(T(2) * (q.x * q.z - q.w * q.y), T(2) * (q.y * q.z + q.w * q.x),
-                           T(1) - T(2) * (q.x * q.x + q.y * q.y));
+      // Eq 11: world up seen in S, [2(q1q3 - q0q2), 2(q2q3 + q0q1), 1 - 2(q1^2 + q2^2)] (the
+      // third row of R(q_WS)); eqs 12-14: e_g = v_meas x v_pred.
+      const Vec3<T> v_pred = r_WS.row(2).transpose();
       const Vec3<T> v_meas = f_S * (T(1) / pm::sqrt(f_S.squaredNorm()));
       e += cross(v_meas, v_pred);
     }
@@ -145,10 +146,10 @@ class Mahony {
       // Measured direction to W; keep its horizontal magnitude and vertical component, place the
       // horizontal part on magnetic north, rotate back to S and compare.
       const Vec3<T> m_meas = m_S * (T(1) / pm::sqrt(m_S.squaredNorm()));
-      const Vec3<T> h_W = rotate(q, m_meas);
+      const Vec3<T> h_W = r_WS * m_meas;
       const T b_h = pm::sqrt(h_W.x() * h_W.x() + h_W.y() * h_W.y());
       const Vec3<T> b_W(b_h * coeffs_.sin_decl, b_h * coeffs_.cos_decl, h_W.z());
-      const Vec3<T> m_pred = rotateInverse(q, b_W);
+      const Vec3<T> m_pred = r_WS.transpose() * b_W;
       e += cross(m_meas, m_pred);
     }
     if (params_.ki > T(0) && (accel_ok || mag_ok)) {

@@ -28,6 +28,16 @@ struct Stream {
   }
 };
 
+// What the node program reads after each update.
+template <typename T>
+af::Quat<T> output(const af::Mahony<T>& f) {
+  return f.quat_WS();
+}
+template <typename T>
+af::EulerAngles<T> output(const af::MahonyEkf<T>& f) {
+  return f.eulerAfter();
+}
+
 template <typename Filter, typename T>
 void runFilter(benchmark::State& st) {
   static const Stream<T> s;
@@ -35,7 +45,7 @@ void runFilter(benchmark::State& st) {
   int k = 0;
   for (auto _ : st) {
     filter.update(s.omega_S[k], s.f_S[k], s.m_S[k], T(0.001), (k % 10) == 0);
-    benchmark::DoNotOptimize(filter.getState());
+    benchmark::DoNotOptimize(output(filter));
     k = (k + 1) & (Stream<T>::kN - 1);
   }
 }

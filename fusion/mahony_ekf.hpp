@@ -15,6 +15,9 @@ template <typename T>
 struct MahonyEkfParams {
   MahonyParams<T> mahony{};
   EulerEkfParams<T> ekf{};
+  // false (the paper): the EKF predicts with the raw gyro sample. true: with the gyro minus
+  // Mahony's bias estimate, omega_S + ki * integral(e), so a constant bias does not drift x.
+  bool ekf_uses_bias_corrected_gyro = false;
 };
 
 template <typename T>
@@ -61,7 +64,12 @@ class MahonyEkf {
       return;
     }
     z_rad_ = toVector(toEuler(mahony_.quat_WS()));
-    ekf_.update(omega_S, z_rad_, f_S, dt_s);
+    if (params_.ekf_uses_bias_corrected_gyro) {
+      const Vec3<T> omega_c = omega_S + params_.mahony.ki * mahony_.getState().integral_e;
+      ekf_.update(omega_c, z_rad_, f_S, dt_s);
+    } else {
+      ekf_.update(omega_S, z_rad_, f_S, dt_s);
+    }
   }
 
   // Same with the nominal period given to setup().

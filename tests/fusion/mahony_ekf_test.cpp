@@ -78,6 +78,29 @@ TYPED_TEST(MahonyEkfTest, GivenHugeRWhenGyroBiasedThenAfterIsGyroIntegralBeforeI
   EXPECT_LT(std::fabs(double(f.eulerBefore().yaw_rad) - 30 * kDeg), 3 * kDeg);
 }
 
+TYPED_TEST(MahonyEkfTest, GivenBiasCorrectedOptionWhenGyroBiasedThenEkfDoesNotDrift) {
+  using T = TypeParam;
+  // GIVEN R0 = 1e12 rad^2 (the EKF only predicts), a biased gyro, and the EKF fed with the gyro
+  // minus Mahony's bias estimate
+  auto p = this->params();
+  p.ekf.r0_rad2 = Vec3<T>::Constant(T(1e12));
+  p.mahony.ki = T(0.5);
+  p.ekf_uses_bias_corrected_gyro = true;
+  MahonyEkf<T> f(p, T(kDt));
+  const Eigen::Quaterniond truth = truthFromEuler(0.0, 0.0, 30 * kDeg);
+  const Vec3<T> w(T(0), T(0), T(0.01));
+  // WHEN it runs 60 s
+  for (int k = 0; k < 60000; ++k) {
+    f.update(w, cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));
+  }
+  // THEN the EKF differs from Mahony only by the proportional term it does not get:
+  // yaw_after - yaw_before = -kp * integral(e_z) -> kp * b / ki = 0.02 rad once Mahony's
+  // integral has settled at -b/ki (Mahony itself back on 30 deg); the raw integral would be 0.6.
+  EXPECT_NEAR(double(f.eulerAfter().yaw_rad), 30 * kDeg + 0.01 / 0.5, 1e-3);
+  EXPECT_NEAR(double(f.eulerBefore().yaw_rad), 30 * kDeg, 1e-3);
+  EXPECT_NEAR(double(p.mahony.ki * f.mahony().getState().integral_e.z()), -0.01, 1e-4);
+}
+
 TYPED_TEST(MahonyEkfTest, GivenAnyRunWhenReadingOutputsThenQuaternionsMatchEulerAngles) {
   using T = TypeParam;
   MahonyEkf<T> f(this->params(), T(kDt));

@@ -33,16 +33,39 @@ double uniform01(std::mt19937_64& g) {
   return static_cast<double>(g() >> 11) * 0x1.0p-53;
 }
 
+// Sum of sinusoids. Evaluated exactly (sin/cos) at each output sample and advanced between them by
+// rotating (sin, cos) through omega*dt, which keeps the physics substeps cheap.
 struct SineSum {
   double center = 0, amplitude = 0;
   std::vector<double> weight, omega, phase;
-  JointRef at(double t) const {
+  std::vector<double> sin_x, cos_x, rot_c, rot_s;  // running state and per-substep rotation
+  void setup(double dt) {
+    sin_x.assign(weight.size(), 0.0);
+    cos_x.assign(weight.size(), 1.0);
+    rot_c.clear();
+    rot_s.clear();
+    for (double w : omega) rot_c.push_back(std::cos(w * dt)), rot_s.push_back(std::sin(w * dt));
+  }
+  void reset_exact(double t) {
+    for (size_t i = 0; i < weight.size(); ++i) {
+      sin_x[i] = std::sin(omega[i] * t + phase[i]);
+      cos_x[i] = std::cos(omega[i] * t + phase[i]);
+    }
+  }
+  void advance() {
+    for (size_t i = 0; i < weight.size(); ++i) {
+      const double s = sin_x[i], c = cos_x[i];
+      sin_x[i] = s * rot_c[i] + c * rot_s[i];
+      cos_x[i] = c * rot_c[i] - s * rot_s[i];
+    }
+  }
+  JointRef value() const {
     JointRef r{center, 0, 0};
     for (size_t i = 0; i < weight.size(); ++i) {
-      const double a = amplitude * weight[i], w = omega[i], x = w * t + phase[i];
-      r.q += a * std::sin(x);
-      r.qd += a * w * std::cos(x);
-      r.qdd -= a * w * w * std::sin(x);
+      const double a = amplitude * weight[i], w = omega[i];
+      r.q += a * sin_x[i];
+      r.qd += a * w * cos_x[i];
+      r.qdd -= a * w * w * sin_x[i];
     }
     return r;
   }
@@ -81,12 +104,15 @@ struct TruthGenerator::Impl {
   // Rig profile.
   TrapezoidMove move;
   double move_T = 0;
-  std::vector<double> a_scratch, tau_scratch;
+  std::vector<double> a_scratch, tau_scratch;  // nv each
+  std::vector<JointRef> ref;
 
-  void reference(double t, std::vector<JointRef>& out) const {
+  // Reference at time t; `exact` re-anchors the sinusoids (at output samples), otherwise they
+  // advance by one physics step from the previous call.
+  void reference(double t, bool exact, std::vector<JointRef>& out) {
     const size_t n = names.size();
-    out.assign(n, JointRef{});
-    for (size_t i = 0; i < n; ++i) out[i].q = hold_q[i];
+    out.resize(n);
+    for (size_t i = 0; i < n; ++i) out[i] = JointRef{hold_q[i], 0, 0};
     if (const auto* e = std::get_if<ElbowRamp>(&cfg.motion)) {
       const double D = std::abs(e->to_rad - e->from_rad), sgn = e->to_rad >= e->from_rad ? 1 : -1;
       const double v = e->rate_rad_s, tb = std::min(e->blend_s, D / v);
@@ -110,8 +136,11 @@ struct TruthGenerator::Impl {
       }
       out[elbow] = r;
     } else if (std::holds_alternative<SmoothRandom>(cfg.motion)) {
-      for (size_t i = 0; i < n; ++i)
-        if (sines[i].amplitude > 0) out[i] = sines[i].at(t);
+      for (size_t i = 0; i < n; ++i) {
+        if (sines[i].amplitude <= 0) continue;
+        exact ? sines[i].reset_exact(t) : sines[i].advance();
+        out[i] = sines[i].value();
+      }
     }
   }
 
@@ -133,7 +162,7 @@ struct TruthGenerator::Impl {
     return 0.0;
   }
 
-  void set_controls(double t, std::vector<JointRef>& ref) {
+  void set_controls(double t, bool exact, std::vector<JointRef>& ref) {
     if (cfg.scene == SceneKind::kRig) {
       const auto& sp = cfg.rig.stepper;
       rig_cmd = rig_steps(t) * sp.microstep_rad();
@@ -142,10 +171,7 @@ struct TruthGenerator::Impl {
     }
     // Computed torque: tau = M (qdd_ref + kd e_d + kp e) + bias - passive, from the mass matrix and
     // bias forces mj_step1 has just computed for this state.
-    reference(t, ref);
-    const int nv = m->nv;
-    a_scratch.assign(nv, 0.0);
-    tau_scratch.assign(nv, 0.0);
+    reference(t, exact, ref);
     for (size_t i = 0; i < names.size(); ++i) {
       const double e = ref[i].q - d->qpos[qadr[i]], ed = ref[i].qd - d->qvel[dadr[i]];
       a_scratch[dadr[i]] = ref[i].qdd + kd * ed + kp * e;
@@ -275,6 +301,7 @@ TruthGenerator::TruthGenerator(const TruthConfig& config) : impl_(std::make_uniq
       }
       // Sum of weights is 1: |q - center| <= amplitude; |qd| <= amplitude * sum(w_i omega_i).
       ss.amplitude = s->fixed.count(j.name) ? 0.0 : std::min(half, s->max_rate_rad_s / rate);
+      ss.setup(I.dt);
     }
   }
   if (const auto* g = std::get_if<RigSwing>(&c.motion)) {
@@ -283,11 +310,13 @@ TruthGenerator::TruthGenerator(const TruthConfig& config) : impl_(std::make_uniq
     I.move_T = I.move.duration_s();
   }
 
+  I.a_scratch.assign(m->nv, 0.0);
+  I.tau_scratch.assign(m->nv, 0.0);
   // Initial state on the reference (at rest for the rig), so nothing is kicked at t = 0.
   mjData* d = I.d.get();
   if (c.scene == SceneKind::kArm) {
     std::vector<JointRef> ref;
-    I.reference(0.0, ref);
+    I.reference(0.0, true, ref);
     for (size_t i = 0; i < n; ++i) {
       d->qpos[I.qadr[i]] = ref[i].q;
       d->qvel[I.dadr[i]] = ref[i].qd;
@@ -303,11 +332,11 @@ bool TruthGenerator::next(TruthSample& out) {
   if (I.k >= I.total) return false;
   const mjModel* m = I.m.get();
   mjData* d = I.d.get();
-  std::vector<JointRef> ref;
   for (int s = 0; s < I.substeps; ++s) {
     const double t = static_cast<double>(I.k * I.substeps + s) * I.dt;
     mj_step1(m, d);
-    I.set_controls(t, ref);
+    // Sinusoids are re-anchored exactly once per simulated second (rotation drift ~1e-13).
+    I.set_controls(t, s == 0 && I.k % 1000 == 0, I.ref);
     if (s != 0) {
       mj_step2(m, d);
       continue;

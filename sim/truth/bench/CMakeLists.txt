@@ -1,0 +1,5 @@
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_truth bench_truth.cpp)
+  target_link_libraries(bench_truth PRIVATE armtwin::sim_truth benchmark::benchmark)
+endif()

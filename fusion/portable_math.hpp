@@ -180,7 +180,12 @@ template <typename T>
 inline void sinCos(T x, T& s, T& c) {
   using C = Consts<T>;
   if (!(abs(x) <= detail::kMaxReduce<T>)) {
-    x = T(0) * x;  // NaN stays NaN; huge values map to 0: defined, documented as out of range.
+    if (x != x) {  // NaN in, NaN out (and no float-to-int conversion of a NaN below)
+      s = x;
+      c = x;
+      return;
+    }
+    x = T(0);  // beyond the stated range: a defined, meaningless value
   }
   const std::int32_t j = roundToInt(x * C::two_over_pi);
   const T r = detail::reducePio2(x, j);

@@ -118,6 +118,8 @@ TYPED_TEST(PortableMath, GivenOutOfRangeOrNaNWhenCalledThenNoUndefinedBehaviour)
   EXPECT_TRUE(std::isnan(pm::sin(nan)));
   EXPECT_TRUE(std::isnan(pm::wrapPi(nan)));
   EXPECT_TRUE(std::isfinite(pm::cos(T(1e20))));
+  EXPECT_TRUE(std::isnan(pm::cos(nan)));
+  EXPECT_TRUE(std::isnan(pm::atan2(nan, T(1))));
 }
 
 }  // namespace

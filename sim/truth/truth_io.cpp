@@ -40,11 +40,16 @@ void set_node(NodeTruth& n, const double* v) {
 }
 
 bool read_line(std::FILE* f, std::string& line) {
+  // fgets in chunks: much faster than a character loop on long files.
   line.clear();
-  int c;
-  while ((c = std::fgetc(f)) != EOF) {
-    if (c == '\n') return true;
-    line.push_back(static_cast<char>(c));
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, f)) {
+    line.append(buf);
+    if (!line.empty() && line.back() == '\n') {
+      line.pop_back();
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      return true;
+    }
   }
   return !line.empty();
 }

@@ -9,11 +9,20 @@ add_library(armtwin_experiments_scoring scoring/metrics.cpp)
 add_library(armtwin::experiments_scoring ALIAS armtwin_experiments_scoring)
 target_link_libraries(armtwin_experiments_scoring PUBLIC armtwin::root Eigen3::Eigen)
 
-add_library(armtwin_experiments scenario/scenario.cpp)
+add_library(armtwin_experiments scenario/scenario.cpp recordings/imu_log.cpp recordings/log_run.cpp)
 add_library(armtwin::experiments ALIAS armtwin_experiments)
-target_link_libraries(armtwin_experiments PUBLIC armtwin::experiments_scenario armtwin::sim_truth armtwin::models)
+target_link_libraries(armtwin_experiments PUBLIC armtwin::experiments_scenario armtwin::experiments_scoring
+                                                 armtwin::sim_truth armtwin::models armtwin::fusion)
 
 # The user's entry point, at the top of the build tree: build/armtwin.
-add_executable(armtwin cli/armtwin.cpp cli/commands.cpp cli/truth_command.cpp)
-target_link_libraries(armtwin PRIVATE armtwin::experiments CLI11::CLI11)
+add_executable(armtwin cli/armtwin.cpp cli/commands.cpp cli/truth_command.cpp cli/log_command.cpp)
+target_link_libraries(armtwin PRIVATE armtwin::experiments CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_definitions(armtwin PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+# The BROAD trials ship compressed (experiments/data/README.md); unpack them into the build tree.
+set(ARMTWIN_BROAD_ARCHIVE ${CMAKE_CURRENT_SOURCE_DIR}/data/broad.tar.xz)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${ARMTWIN_BROAD_ARCHIVE})
+if(NOT EXISTS ${CMAKE_BINARY_DIR}/data/broad/30_disturbed_stationary_magnet_C.csv)
+  file(ARCHIVE_EXTRACT INPUT ${ARMTWIN_BROAD_ARCHIVE} DESTINATION ${CMAKE_BINARY_DIR}/data/broad)
+endif()
 set_target_properties(armtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

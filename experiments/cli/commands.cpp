@@ -1,5 +1,6 @@
 #include "experiments/cli/commands.hpp"
 
+#include "experiments/cli/log_command.hpp"
 #include "experiments/cli/truth_command.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "models/scene.hpp"
@@ -44,6 +45,7 @@ std::string default_scenario_dir() {
 }  // namespace
 
 void register_commands(CLI::App& app) {
+  register_log_commands(app, add);
   {
     auto opts = std::make_shared<TruthOptions>();
     auto* sub = app.add_subcommand(

@@ -103,6 +103,20 @@ std::string TableReader::choice(std::string_view key, const std::vector<std::str
   fail(key, "\"" + v + "\" is not one of " + list);
 }
 
+std::vector<std::string> TableReader::strings(std::string_view key,
+                                              std::optional<std::vector<std::string>> fallback) {
+  if (!has(key) && fallback) return *fallback;
+  const toml::node& n = require(key);
+  const toml::array* arr = n.as_array();
+  if (!arr) fail(key, std::string("expected an array of strings, got ") + type_name(n));
+  std::vector<std::string> out;
+  for (const auto& e : *arr) {
+    if (!e.is_string()) fail(key, std::string("expected strings, found ") + type_name(e));
+    out.push_back(e.as_string()->get());
+  }
+  return out;
+}
+
 double TableReader::number(std::string_view key, std::optional<double> fallback) {
   if (!has(key) && fallback) return *fallback;
   const toml::node& n = require(key);

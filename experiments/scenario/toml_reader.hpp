@@ -48,6 +48,9 @@ class TableReader {
   double number(std::string_view key, std::optional<double> fallback = std::nullopt);
   int64_t integer(std::string_view key, std::optional<int64_t> fallback = std::nullopt);
   bool boolean(std::string_view key, std::optional<bool> fallback = std::nullopt);
+  // An array of strings (any length; check it at the call site).
+  std::vector<std::string> strings(std::string_view key,
+                                   std::optional<std::vector<std::string>> fallback = std::nullopt);
   // "<number> <unit>", returned in SI.
   double quantity(std::string_view key, Dimension d, std::optional<double> fallback = std::nullopt);
   // An array of three quantities, e.g. ["0 deg", "10 deg", "0 deg"].

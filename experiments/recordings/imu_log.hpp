@@ -1,0 +1,75 @@
+// Recorded IMU logs (CSV): time, gyro, accelerometer, magnetometer and an optional reference
+// orientation. Column names, units, axes and the reference's world frame are configurable, so a
+// log from another system (or the BROAD benchmark) runs through the same fusion and scoring.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace armtwin::experiments {
+
+struct ImuLogFormat {
+  std::string time = "t_s";
+  std::array<std::string, 3> gyro{"gyr_x", "gyr_y", "gyr_z"};
+  std::array<std::string, 3> accel{"acc_x", "acc_y", "acc_z"};
+  std::array<std::string, 3> mag{"mag_x", "mag_y", "mag_z"};  // empty names: no magnetometer
+  std::array<std::string, 4> reference{"ref_qw", "ref_qx", "ref_qy",
+                                       "ref_qz"};  // w x y z; empty: none
+  std::string scored = "movement";  // 1 where a sample counts in the score; empty: all do
+  // Multipliers from the log's units to ours: s, rad/s, m/s^2, uT.
+  double time_to_s = 1.0, gyro_to_rad_s = 1.0, accel_to_mps2 = 1.0, mag_to_uT = 1.0;
+  // S-frame axis i is sign * log axis index (e.g. {+1, 0}, {+1, 1}, {-1, 2}).
+  std::array<std::pair<int, int>, 3> axes{{{1, 0}, {1, 1}, {1, 2}}};
+  bool reference_ned = false;  // reference rotates sensor vectors into NED instead of ENU
+
+  bool has_mag() const { return !mag[0].empty(); }
+  bool has_reference() const { return !reference[0].empty(); }
+};
+
+// The BROAD trials' layout (experiments/data/README.md).
+ImuLogFormat broad_format();
+
+// Reads a format description (TOML, keys in docs/recordings.md); errors name file, line and key.
+ImuLogFormat load_imu_log_format(const std::string& path);
+
+struct ImuLogSample {
+  int64_t line = 0;  // line in the file (for messages)
+  double t_s = 0.0;
+  Eigen::Vector3d omega_S = Eigen::Vector3d::Zero();  // [rad/s]
+  Eigen::Vector3d f_S = Eigen::Vector3d::Zero();      // [m/s^2]
+  Eigen::Vector3d m_S = Eigen::Vector3d::Zero();      // [uT]
+  bool has_mag = false;
+  bool has_reference = false;  // false where the reference is absent or nan
+  Eigen::Quaterniond q_ref_WS = Eigen::Quaterniond::Identity();  // in our W (ENU)
+  bool scored = true;
+};
+
+// Streams a log row by row; a malformed row throws with file, line and column name.
+class ImuLogReader {
+ public:
+  ImuLogReader(const std::string& path, const ImuLogFormat& format);
+  ~ImuLogReader();
+  ImuLogReader(const ImuLogReader&) = delete;
+  ImuLogReader& operator=(const ImuLogReader&) = delete;
+  bool next(ImuLogSample& out);
+
+ private:
+  [[noreturn]] void fail(const std::string& column, const std::string& why) const;
+  std::string path_;
+  ImuLogFormat format_;
+  std::FILE* file_ = nullptr;
+  int64_t line_no_ = 0;
+  std::string line_;
+  std::vector<std::string_view> cells_;
+  int col_time_ = -1, col_scored_ = -1;
+  std::array<int, 3> col_gyro_{}, col_accel_{}, col_mag_{};
+  std::array<int, 4> col_ref_{};
+  std::vector<std::string> header_;
+};
+
+}  // namespace armtwin::experiments

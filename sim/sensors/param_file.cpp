@@ -454,6 +454,7 @@ void read_inertial(Reader& r, bool is_gyro, InertialErrorParams& e, Icm20602Para
   if (auto en = r.sub("enable"))
     read_enable(*en, e.enable, is_gyro ? &p.enable_gyro_g_sensitivity : nullptr);
   r.finish();
+  once.use(*outer);
 
   require_nonneg(r, "noise_density", e.noise_density);
   require_nonneg(r, "turn_on_bias_sigma", e.turn_on_bias_sigma);

@@ -66,9 +66,17 @@ class Rng {
   // Uniform on [0, 1) with 53 random bits (exact, no rounding).
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
 
-  // Standard normal by Marsaglia's polar method; the second value of each pair is kept for the
-  // next call (it is part of the stream's state, so save/restore reproduces a run).
-  double normal() {
+  // Uniform on (0, 1): never 0, so its log is finite.
+  double uniform_open() { return (static_cast<double>(next_u64() >> 11) + 0.5) * 0x1.0p-53; }
+
+  // Standard normal by the ziggurat method (Marsaglia & Tsang 2000, 128 layers) on 64-bit draws:
+  // 7 low bits pick the layer, the top 56 bits are the signed abscissa. ~99 % of draws take the
+  // fast path (one multiply, one compare, no libm call); the wedges and the tail use exp()/log().
+  double normal();
+
+  // Standard normal by Marsaglia's polar method, kept as an independent reference for tests; the
+  // second value of each pair is kept for the next call (part of the stream's state).
+  double normal_polar() {
     if (has_spare_) {
       has_spare_ = false;
       return spare_;
@@ -93,5 +101,59 @@ class Rng {
   bool has_spare_ = false;
   double spare_ = 0.0;
 };
+
+namespace detail {
+struct ZigguratTables {
+  uint64_t k[128];  // acceptance bounds of |hz| per layer
+  double w[128];    // abscissa per unit of hz per layer
+  double f[128];    // exp(-x_i^2 / 2) at each layer edge
+};
+inline constexpr double kZigR = 3.442619855899;  // start of the tail
+inline const ZigguratTables& ziggurat_tables() {
+  static const ZigguratTables t = [] {
+    ZigguratTables z{};
+    constexpr double m = 0x1.0p55;             // |hz| < 2^55
+    constexpr double v = 9.91256303526217e-3;  // area of each layer
+    double dn = kZigR, tn = dn;
+    const double q = v / std::exp(-0.5 * dn * dn);
+    z.k[0] = static_cast<uint64_t>(dn / q * m);
+    z.k[1] = 0;
+    z.w[0] = q / m;
+    z.w[127] = dn / m;
+    z.f[0] = 1.0;
+    z.f[127] = std::exp(-0.5 * dn * dn);
+    for (int i = 126; i >= 1; --i) {
+      dn = std::sqrt(-2.0 * std::log(v / dn + std::exp(-0.5 * dn * dn)));
+      z.k[i + 1] = static_cast<uint64_t>(dn / tn * m);
+      tn = dn;
+      z.f[i] = std::exp(-0.5 * dn * dn);
+      z.w[i] = dn / m;
+    }
+    return z;
+  }();
+  return t;
+}
+}  // namespace detail
+
+inline double Rng::normal() {
+  const detail::ZigguratTables& z = detail::ziggurat_tables();
+  for (;;) {
+    const uint64_t u = next_u64();
+    const int i = static_cast<int>(u & 127);
+    const int64_t hz = static_cast<int64_t>(u) >> 8;  // arithmetic shift (C++20): [-2^55, 2^55)
+    const uint64_t ahz = hz < 0 ? static_cast<uint64_t>(-hz) : static_cast<uint64_t>(hz);
+    const double x = static_cast<double>(hz) * z.w[i];
+    if (ahz < z.k[i]) return x;
+    if (i == 0) {  // the tail beyond R, by Marsaglia's exponential rejection
+      double xt, y;
+      do {
+        xt = -std::log(uniform_open()) / detail::kZigR;
+        y = -std::log(uniform_open());
+      } while (y + y < xt * xt);
+      return hz > 0 ? detail::kZigR + xt : -detail::kZigR - xt;
+    }
+    if (z.f[i] + uniform() * (z.f[i - 1] - z.f[i]) < std::exp(-0.5 * x * x)) return x;
+  }
+}
 
 }  // namespace armtwin::sim::sensors

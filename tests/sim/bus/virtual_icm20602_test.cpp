@@ -44,6 +44,7 @@ Icm20602Params ideal() {
 }
 
 struct Clock {
+  explicit Clock(VirtualIcm20602& d) : dev(d) {}
   VirtualIcm20602& dev;
   NodeTruth truth;
   int64_t t_ns = 0;

@@ -36,6 +36,19 @@ std::vector<double> static_record(Icm20602Model& m, int n, bool gyro, int axis) 
   return static_record3(m, n, gyro)[axis];
 }
 
+// Allan deviation with the variances of the three (independent) axes averaged.
+std::vector<AllanPoint> mean_allan_deviation(const std::array<std::vector<double>, 3>& y3) {
+  const auto clusters = log_spaced_clusters(static_cast<int>(y3[0].size()), 10);
+  std::vector<AllanPoint> ad = allan_deviation(y3[0], 1e-3, clusters);
+  for (auto& a : ad) a.adev = a.adev * a.adev / 3.0;
+  for (int axis = 1; axis < 3; ++axis) {
+    const auto more = allan_deviation(y3[axis], 1e-3, clusters);
+    for (size_t i = 0; i < ad.size(); ++i) ad[i].adev += more[i].adev * more[i].adev / 3.0;
+  }
+  for (auto& a : ad) a.adev = std::sqrt(a.adev);
+  return ad;
+}
+
 double gm_adev(double sigma, double T, double tau) {
   const double x = tau / T;
   return sigma / x * std::sqrt(2.0 * x - 3.0 + 4.0 * std::exp(-x) - std::exp(-2.0 * x));
@@ -101,8 +114,8 @@ TEST(IcmNoise,
   }
 }
 
-// GIVEN a Gauss-Markov bias only (sigma, T = 0.5 s) WHEN the Allan deviation of 300 s is taken
-// THEN it follows the analytic first-order Markov curve (independently derived:
+// GIVEN a Gauss-Markov bias only (sigma, T = 0.5 s) WHEN the Allan deviation of 300 s (three axes
+// averaged) is taken THEN it follows the analytic first-order Markov curve (independently derived:
 // AVAR = sigma^2/x^2 (2x - 3 + 4e^-x - e^-2x), x = tau/T) within 15 % for tau = 0.05..3 s, and its
 // peak (where bias instability is read off) is within 10 % of the analytic peak.
 TEST(IcmNoise, GivenGaussMarkovOnlyWhenAllanDeviationThenMatchesAnalyticCurve) {
@@ -112,8 +125,7 @@ TEST(IcmNoise, GivenGaussMarkovOnlyWhenAllanDeviationThenMatchesAnalyticCurve) {
   });
   p.gyro.bias_instability_sigma = 0.01;
   Icm20602Model m(p, 31);
-  const auto y = static_record(m, 300'000, true, 1);
-  const auto ad = allan_deviation(y, 1e-3, log_spaced_clusters(static_cast<int>(y.size()), 10));
+  const auto ad = mean_allan_deviation(static_record3(m, 300'000, true));
   double peak_sim = 0.0, peak_ref = 0.0;
   for (const auto& a : ad) {
     if (a.tau_s < 0.05 || a.tau_s > 3.0) continue;
@@ -136,16 +148,7 @@ TEST(IcmNoise, GivenDefaultGyroNoiseWhenAllanDeviationThenFloorMatchesAnalyticSu
   });
   const auto& g = p.gyro;
   Icm20602Model m(p, 41);
-  const auto y3 = static_record3(m, 600'000, true);
-  // The three axes are independent records: average their Allan variances.
-  const auto clusters = log_spaced_clusters(600'000, 10);
-  std::vector<AllanPoint> ad = allan_deviation(y3[0], 1e-3, clusters);
-  for (auto& a : ad) a.adev = a.adev * a.adev / 3.0;
-  for (int axis = 1; axis < 3; ++axis) {
-    const auto more = allan_deviation(y3[axis], 1e-3, clusters);
-    for (size_t i = 0; i < ad.size(); ++i) ad[i].adev += more[i].adev * more[i].adev / 3.0;
-  }
-  for (auto& a : ad) a.adev = std::sqrt(a.adev);
+  const auto ad = mean_allan_deviation(static_record3(m, 600'000, true));
   double floor_sim = 1e9, floor_ref = 1e9, n_at_01 = 0.0;
   for (const auto& a : ad) {
     const double t = a.tau_s;

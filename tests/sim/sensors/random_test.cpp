@@ -41,6 +41,27 @@ TEST(Rng, GivenManyDrawsWhenComputingMomentsThenTheyAreStandardNormal) {
   EXPECT_NEAR(static_cast<double>(within) / n, std::erf(1.0 / std::sqrt(2.0)), 0.0037);
 }
 
+// GIVEN the ziggurat and, as an independent reference, Marsaglia's polar method WHEN 400k draws of
+// each are binned THEN the tail masses P(|x| > 1, 2, 3, 3.5) agree with erfc(t / sqrt 2) within
+// 5 standard errors for both (the ziggurat's layers, wedges and tail are all exercised).
+TEST(Rng, GivenZigguratAndPolarWhenBinnedThenTailMassesMatchNormal) {
+  for (bool zig : {true, false}) {
+    Rng r(11);
+    const int n = 400000;
+    const double t[4] = {1.0, 2.0, 3.0, 3.5};
+    int count[4] = {0, 0, 0, 0};
+    for (int i = 0; i < n; ++i) {
+      const double x = std::abs(zig ? r.normal() : r.normal_polar());
+      for (int j = 0; j < 4; ++j) count[j] += x > t[j];
+    }
+    for (int j = 0; j < 4; ++j) {
+      const double p = std::erfc(t[j] / std::sqrt(2.0));
+      EXPECT_NEAR(static_cast<double>(count[j]) / n, p, 5.0 * std::sqrt(p * (1 - p) / n))
+          << (zig ? "ziggurat" : "polar") << " t = " << t[j];
+    }
+  }
+}
+
 TEST(Rng, GivenKnownSeedWhenDrawingUniformThenInUnitInterval) {
   Rng r(1);
   for (int i = 0; i < 100000; ++i) {

@@ -195,5 +195,40 @@ TYPED_TEST(MahonyEkfTest, GivenSavedStateWhenRestoredThenRunContinuesBitIdentica
   EXPECT_NE(a.eulerAfter().yaw_rad, c.eulerAfter().yaw_rad);
 }
 
+// Not typed: float against double on the same stream (the target's scalar against an
+// independent, more precise run of the same algorithm).
+TEST(MahonyEkfFloatVsDouble, GivenSameMovingStreamWhenRunInFloatAndDoubleThenOutputsAgree) {
+  MahonyEkfParams<float> pf;
+  MahonyEkfParams<double> pd;
+  pf.mahony.declination_rad = float(declinationRad());
+  pd.mahony.declination_rad = declinationRad();
+  MahonyEkf<float> ff(pf, 0.001f);
+  MahonyEkf<double> fd(pd, 0.001);
+  // GIVEN a node swinging in pitch and yaw (30 deg back and forth, as the paper's stepper test),
+  // with a gyro bias and an accelerating phase, all from Eigen's double geometry
+  Eigen::Quaterniond q = truthFromEuler(5 * kDeg, 0.0, 20 * kDeg);
+  double worst = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    const double t = k * kDt;
+    const Eigen::Vector3d w(0.1 * std::sin(0.7 * t), 0.52 * std::cos(t), 0.3 * std::sin(t));
+    const Eigen::Vector3d a_S(0.5 * std::sin(3 * t), 0.0, 0.0);
+    const Eigen::Vector3d f = restingF(q) + a_S;
+    const Eigen::Vector3d m = restingM(q);
+    const Eigen::Vector3d w_meas = w + Eigen::Vector3d(0.005, -0.003, 0.004);
+    // WHEN both run
+    ff.update(cast<float>(w_meas), cast<float>(f), cast<float>(m), 0.001f, k % 10 == 0);
+    fd.update(w_meas, f, m, 0.001, k % 10 == 0);
+    q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm() * kDt, w.normalized()))).normalized();
+    const EulerAngles<float> a = ff.eulerAfter();
+    const EulerAngles<double> b = fd.eulerAfter();
+    worst = std::max({worst, std::fabs(wrap(double(a.roll_rad) - b.roll_rad)),
+                      std::fabs(wrap(double(a.pitch_rad) - b.pitch_rad)),
+                      std::fabs(wrap(double(a.yaw_rad) - b.yaw_rad))});
+  }
+  // THEN they agree within 0.005 deg all the way (measured 0.001 deg; float floors: docs/fusion.md)
+  EXPECT_LT(worst, 0.005 * kDeg);
+  ::testing::Test::RecordProperty("worst_float_vs_double_rad", std::to_string(worst));
+}
+
 }  // namespace
 }  // namespace armtwin::fusion::test

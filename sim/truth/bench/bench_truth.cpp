@@ -8,6 +8,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -50,30 +51,37 @@ void run_truth(benchmark::State& state, bool rig) {
   const std::string csv =
       (std::filesystem::temp_directory_path() / "armtwin_bench_truth.csv").string();
   for (auto _ : state) {
-    sim::TruthGenerator g(config(rig));
-    sim::TruthSample s;
-    auto t0 = Clock::now();
-    double c0 = cpu_now();
-    int64_t n = 0;
-    while (g.next(s)) ++n;
-    truth_s = cpu_now() - c0;
-    truth_wall = wall_since(t0);
-    benchmark::DoNotOptimize(s);
+    // Best of three for each figure: the machine is shared.
+    truth_s = bare_s = csv_s = truth_wall = bare_wall = 1e9;
+    for (int rep = 0; rep < 3; ++rep) {
+      sim::TruthGenerator g(config(rig));
+      sim::TruthSample s;
+      auto t0 = Clock::now();
+      double c0 = cpu_now();
+      int64_t n = 0;
+      while (g.next(s)) ++n;
+      truth_s = std::min(truth_s, cpu_now() - c0);
+      truth_wall = std::min(truth_wall, wall_since(t0));
+      benchmark::DoNotOptimize(s);
 
-    // The same compiled model, stepped bare for the same number of physics steps.
-    const mjModel* m = g.model();
-    mjData* d = mj_makeData(m);
-    const int64_t steps = n * g.substeps_per_sample();
-    t0 = Clock::now();
-    c0 = cpu_now();
-    for (int64_t i = 0; i < steps; ++i) mj_step(m, d);
-    bare_s = cpu_now() - c0;
-    bare_wall = wall_since(t0);
-    benchmark::DoNotOptimize(d->qpos[0]);
-    mj_deleteData(d);
-
+      // The same compiled model, stepped bare for the same number of physics steps, in motion
+      // (MuJoCo skips work for bodies at rest): the arm falls freely, the rig's motor applies a
+      // small constant torque.
+      const mjModel* m = g.model();
+      mjData* d = mj_makeData(m);
+      if (rig) d->ctrl[0] = 1e-3;
+      const int64_t steps = n * g.substeps_per_sample();
+      t0 = Clock::now();
+      c0 = cpu_now();
+      for (int64_t i = 0; i < steps; ++i) mj_step(m, d);
+      bare_s = std::min(bare_s, cpu_now() - c0);
+      bare_wall = std::min(bare_wall, wall_since(t0));
+      benchmark::DoNotOptimize(d->qpos[0]);
+      mj_deleteData(d);
+    }
     sim::TruthGenerator g2(config(rig));
-    c0 = cpu_now();
+    sim::TruthSample s;
+    const double c0 = cpu_now();
     sim::TruthCsvWriter w(csv, g2.joint_names());
     while (g2.next(s)) w.write(s);
     w.commit();

@@ -3,4 +3,4 @@ armtwin_add_test(NAME sim_sensors_test
   SOURCES random_test.cpp noise_test.cpp icm20602_test.cpp dlpf_test.cpp ak8975_test.cpp
           param_file_test.cpp
   LIBS armtwin::sim_sensors
-  LABELS sim sensors)
+  LABELS sim)

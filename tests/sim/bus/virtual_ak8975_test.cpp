@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 namespace armtwin::sim::bus {
 namespace {
 
@@ -148,6 +150,16 @@ TEST(VirtualAk8975, GivenI2cDisabledWhenAccessedThenNack) {
   EXPECT_FALSE(rig.bus.read(r::kAddress, &v, 1));
   rig.dev.power_cycle();
   EXPECT_EQ(rig.rd(r::kWia), 0x48);
+}
+
+// GIVEN a chip at 0x0C on the bus WHEN a second device claims 0x0C THEN attach throws.
+TEST(I2cBus, GivenTakenAddressWhenAttachingThenThrows) {
+  Rig rig;
+  VirtualAk8975 other(Ak8975Params{}, 2);
+  EXPECT_THROW(rig.bus.attach(other), std::invalid_argument);
+  VirtualAk8975 third(Ak8975Params{}, 3, 0x0D);
+  rig.bus.attach(third);
+  EXPECT_EQ(rig.bus.write(0x0D, nullptr, 0), true);
 }
 
 // GIVEN a WIA override WHEN read THEN the override (the firmware tests a wrong chip with it).

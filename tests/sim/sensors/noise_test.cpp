@@ -3,6 +3,7 @@
 // Gauss-Markov bias instability, and the Gauss-Markov process must not depend on the sample rate.
 #include "sim/sensors/noise.hpp"
 #include "sim/sensors/allan.hpp"
+#include "sim/sensors/dlpf.hpp"
 #include "sim/sensors/icm20602.hpp"
 #include "tests/sim/sensors/test_util.hpp"
 
@@ -165,6 +166,27 @@ TEST(IcmNoise, GivenDefaultGyroNoiseWhenAllanDeviationThenFloorMatchesAnalyticSu
   EXPECT_NEAR(n_at_01 / g.noise_density, 1.0, 0.10);
   RecordProperty("bias_instability_deg_per_h",
                  std::to_string(floor_sim / 0.664 * 180.0 / M_PI * 3600.0));
+}
+
+// GIVEN white noise only at DLPF_CFG 1 (176 Hz at 1 kHz) WHEN 200k static samples are taken THEN
+// their per-sample std is N / sqrt(dt) * sqrt(sum h^2), h the filter's impulse response computed
+// here by running the biquad on a unit impulse, within 3 % (the noise and filter are consistent:
+// about 0.063 dps rms for the gyro at the datasheet density, not the unfiltered 0.126 dps).
+TEST(IcmNoise, GivenWhiteNoiseThroughDlpfWhenSampledThenPerSampleStdMatchesNoiseBandwidth) {
+  Icm20602Params p = only([](InertialErrorParams& e) { e.enable.white_noise = true; });
+  const BiquadCoeffs c = butterworth_lowpass(176.0, 1000.0);
+  BiquadState st;
+  double h2 = 0.0;
+  for (int k = 0; k < 10000; ++k) {
+    const double h = biquad_step(c, st, k == 0 ? 1.0 : 0.0);
+    h2 += h * h;
+  }
+  Icm20602Model m(p, 13);
+  const auto y = static_record(m, 200'000, true, 0);
+  double s2 = 0.0;
+  for (double v : y) s2 += v * v;
+  const double expect = p.gyro.noise_density / std::sqrt(1e-3) * std::sqrt(h2);
+  EXPECT_NEAR(std::sqrt(s2 / static_cast<double>(y.size())) / expect, 1.0, 0.03);
 }
 
 // GIVEN a Gauss-Markov process (sigma = 1, tau = 0.05 s) WHEN run for 100 s at 10 kHz, 1 kHz and

@@ -60,6 +60,34 @@ TEST(Rig, GivenThirtyDegreeSwingWhenRunThenTargetReachedWithinOneMicrostepAndBac
   }
 }
 
+TEST(Rig, GivenEachAxisWhenSwungThenTheMatchingEulerAngleFollowsThePlatform) {
+  RigSwing sw;
+  sw.amplitude_rad = 20 * kDeg;
+  sw.cycles = 1;
+  sw.dwell_s = 0.3;
+  sw.max_step_rate_hz = 800;
+  sw.accel_steps_s2 = 8000;
+  for (int axis = 0; axis < 3; ++axis) {
+    TruthGenerator g(rig_config(static_cast<models::RigAxis>(axis), sw));
+    const auto v = run(g);
+    // Largest excursion of the platform and of each Euler angle of the upper-arm node.
+    double q_max = 0;
+    Eigen::Vector3d rpy_max = Eigen::Vector3d::Zero();
+    for (const auto& s : v) {
+      q_max = std::max(q_max, s.q_joint[0]);
+      rpy_max = rpy_max.cwiseMax(s.node[0].rpy.cwiseAbs());
+    }
+    EXPECT_NEAR(q_max, 20 * kDeg, 0.2 * kDeg) << axis;  // within the ringing's overshoot
+    for (int e = 0; e < 3; ++e) {
+      if (e == axis) {
+        EXPECT_NEAR(rpy_max(e), q_max, 1e-9) << axis;
+      } else {
+        EXPECT_LT(rpy_max(e), 1e-9) << axis;
+      }
+    }
+  }
+}
+
 // Amplitude of the component of x at frequency f (sampled at fs) over a window holding a whole
 // number of its periods (Goertzel / single-bin DFT, mean removed).
 double line_amplitude(const std::vector<double>& x, double f, double fs) {

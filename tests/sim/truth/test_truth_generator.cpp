@@ -211,6 +211,30 @@ TEST(TruthGenerator, GivenElbowRampAt10DegPerSecondWhenGeneratedThenCruiseRateAn
   EXPECT_NEAR(std::abs(v.back().node[1].rpy.z() - v.front().node[1].rpy.z()), 90 * kDeg, 8 * kDeg);
 }
 
+TEST(TruthGenerator, GivenSmoothRandomMotionWhenGeneratedThenJointsStayInLimitsAndUnderMaxRate) {
+  SmoothRandom sr;
+  sr.seed = 9;
+  sr.bandwidth_hz = 2.0;
+  sr.max_rate_rad_s = 120 * kDeg;
+  sr.margin_rad = 5 * kDeg;
+  TruthConfig c = arm_config(sr, 5.0);
+  TruthGenerator g(c);
+  const auto arm = models::load_arm_urdf(kUrdf);
+  const auto v = run(g);
+  std::vector<double> lo(5, 1e9), hi(5, -1e9);
+  for (const auto& s : v)
+    for (int j = 0; j < 5; ++j) {
+      // The reference stays `margin` inside the limits; the tracking error is far below 1e-4 rad.
+      EXPECT_GE(s.q_joint[j], arm.joints[j].lower_rad + sr.margin_rad - 1e-4) << j;
+      EXPECT_LE(s.q_joint[j], arm.joints[j].upper_rad - sr.margin_rad + 1e-4) << j;
+      EXPECT_LE(std::abs(s.qd_joint[j]), sr.max_rate_rad_s * (1 + 1e-3)) << j;
+      lo[j] = std::min(lo[j], s.q_joint[j]);
+      hi[j] = std::max(hi[j], s.q_joint[j]);
+    }
+  for (int j = 0; j < 5; ++j)
+    EXPECT_GT(hi[j] - lo[j], 10 * kDeg) << "joint " << j << " hardly moved";
+}
+
 TEST(TruthGenerator, GivenAngleOutsideLimitWhenConstructedThenErrorNamesJointAndLimit) {
   Hold h;
   h.q_rad = {{"elbow_flexion", 150 * kDeg}};

@@ -184,14 +184,14 @@ void Icm20602Model::set_temperature_terms(const InertialErrorParams& e, const In
 }
 
 void Icm20602Model::configure(const Icm20602Config& c) {
-  config_ = c;
-  config_.smplrt_div &= 0xFF;
+  state_.config = c;
+  state_.config.smplrt_div &= 0xFF;
   derive_path(p_.gyro, gyro_draws_, gyro_dlpf(c.dlpf_cfg, c.gyro_fchoice_b), gyro_path_);
   derive_path(p_.accel, accel_draws_, accel_dlpf(c.a_dlpf_cfg, c.accel_fchoice_b), accel_path_);
   gyro_lsb_ = gyro_lsb_per_rad_s(c.gyro_fs_sel);
   accel_lsb_ = accel_lsb_per_m_s2(c.accel_fs_sel);
   // SMPLRT_DIV only acts when the gyro path runs at 1 kHz (DLPF_CFG 1..6, FCHOICE_B = 0).
-  odr_period_ns_ = gyro_path_.period_ns == 1'000'000 ? 1'000'000LL * (1 + config_.smplrt_div)
+  odr_period_ns_ = gyro_path_.period_ns == 1'000'000 ? 1'000'000LL * (1 + state_.config.smplrt_div)
                                                      : gyro_path_.period_ns;
   if (state_.started) {
     state_.gyro.next_tick_ns = first_tick_after(state_.t_last_ns, gyro_path_.period_ns);
@@ -320,6 +320,7 @@ int Icm20602Model::advance(const NodeTruth& truth, int64_t t_ns) {
 }
 
 void Icm20602Model::set_state(const Icm20602State& s) {
+  configure(s.config);  // coefficients of the saved configuration; then the saved state itself
   state_ = s;
   update_temperature(s.temp_C);
 }

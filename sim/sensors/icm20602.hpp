@@ -138,6 +138,7 @@ struct InertialPathState {
 };
 
 struct Icm20602State {
+  Icm20602Config config;  // what configure() last set (restored by set_state)
   InertialPathState gyro, accel;
   bool started = false;
   int64_t t_last_ns = 0;
@@ -178,7 +179,7 @@ class Icm20602Model {
 
   // Changes range / filter / rate (what a register write does); biases and filter states carry on.
   void configure(const Icm20602Config& c);
-  const Icm20602Config& config() const { return config_; }
+  const Icm20602Config& config() const { return state_.config; }
 
   // Simulated time moves on to t_ns (non-decreasing) with the truth at t_ns. Runs every internal
   // tick in (t_last, t_ns] with the truth interpolated linearly between the previous call's truth
@@ -226,7 +227,6 @@ class Icm20602Model {
   void latch(int64_t t_ns);
 
   Icm20602Params p_;
-  Icm20602Config config_;
   InertialChipDraws gyro_draws_, accel_draws_;
   Eigen::Matrix3d g_sens_ = Eigen::Matrix3d::Zero();
   PathCoeffs gyro_path_, accel_path_;

@@ -207,10 +207,14 @@ TEST(IcmDeterminism, GivenSameSeedWhenRunTwiceThenOutputsIdenticalByteForByte) {
   EXPECT_GT(diff_c, 490);
 }
 
-// GIVEN a model WHEN its state is saved after 300 ticks and restored into a fresh model THEN the
-// next 300 ticks are identical to the continuous run.
+// GIVEN a model reconfigured to DLPF_CFG 3, SMPLRT_DIV 1 WHEN its state is saved after 300 ticks
+// and restored into a fresh model THEN the next 300 ticks are identical to the continuous run.
 TEST(IcmDeterminism, GivenSavedStateWhenRestoredThenRunContinuesIdentically) {
   Icm20602Model a(all_on_params(), 5);
+  Icm20602Config c;
+  c.dlpf_cfg = 3;
+  c.smplrt_div = 1;
+  a.configure(c);
   run(a, 300);
   const Icm20602State saved = a.state();
   const auto cont = run(a, 300, 300'000'000);

@@ -8,3 +8,37 @@ if(TARGET armtwin::firmware_host)
                    SOURCES drivers/drivers_test.cpp
                    LIBS armtwin::firmware_host)
 endif()
+if(ARMTWIN_FIRMWARE_HAS_NODE)
+  armtwin_add_test(NAME firmware_node_test
+                   SOURCES node/joint_angles_test.cpp
+                   LIBS armtwin::firmware)
+endif()
+if(TARGET armtwin::firmware_host)
+  armtwin_add_test(NAME firmware_system_test
+                   SOURCES ports/host/simulated_system_test.cpp
+                   LIBS armtwin::firmware_host)
+endif()
+
+# Firmware in the loop (ARMTWIN_BUILD_TARGET): the same record replayed by the host build and by
+# the STM32F405 image under QEMU must give bit-identical outputs; the node image without chips
+# must report the missing IMU; neither image may link a heap.
+if(ARMTWIN_STM32_REPLAY_ELF AND TARGET armtwin_fw_tool)
+  set(_qemu_run ${PROJECT_SOURCE_DIR}/firmware/ports/stm32f405/qemu_run.cmake)
+  set(_common -DTOOL=$<TARGET_FILE:armtwin_fw_tool> -DQEMU=${ARMTWIN_QEMU}
+              -DSIZE=${ARMTWIN_ARM_SIZE} -DNM=${ARMTWIN_ARM_NM}
+              -DREPLAY_ELF=${ARMTWIN_STM32_REPLAY_ELF} -DNODE_ELF=${ARMTWIN_STM32_NODE_ELF})
+  add_test(NAME FirmwareTarget.GivenARecordedStreamWhenReplayedUnderQemuThenOutputsEqualTheHostBitForBit
+           COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=host_vs_target -DSECONDS=3
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/host_vs_target -P ${_qemu_run})
+  add_test(NAME FirmwareTarget.GivenNoChipsUnderQemuWhenTheNodeImageBootsThenItReportsNoImu
+           COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=node_no_chips
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/node_no_chips -P ${_qemu_run})
+  add_test(NAME FirmwareTarget.GivenTheLinkedImagesWhenTheirSymbolsAreListedThenNoHeapIsPresent
+           COMMAND ${CMAKE_COMMAND} ${_common} -DMODE=no_heap
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/no_heap -P ${_qemu_run})
+  set_tests_properties(
+    FirmwareTarget.GivenARecordedStreamWhenReplayedUnderQemuThenOutputsEqualTheHostBitForBit
+    FirmwareTarget.GivenNoChipsUnderQemuWhenTheNodeImageBootsThenItReportsNoImu
+    FirmwareTarget.GivenTheLinkedImagesWhenTheirSymbolsAreListedThenNoHeapIsPresent
+    PROPERTIES LABELS "target" TIMEOUT 180)
+endif()

@@ -1,0 +1,147 @@
+// armtwin_fw_tool: host side of the firmware-in-the-loop runs (docs/firmware.md).
+//   armtwin_fw_tool record <dir> [seconds]
+//       runs the two-node SimulatedSystem on a synthetic forearm motion with the firmware's
+//       default parameters, writes <dir>/replay_in.atrc (the forearm node's raw bus bytes) and
+//       <dir>/host_out.bin (the host build replaying that record, replayer.hpp format).
+//   armtwin_fw_tool stats <replay_icount.bin>
+//       prints the instructions per Mahony-EKF update counted on the target.
+//   armtwin_fw_tool compare <a.bin> <b.bin>
+//       compares two replay outputs; on a difference prints the first differing tick and field.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "firmware/ports/host/simulated_system.hpp"
+#include "firmware/ports/host/synthetic_truth.hpp"
+#include "firmware/record/record_format.hpp"
+#include "firmware/record/replayer.hpp"
+
+namespace fw = armtwin::firmware;
+
+namespace {
+
+std::vector<uint8_t> read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(path + ": cannot open");
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+void write_file(const std::string& path, const std::vector<uint8_t>& data) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error(tmp + ": cannot create");
+    f.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
+    if (!f) throw std::runtime_error(tmp + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw std::runtime_error(path + ": cannot rename from " + tmp);
+  }
+}
+
+struct VecSource final : fw::record::ByteSource {
+  const std::vector<uint8_t>& v;
+  std::size_t pos = 0;
+  explicit VecSource(const std::vector<uint8_t>& d) : v(d) {}
+  std::size_t read(uint8_t* p, std::size_t n) override {
+    const std::size_t k = std::min(n, v.size() - pos);
+    std::memcpy(p, v.data() + pos, k);
+    pos += k;
+    return k;
+  }
+};
+struct VecSink final : fw::record::ByteSink {
+  std::vector<uint8_t> v;
+  void write(const uint8_t* p, std::size_t n) override { v.insert(v.end(), p, p + n); }
+};
+
+int record(const std::string& dir, double seconds) {
+  fw::host::SimulatedSystemParams p;
+  p.seed = 4;
+  p.record = true;
+  fw::host::SimulatedSystem sys(p);
+  // Forearm: at rest for the calibration, then a swing about a tilted axis that moves all three
+  // angles, then a faster one; upper arm at rest.
+  fw::host::SyntheticNodeMotion up, fore;
+  fore.axis_W = Eigen::Vector3d(0.48, 0.6, 0.64).normalized();
+  fore.amplitude_rad = 60.0 * M_PI / 180.0;
+  fore.frequency_hz = 0.7;
+  fore.t_start_s = 1.3;
+  const auto n = static_cast<int64_t>(std::llround(seconds * 1000.0));
+  for (int64_t k = 0; k < n; ++k) sys.step(fw::host::synthetic_sample(up, fore, k));
+  const std::vector<uint8_t> rec = sys.record(armtwin::sim::Node::kForearm);
+  write_file(dir + "/replay_in.atrc", rec);
+  VecSource src(rec);
+  VecSink out;
+  const auto err = fw::record::run_replay(src, out, nullptr, fw::node::NodeParams{}, nullptr);
+  write_file(dir + "/host_out.bin", out.v);
+  std::printf("record: %lld ticks, %zu record bytes, %zu output bytes, replay %s\n",
+              static_cast<long long>(n), rec.size(), out.v.size(),
+              err == fw::record::ReplayError::kOk ? "ok" : "FAILED");
+  return err == fw::record::ReplayError::kOk ? 0 : 1;
+}
+
+int stats(const std::string& path) {
+  const std::vector<uint8_t> d = read_file(path);
+  std::vector<uint32_t> c(d.size() / 4);
+  for (std::size_t i = 0; i < c.size(); ++i) c[i] = fw::record::get_u32(&d[4 * i]);
+  if (c.empty()) {
+    std::fprintf(stderr, "%s: no instruction counts\n", path.c_str());
+    return 1;
+  }
+  std::vector<uint32_t> s = c;
+  std::sort(s.begin(), s.end());
+  double sum = 0;
+  for (uint32_t v : c) sum += v;
+  std::printf(
+      "instructions per Mahony-EKF update (NodeCore::update, %zu updates): min %u, "
+      "median %u, mean %.0f, p99 %u, max %u\n",
+      s.size(), s.front(), s[s.size() / 2], sum / static_cast<double>(s.size()),
+      s[s.size() * 99 / 100], s.back());
+  return 0;
+}
+
+int compare(const std::string& a_path, const std::string& b_path) {
+  const std::vector<uint8_t> a = read_file(a_path);
+  const std::vector<uint8_t> b = read_file(b_path);
+  if (a == b) {
+    std::printf("compare: %zu bytes, bit-identical\n", a.size());
+    return 0;
+  }
+  const std::size_t n = std::min(a.size(), b.size());
+  std::size_t i = 0;
+  while (i < n && a[i] == b[i]) ++i;
+  std::printf("compare: sizes %zu and %zu, first difference at byte %zu", a.size(), b.size(), i);
+  if (i >= fw::record::kOutputHeaderBytes) {
+    const std::size_t rec = (i - fw::record::kOutputHeaderBytes) / fw::record::kOutputTickBytes;
+    const std::size_t field =
+        ((i - fw::record::kOutputHeaderBytes) % fw::record::kOutputTickBytes) / 4;
+    std::printf(" (tick record %zu, field %zu of tick,rpy_mahony[3],rpy_ekf[3],q[4])", rec, field);
+  }
+  std::printf("\n");
+  return 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string cmd = argc > 1 ? argv[1] : "";
+    if (cmd == "record" && argc >= 3) return record(argv[2], argc > 3 ? std::stod(argv[3]) : 4.0);
+    if (cmd == "stats" && argc == 3) return stats(argv[2]);
+    if (cmd == "compare" && argc == 4) return compare(argv[2], argv[3]);
+    std::fprintf(stderr,
+                 "usage: armtwin_fw_tool record <dir> [seconds] | stats <icount.bin> | "
+                 "compare <a.bin> <b.bin>\n");
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armtwin_fw_tool: %s\n", e.what());
+    return 1;
+  }
+}

@@ -14,9 +14,15 @@ add_library(armtwin::experiments ALIAS armtwin_experiments)
 target_link_libraries(armtwin_experiments PUBLIC armtwin::experiments_scenario armtwin::experiments_scoring
                                                  armtwin::sim_truth armtwin::models armtwin::fusion)
 
+# The runner: truth -> virtual chips -> firmware (host build) -> scores.
+add_library(armtwin_experiments_runner runner/run_config.cpp runner/runner.cpp)
+add_library(armtwin::experiments_runner ALIAS armtwin_experiments_runner)
+target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::firmware_host
+                                                        armtwin::sim_sensors nlohmann_json::nlohmann_json)
+
 # The user's entry point, at the top of the build tree: build/armtwin.
-add_executable(armtwin cli/armtwin.cpp cli/commands.cpp cli/truth_command.cpp cli/log_command.cpp)
-target_link_libraries(armtwin PRIVATE armtwin::experiments CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(armtwin cli/armtwin.cpp cli/commands.cpp cli/truth_command.cpp cli/log_command.cpp cli/run_command.cpp)
+target_link_libraries(armtwin PRIVATE armtwin::experiments armtwin::experiments_runner CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(armtwin PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 # The BROAD trials ship compressed (experiments/data/README.md); unpack them into the build tree.

@@ -1,0 +1,121 @@
+#include "experiments/runner/run_config.hpp"
+
+#include "sim/sensors/param_file.hpp"
+
+#include <cmath>
+
+namespace armtwin::experiments {
+namespace {
+
+constexpr const char* kNodeKeys[2] = {"upper_arm", "forearm"};
+
+// The chip loaders have their own error type; rethrow as ours so every message has one shape.
+template <typename F>
+auto chip_params(F&& load) {
+  try {
+    return load();
+  } catch (const sim::sensors::ParamError& e) {
+    throw ScenarioError(e.file(), e.line(), 0, e.key(), e.what());
+  }
+}
+
+}  // namespace
+
+double field_declination_rad(const Eigen::Vector3d& m_W_uT) {
+  return std::atan2(m_W_uT.x(), m_W_uT.y());
+}
+
+RunConfig load_run_config(const Scenario& sc) {
+  RunConfig rc;
+  auto& sys = rc.system;
+  sys.seed = sc.seed;
+  TableReader root(sc.source, sc.path, "");
+
+  if (auto sensors = root.sub("sensors")) {
+    sim::sensors::Icm20602Params imu;
+    sim::sensors::Ak8975Params mag;
+    if (const auto* t = sc.source["sensors"]["icm20602"].as_table()) {
+      (void)sensors->sub("icm20602");
+      imu = chip_params(
+          [&] { return sim::sensors::load_icm20602_params(*t, sc.path, imu, "sensors.icm20602"); });
+    }
+    if (const auto* t = sc.source["sensors"]["ak8975"].as_table()) {
+      (void)sensors->sub("ak8975");
+      mag = chip_params(
+          [&] { return sim::sensors::load_ak8975_params(*t, sc.path, mag, "sensors.ak8975"); });
+    }
+    for (int n = 0; n < 2; ++n) {
+      sys.node[n].imu = imu;
+      sys.node[n].mag = mag;
+      auto node = sensors->sub(kNodeKeys[n]);
+      if (!node) continue;
+      const std::string prefix = std::string("sensors.") + kNodeKeys[n];
+      if (const auto* t = sc.source["sensors"][kNodeKeys[n]]["icm20602"].as_table()) {
+        (void)node->sub("icm20602");
+        sys.node[n].imu = chip_params([&] {
+          return sim::sensors::load_icm20602_params(*t, sc.path, imu, prefix + ".icm20602");
+        });
+      }
+      if (const auto* t = sc.source["sensors"][kNodeKeys[n]]["ak8975"].as_table()) {
+        (void)node->sub("ak8975");
+        sys.node[n].mag = chip_params(
+            [&] { return sim::sensors::load_ak8975_params(*t, sc.path, mag, prefix + ".ak8975"); });
+      }
+      sys.node[n].mag_attached = node->boolean("mag_attached", true);
+      node->finish();
+    }
+    sensors->finish();
+  } else {
+    for (auto& n : sys.node) {
+      n.imu = sim::sensors::Icm20602Params{};
+      n.mag = sim::sensors::Ak8975Params{};
+    }
+  }
+
+  // Both nodes run the same firmware build, so [fusion] applies to both.
+  auto& fw = sys.node[0].firmware;
+  fw.fusion.mahony.declination_rad = static_cast<float>(field_declination_rad(sc.truth.m_W_uT));
+  if (auto f = root.sub("fusion")) {
+    auto& m = fw.fusion.mahony;
+    auto& k = fw.fusion.ekf;
+    m.kp = static_cast<float>(f->number("kp", m.kp));
+    m.ki = static_cast<float>(f->number("ki", m.ki));
+    if (m.kp < 0 || m.ki < 0) f->fail(m.kp < 0 ? "kp" : "ki", "gains must not be negative");
+    m.declination_rad =
+        static_cast<float>(f->quantity("declination", Dimension::kAngle, m.declination_rad));
+    m.use_magnetometer = f->boolean("use_magnetometer", m.use_magnetometer);
+    auto vec = [&](const char* key, fusion::Vec3<float>& v) {
+      if (!f->has(key)) return;
+      const Eigen::Vector3d d = f->vector3(key, Dimension::kDimensionless);
+      if ((d.array() <= 0).any()) f->fail(key, "covariances must be positive");
+      v = d.cast<float>();
+    };
+    vec("ekf_q", k.q_rad2_s);
+    vec("ekf_r0", k.r0_rad2);
+    k.r_accel_gain = static_cast<float>(f->number("r_accel_gain", k.r_accel_gain));
+    k.r_accel_deadzone = static_cast<float>(f->number("r_accel_deadzone", k.r_accel_deadzone));
+    const double calib = f->quantity("calibration", Dimension::kTime, fw.calibration_ticks * 1e-3);
+    if (calib < 0) f->fail("calibration", "must not be negative");
+    fw.calibration_ticks = static_cast<uint32_t>(std::lround(calib * 1e3));
+    f->finish();
+  }
+  sys.node[1].firmware = fw;
+
+  if (auto s = root.sub("scoring")) {
+    if (s->has("window")) {
+      const auto w = s->strings("window");
+      if (w.size() != 2) s->fail("window", "expected [\"<begin> s\", \"<end> s\"]");
+      std::string why;
+      const auto b = parse_quantity(w[0], Dimension::kTime, &why);
+      const auto e = b ? parse_quantity(w[1], Dimension::kTime, &why) : std::nullopt;
+      if (!b || !e) s->fail("window", why);
+      if (!(*e > *b)) s->fail("window", "the end must come after the beginning");
+      rc.window = Window{*b, *e};
+    }
+    rc.settle_band_rad = s->quantity("settle_band", Dimension::kAngle, rc.settle_band_rad);
+    s->finish();
+  }
+  return rc;
+}
+
+}  // namespace armtwin::experiments

@@ -1,0 +1,30 @@
+// What a run needs beyond the truth: the sensor chips, the firmware's fusion parameters and the
+// scoring window, read from a scenario's [sensors], [fusion] and [scoring] tables.
+#pragma once
+
+#include "experiments/scenario/scenario.hpp"
+#include "experiments/scoring/metrics.hpp"
+#include "firmware/ports/host/simulated_system.hpp"
+
+namespace armtwin::experiments {
+
+struct RunConfig {
+  firmware::host::SimulatedSystemParams system;  // chips and firmware of both nodes, seeded
+  Window window;  // [scoring] window: where the errors are scored (default: all)
+  double settle_band_rad = 0.5 * 3.14159265358979323846 / 180.0;  // rig settling band
+};
+
+// Reads the later-stage tables of a scenario (docs/scenarios.md):
+//   [sensors.icm20602], [sensors.ak8975]: both nodes' chips (sim/sensors parameter keys);
+//   [sensors.upper_arm.icm20602] etc.: one node's chip on top of those;
+//   [fusion]: kp, ki, declination (default: the scenario field's), use_magnetometer,
+//             ekf_q (rad^2/s, three numbers), ekf_r0 (rad^2), r_accel_gain, r_accel_deadzone,
+//             calibration (static period, time);
+//   [scoring]: window = ["10 s", "15 s"], settle_band (angle).
+RunConfig load_run_config(const Scenario& sc);
+
+// The declination of a field given in W (ENU): the angle from geographic north (+y) to the
+// field's horizontal part, positive towards east (+x) [rad].
+double field_declination_rad(const Eigen::Vector3d& m_W_uT);
+
+}  // namespace armtwin::experiments

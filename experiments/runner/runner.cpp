@@ -1,0 +1,349 @@
+#include "experiments/runner/runner.hpp"
+
+#include "sim/truth/truth_generator.hpp"
+
+#include <unistd.h>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+namespace armtwin::experiments {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+Eigen::Quaterniond from_rpy(const float rpy[3]) {
+  using Eigen::AngleAxisd;
+  return Eigen::Quaterniond(AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+                            AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                            AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()));
+}
+
+nlohmann::json stats_deg(const RunningStats& s) {
+  return {{"mean_deg", s.mean() * kRadToDeg},
+          {"rms_deg", s.rms() * kRadToDeg},
+          {"max_deg", s.max_abs() * kRadToDeg},
+          {"std_deg", s.stddev() * kRadToDeg},
+          {"samples", s.count()}};
+}
+
+// Writes through a temporary file and a rename.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+    f_ = std::fopen(tmp_.c_str(), "wb");
+    if (!f_) throw std::runtime_error("cannot write " + tmp_);
+  }
+  ~AtomicFile() {
+    if (f_) {
+      std::fclose(f_);
+      std::remove(tmp_.c_str());
+    }
+  }
+  std::FILE* get() { return f_; }
+  void commit() {
+    const bool ok = std::fclose(f_) == 0;
+    f_ = nullptr;
+    if (!ok) throw std::runtime_error("cannot write " + tmp_);
+    std::filesystem::rename(tmp_, path_);
+  }
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+};
+
+void write_text(const std::string& path, const std::string& text) {
+  AtomicFile f(path);
+  std::fwrite(text.data(), 1, text.size(), f.get());
+  f.commit();
+}
+
+// Follows the rig's commanded angle and scores each estimate's response to every move.
+class RigMoveTracker {
+ public:
+  RigMoveTracker(int axis, double band) : axis_(axis), band_(band) {}
+
+  void add(double t, double cmd, double q_true, const std::array<std::array<double, 2>, 2>& est) {
+    const bool moving = have_prev_ && cmd != prev_cmd_;
+    if (moving && !in_move_) {
+      finish_window();
+      in_move_ = true;
+      cur_ = RigMove{};
+      cur_.t_start_s = t;
+      cur_.from_rad = prev_cmd_;
+      est0_ = est_prev_;
+      settle_t_.clear();
+      for (auto& n : settle_)
+        for (auto& m : n) m.clear();
+      truth_max_ = 0.0;
+    }
+    if (in_move_ && !moving && t - last_change_t_ > 0.02) {
+      // The command has held for 20 ms: the move is over, its response window begins.
+      in_move_ = false;
+      in_window_ = true;
+      cur_.t_end_s = last_change_t_;
+      cur_.to_rad = cmd;
+    }
+    if (moving) last_change_t_ = t;
+    if (in_window_) {
+      const double dir = cur_.to_rad >= cur_.from_rad ? 1.0 : -1.0;
+      truth_max_ = std::max(truth_max_, dir * (q_true - cur_.to_rad));
+      settle_t_.push_back(t);
+      for (int n = 0; n < 2; ++n)
+        for (int m = 0; m < 2; ++m)
+          settle_[n][m].push_back(cur_.from_rad + wrap_pi(est[n][m] - est0_[n][m]));
+    }
+    prev_cmd_ = cmd;
+    have_prev_ = true;
+    est_prev_ = est;
+  }
+
+  std::vector<RigMove> finish() {
+    finish_window();
+    return moves_;
+  }
+
+ private:
+  void finish_window() {
+    if (!in_window_) return;
+    in_window_ = false;
+    cur_.truth_overshoot_rad = std::max(0.0, truth_max_);
+    for (int n = 0; n < 2; ++n)
+      for (int m = 0; m < 2; ++m)
+        cur_.est[n][m] = step_response(settle_t_, settle_[n][m], cur_.from_rad, cur_.to_rad, band_);
+    moves_.push_back(cur_);
+  }
+
+  int axis_;
+  double band_;
+  bool have_prev_ = false, in_move_ = false, in_window_ = false;
+  double prev_cmd_ = 0.0, last_change_t_ = 0.0, truth_max_ = 0.0;
+  std::array<std::array<double, 2>, 2> est_prev_{}, est0_{};
+  RigMove cur_;
+  std::vector<double> settle_t_;
+  std::array<std::array<std::vector<double>, 2>, 2> settle_;
+  std::vector<RigMove> moves_;
+};
+
+void progress_bar(double frac, const std::string& name) {
+  const int width = 40;
+  const int filled = static_cast<int>(frac * width);
+  std::fprintf(stderr, "\r%-22s [%.*s%*s] %3d%%", name.c_str(), filled,
+               "########################################", width - filled, "",
+               static_cast<int>(frac * 100));
+  if (frac >= 1.0) std::fputc('\n', stderr);
+}
+
+}  // namespace
+
+std::string project_revision() {
+  const std::string cmd =
+      std::string("git -C '") + ARMTWIN_SOURCE_DIR + "' describe --always --dirty 2>/dev/null";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return "unknown";
+  char buf[128] = {};
+  const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
+  pclose(p);
+  std::string s = got ? buf : "";
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\r')) s.pop_back();
+  return s.empty() ? "unknown" : s;
+}
+
+nlohmann::json RunResult::to_json() const {
+  nlohmann::json j;
+  j["scenario"] = name;
+  j["seed"] = seed;
+  j["duration_s"] = duration_s;
+  j["scored_samples"] = scored_samples;
+  j["window_s"] = {std::isfinite(window.t_begin_s) ? window.t_begin_s : 0.0,
+                   std::isfinite(window.t_end_s) ? window.t_end_s : duration_s};
+  for (int n = 0; n < 2; ++n) {
+    for (int m = 0; m < 2; ++m) {
+      const NodeScore& s = node[n][m];
+      auto& o = j["nodes"][kNodeKeys[n]][kMethodKeys[m]];
+      for (int a = 0; a < 3; ++a) {
+        o[kAngleKeys[a]] = stats_deg(s.rpy[a]);
+        o[kAngleKeys[a]]["drift_deg_per_min"] = s.drift[a].slope_per_s() * kRadToDeg * 60.0;
+      }
+      o["total"] = stats_deg(s.total);
+      o["heading"] = stats_deg(s.heading);
+      o["inclination"] = stats_deg(s.inclination);
+    }
+  }
+  if (joints_scored) {
+    const char* ways[2] = {"paper", "relative"};
+    const char* joints[2] = {"elbow_flexion", "forearm_pronation"};
+    for (int w = 0; w < 2; ++w)
+      for (int k = 0; k < 2; ++k) j["joints"][ways[w]][joints[k]] = stats_deg(joint[w][k]);
+  }
+  if (rig_axis >= 0) {
+    j["rig"]["angle"] = kAngleKeys[rig_axis];
+    auto& moves = j["rig"]["moves"];
+    moves = nlohmann::json::array();
+    for (const auto& mv : rig_moves) {
+      nlohmann::json o = {{"t_start_s", mv.t_start_s},
+                          {"t_end_s", mv.t_end_s},
+                          {"from_deg", mv.from_rad * kRadToDeg},
+                          {"to_deg", mv.to_rad * kRadToDeg},
+                          {"truth_overshoot_deg", mv.truth_overshoot_rad * kRadToDeg}};
+      for (int n = 0; n < 2; ++n)
+        for (int m = 0; m < 2; ++m) {
+          const auto& r = mv.est[n][m];
+          o[kNodeKeys[n]][kMethodKeys[m]] = {{"overshoot_deg", r.overshoot_rad * kRadToDeg},
+                                             {"settled", r.settled},
+                                             {"settling_time_s", r.settling_time_s}};
+        }
+      moves.push_back(o);
+    }
+  }
+  j["link"] = {{"host_frames", host_frames},
+               {"host_frames_lost", host_frames_lost},
+               {"host_crc_errors", host_crc_errors}};
+  j["wall_s"] = wall_s;
+  return j;
+}
+
+RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs& out) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  sim::TruthGenerator gen(sc.truth);
+  firmware::host::SimulatedSystem system(rc.system);
+
+  RunResult r;
+  r.name = sc.name;
+  r.seed = sc.seed;
+  r.window = rc.window;
+  const auto& names = gen.joint_names();
+  auto index_of = [&](const char* j) {
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == j) return static_cast<int>(i);
+    return -1;
+  };
+  const int i_elbow = index_of("elbow_flexion");
+  const int i_pron = index_of("forearm_pronation");
+  const bool rig = sc.truth.scene == sim::SceneKind::kRig;
+  if (rig) r.rig_axis = static_cast<int>(sc.truth.rig.axis);
+  RigMoveTracker moves(std::max(0, r.rig_axis), rc.settle_band_rad);
+
+  std::optional<AtomicFile> series;
+  if (!out.dir.empty()) {
+    std::filesystem::create_directories(out.dir);
+    series.emplace(out.dir + "/series.csv");
+    std::fputs("t_s", series->get());
+    for (const char* n : {"ua", "fa"})
+      for (const char* what : {"true", "before", "after"})
+        for (const char* a : kAngleKeys) std::fprintf(series->get(), ",%s_%s_%s_deg", n, what, a);
+    std::fputs(",elbow_true_deg,elbow_paper_deg,elbow_relative_deg\n", series->get());
+  }
+
+  const int64_t total = gen.total_samples();
+  sim::TruthSample s;
+  int64_t k = 0;
+  int last_pct = -1;
+  while (gen.next(s)) {
+    system.step(s);
+    const double t = static_cast<double>(s.t_ns) * 1e-9;
+    const bool in_window = rc.window.contains(t);
+    std::array<std::array<double, 2>, 2> axis_est{};
+    std::array<std::array<float, 3>, 2> rpy_before{}, rpy_after{};
+    bool all_running = true;
+    for (int n = 0; n < 2; ++n) {
+      const auto& core = system.core(static_cast<sim::Node>(n));
+      const auto& o = core.output();
+      const auto& truth = s.node[static_cast<size_t>(n)];
+      if (core.phase() != firmware::node::NodePhase::kRunning) {
+        all_running = false;
+        continue;
+      }
+      const Eigen::Quaterniond q_est[2] = {Eigen::Quaterniond(o.q_mahony_WS[0], o.q_mahony_WS[1],
+                                                              o.q_mahony_WS[2], o.q_mahony_WS[3]),
+                                           from_rpy(o.rpy_ekf)};
+      const float* rpy[2] = {o.rpy_mahony, o.rpy_ekf};
+      for (int m = 0; m < 2; ++m) {
+        for (int a = 0; a < 3; ++a) {
+          if (m == 0)
+            rpy_before[n][a] = rpy[m][a];
+          else
+            rpy_after[n][a] = rpy[m][a];
+        }
+        if (r.rig_axis >= 0) axis_est[n][m] = rpy[m][r.rig_axis];
+        if (!in_window) continue;
+        NodeScore& ns = r.node[n][m];
+        for (int a = 0; a < 3; ++a) {
+          const double e = wrap_pi(static_cast<double>(rpy[m][a]) - truth.rpy[a]);
+          ns.rpy[a].add(e);
+          ns.drift[a].add(t, e);
+        }
+        const AttitudeError ae = attitude_error(q_est[m], truth.q_WS);
+        ns.total.add(ae.total_rad);
+        ns.heading.add(ae.heading_rad);
+        ns.inclination.add(ae.inclination_rad);
+      }
+    }
+    double elbow_paper = std::nan(""), elbow_rel = std::nan("");
+    if (all_running) {
+      if (in_window) ++r.scored_samples;
+      if (rig) moves.add(t, gen.rig_command_rad(), s.q_joint[0], axis_est);
+      if (i_elbow >= 0 && i_pron >= 0 &&
+          system.master().phase() == firmware::node::MasterPhase::kRunning) {
+        // Elbow flexion turns the forearm about -y of the upper arm; pronation about its x.
+        const auto& ja = system.master().joint();
+        elbow_paper = -ja.paper_rad[1];
+        elbow_rel = -ja.relative_rad[1];
+        if (in_window) {
+          r.joints_scored = true;
+          r.joint[0][0].add(wrap_pi(elbow_paper - s.q_joint[i_elbow]));
+          r.joint[0][1].add(wrap_pi(ja.paper_rad[0] - s.q_joint[i_pron]));
+          r.joint[1][0].add(wrap_pi(elbow_rel - s.q_joint[i_elbow]));
+          r.joint[1][1].add(wrap_pi(ja.relative_rad[0] - s.q_joint[i_pron]));
+        }
+      }
+    }
+    if (series && k % out.series_every == 0) {
+      std::FILE* f = series->get();
+      std::fprintf(f, "%.3f", t);
+      for (int n = 0; n < 2; ++n) {
+        for (int a = 0; a < 3; ++a) std::fprintf(f, ",%.5f", s.node[n].rpy[a] * kRadToDeg);
+        for (int a = 0; a < 3; ++a)
+          std::fprintf(f, ",%.5f", all_running ? rpy_before[n][a] * kRadToDeg : std::nan(""));
+        for (int a = 0; a < 3; ++a)
+          std::fprintf(f, ",%.5f", all_running ? rpy_after[n][a] * kRadToDeg : std::nan(""));
+      }
+      std::fprintf(f, ",%.5f,%.5f,%.5f\n",
+                   i_elbow >= 0 ? s.q_joint[i_elbow] * kRadToDeg : std::nan(""),
+                   elbow_paper * kRadToDeg, elbow_rel * kRadToDeg);
+    }
+    ++k;
+    if (out.progress && total > 0) {
+      const int pct = static_cast<int>(100 * k / total);
+      if (pct != last_pct)
+        progress_bar(static_cast<double>(k) / static_cast<double>(total), sc.name);
+      last_pct = pct;
+    }
+  }
+  r.duration_s = static_cast<double>(k) / sc.truth.rate_hz;
+  r.rig_moves = moves.finish();
+  for (const auto& f : system.take_host_frames()) (void)f;
+  const auto& link = system.host_link();
+  r.host_frames = link.frames;
+  r.host_frames_lost = link.lost;
+  r.host_crc_errors = link.crc_errors;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  if (!out.dir.empty()) {
+    series->commit();
+    nlohmann::json j = r.to_json();
+    j["revision"] = out.revision.empty() ? project_revision() : out.revision;
+    j["scenario_file"] = sc.path;
+    write_text(out.dir + "/metrics.json", j.dump(2) + "\n");
+    std::ifstream src(sc.path, std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+    write_text(out.dir + "/scenario.toml", text);
+  }
+  return r;
+}
+
+}  // namespace armtwin::experiments

@@ -44,7 +44,16 @@ double wrap(double a) {
 }
 
 TEST(SimulatedSystem, GivenBothNodesAtRestWhenRunFor3sThenTheHostGetsFramesAt500HzAndTrueAngles) {
-  SimulatedSystem sys(default_params());
+  // The accelerometers' static errors (offsets of tens of mg, scale, cross-axis) tilt a level
+  // start by degrees and no calibration at rest can see them; switch them off so the test
+  // checks the chain itself. The gyros keep all their errors: the zero-drift calibration must
+  // remove their turn-on bias.
+  auto p = default_params();
+  for (auto& n : p.node) {
+    auto& e = n.imu.accel.enable;
+    e.bias = e.turn_on_bias = e.scale_factor = e.misalignment = e.temperature = false;
+  }
+  SimulatedSystem sys(p);
   SyntheticNodeMotion up, fore;
   up.q_WS0 = Eigen::Quaterniond(Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()));
   fore.q_WS0 =
@@ -67,8 +76,9 @@ TEST(SimulatedSystem, GivenBothNodesAtRestWhenRunFor3sThenTheHostGetsFramesAt500
     ASSERT_EQ(frames[i].header.t_us - frames[i - 1].header.t_us, 2000u);
   }
 
-  // The last frame: both segments' attitudes and the joint angles against the truth. The chips'
-  // offsets (tens of mg, ~1 dps) and 0.3 uT quantisation allow a few degrees.
+  // The last frame: both segments' attitudes and the joint angles against the truth. Left:
+  // accelerometer noise, 0.3 uT magnetometer quantisation (~0.5 deg of heading per LSB) and the
+  // gyro's residual drift: within the paper's 0.5 deg static figure.
   const HostFrame& last = frames.back();
   EXPECT_TRUE(last.payload.flags & link::kFlagSlaveFresh);
   EXPECT_TRUE(last.payload.flags & link::kFlagMagValid);
@@ -76,11 +86,11 @@ TEST(SimulatedSystem, GivenBothNodesAtRestWhenRunFor3sThenTheHostGetsFramesAt500
                                 last.payload.q_WU[3]);
   const Eigen::Quaterniond q_WF(last.payload.q_WF[0], last.payload.q_WF[1], last.payload.q_WF[2],
                                 last.payload.q_WF[3]);
-  EXPECT_LT(q_WU.angularDistance(up.q_WS0), 4 * kDeg);
-  EXPECT_LT(q_WF.angularDistance(fore.q_WS0), 4 * kDeg);
-  EXPECT_NEAR(last.payload.joint_relative[1], -40 * kDeg, 4 * kDeg);
-  EXPECT_NEAR(last.payload.joint_relative[0], 0.0, 4 * kDeg);
-  EXPECT_NEAR(wrap(last.payload.joint_relative[2]), 0.0, 4 * kDeg);
+  EXPECT_LT(q_WU.angularDistance(up.q_WS0), 0.5 * kDeg);
+  EXPECT_LT(q_WF.angularDistance(fore.q_WS0), 0.5 * kDeg);
+  EXPECT_NEAR(last.payload.joint_relative[1], -40 * kDeg, 0.5 * kDeg);
+  EXPECT_NEAR(last.payload.joint_relative[0], 0.0, 0.5 * kDeg);
+  EXPECT_NEAR(wrap(last.payload.joint_relative[2]), 0.0, 0.5 * kDeg);
 }
 
 TEST(SimulatedSystem, GivenASlaveWithoutItsImuWhenRunThenTheMasterWaitsForTheSyncAndSendsNothing) {

@@ -69,9 +69,9 @@ void head(std::ostringstream& x, const char* name, int width, int height, const 
     << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.34 0.34 0.34\" "
        "rgb2=\"0.28 0.28 0.28\" width=\"64\" height=\"64\" mark=\"edge\" "
        "markrgb=\"0.5 0.5 0.5\"/>\n"
-    << "    <material name=\"grid\" texture=\"grid\" texrepeat=\"" << 2 * floor_half / 0.1 << ' '
-    << 2 * floor_half / 0.1 << "\" texuniform=\"false\" reflectance=\""
-    << (o.reflections ? 0.2 : 0.0) << "\"/>\n";
+    << "    <material name=\"grid\" texture=\"grid\" texrepeat=\"" << floor_half / 0.1 << ' '
+    << floor_half / 0.1 << "\" texuniform=\"false\" reflectance=\"" << (o.reflections ? 0.2 : 0.0)
+    << "\"/>\n";
   const auto mat = [&](const char* n, const std::array<float, 4>& c) {
     x << "    <material name=\"" << n << "\" rgba=\"" << rgba(c)
       << "\" specular=\"0.15\" shininess=\"0.3\"/>\n";

@@ -67,7 +67,7 @@ void SceneRenderer::render(const Camera& c, const std::string& label, Image& out
   const mjrRect viewport{0, 0, width(), height()};
   mjr_render(viewport, &scene_, gl_->mjr());
   if (options_.time_label && !label.empty())
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, label.c_str(), nullptr, gl_->mjr());
+    mjr_overlay(mjFONT_NORMAL, mjGRID_BOTTOMLEFT, viewport, label.c_str(), nullptr, gl_->mjr());
   mjr_readPixels(bottom_up_.data(), nullptr, viewport, gl_->mjr());
   // OpenGL rows run bottom-up; Image rows top-down.
   out.width = width();
@@ -76,6 +76,16 @@ void SceneRenderer::render(const Camera& c, const std::string& label, Image& out
   const size_t row = static_cast<size_t>(width()) * 3;
   for (int y = 0; y < height(); ++y)
     std::memcpy(&out.rgb[y * row], &bottom_up_[(height() - 1 - y) * row], row);
+  if (!options_.skybox && options_.gradient_background) {
+    // Vertical grey gradient (rows 0..h-1: 143 -> 33), light at the top, where nothing was drawn.
+    for (int y = 0; y < height(); ++y) {
+      const float a = static_cast<float>(y) / static_cast<float>(height() - 1);
+      const auto g = static_cast<uint8_t>(143.0f * (1.0f - a) + 33.0f * a + 0.5f);
+      uint8_t* px = &out.rgb[y * row];
+      for (int x = 0; x < width(); ++x, px += 3)
+        if ((px[0] | px[1] | px[2]) == 0) px[0] = px[1] = px[2] = g;
+    }
+  }
 }
 
 }  // namespace armtwin::sim::render

@@ -32,11 +32,14 @@ struct Camera {
 
 // Rendering quality against speed (OSMesa rasterises on the CPU).
 struct RenderOptions {
-  int multisamples = 4;      // offscreen MSAA samples (0 = none, fastest) [-]
-  bool shadows = false;      // shadow mapping (expensive in software)
-  bool reflections = false;  // floor reflection (draws the scene twice)
-  bool skybox = true;        // grey gradient background (off: black)
-  bool time_label = true;    // "t = ... s" and a legend in the top-left corner
+  int multisamples = 4;             // offscreen MSAA samples (0 = none, fastest) [-]
+  bool shadows = false;             // shadow mapping (expensive in software)
+  bool reflections = false;         // floor reflection (draws the scene twice)
+  bool skybox = false;              // MuJoCo's gradient skybox (slow in software: about -35 % fps)
+  bool gradient_background = true;  // without skybox: a grey gradient put on the CPU into the
+                                    // pixels left exactly black (the clear colour; lit geometry
+                                    // never is); off: black
+  bool time_label = true;           // "t = ... s" in the bottom-left corner
 };
 
 class SceneRenderer {

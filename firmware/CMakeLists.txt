@@ -36,6 +36,11 @@ if(ARMTWIN_FIRMWARE_HAS_NODE AND TARGET armtwin::sim_bus)
   target_link_libraries(armtwin_fw_tool PRIVATE armtwin::firmware_host)
 endif()
 
-if(ARMTWIN_BUILD_TARGET AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ports/stm32f405/target.cmake)
+if(ARMTWIN_BUILD_TARGET)
   include(${CMAKE_CURRENT_SOURCE_DIR}/ports/stm32f405/target.cmake)
+else()
+  # Switched off in an existing build dir: forget the images so no test refers to them.
+  unset(ARMTWIN_STM32_REPLAY_ELF CACHE)
+  unset(ARMTWIN_STM32_NODE_ELF CACHE)
+  unset(ARMTWIN_STM32_DIR CACHE)
 endif()

@@ -61,8 +61,9 @@ struct HostJointPayload {
   float rpy_mahony_F[3] = {};
   // The paper's joint angles: forearm minus upper-arm Euler angles, yaw wrapped to +-pi [rad].
   float joint_paper[3] = {};  // roll_F - roll_U, pitch_F - pitch_U, yaw_F - yaw_U
-  // From the relative rotation q_UF = q_WU^-1 * q_WF, z-y-x: q_UF = Rz(c) Ry(b) Rx(a) [rad]:
-  // a about the forearm's long axis x (pronation/supination), b about y, c about z.
+  // From the relative rotation q_UF = q_WU^-1 * q_WF = Ry(b) Rz(c) Rx(a), stored a, b, c [rad]:
+  // a about the forearm's long axis x (pronation/supination), b about y (the elbow hinge;
+  // models/arm.urdf flexion = -b), c about z (carrying angle). See node/joint_angles.hpp.
   float joint_relative[3] = {};
   uint32_t slave_t_us = 0;  // slave time stamp of the angles used (slave clock) [us]
   uint8_t flags = 0;        // kFlagMagValid (master), kFlagSlaveFresh, kFlagSlaveMagValid

@@ -9,10 +9,12 @@ struct JointAngles {
   // The paper's way: forearm minus upper-arm Euler angles (roll, pitch, yaw), each wrapped to
   // +-pi. Correct only while the upper arm is level with zero roll.
   float paper_rad[3] = {};
-  // Anatomically: the relative rotation q_UF = q_WU^-1 * q_WF between the segments, as z-y-x
-  // angles q_UF = Rz(c) Ry(b) Rx(a): a about the forearm's long axis x (pronation/supination),
-  // b about y, c about z (the two flexion planes of the elbow in the segment frame).
-  float relative_rad[3] = {};
+  // Anatomically: the relative rotation q_UF = q_WU^-1 * q_WF between the segments, decomposed
+  // q_UF = Ry(b) Rz(c) Rx(a) (the ISB elbow order in our segment axes): b about the upper arm's
+  // y axis = the elbow's hinge (models/arm.urdf: flexion = -b), c about z = carrying angle,
+  // a about the forearm's long axis x = pronation/supination. Singular only at c = +-90 deg,
+  // which an elbow never reaches, so flexion through 90 deg and beyond is well defined.
+  float relative_rad[3] = {};  // a, b, c
   fusion::Quat<float> q_UF{};
 };
 

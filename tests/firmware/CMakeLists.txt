@@ -42,3 +42,8 @@ if(ARMTWIN_STM32_REPLAY_ELF AND TARGET armtwin_fw_tool)
     FirmwareTarget.GivenTheLinkedImagesWhenTheirSymbolsAreListedThenNoHeapIsPresent
     PROPERTIES LABELS "target" TIMEOUT 180)
 endif()
+if(TARGET armtwin::firmware_host AND TARGET armtwin::sim_truth)
+  armtwin_add_test(NAME firmware_arm_system_test
+                   SOURCES ports/host/arm_system_test.cpp
+                   LIBS armtwin::firmware_host armtwin::sim_truth)
+endif()

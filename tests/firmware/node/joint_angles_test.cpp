@@ -62,5 +62,16 @@ TEST(JointAngles, GivenPronationAboutTheForearmAxisWhenComputedThenTheRelativeRo
   EXPECT_NEAR(j.relative_rad[2], 0.0, 1e-5);
 }
 
+TEST(JointAngles, GivenFlexionBeyond90degWithCarryingAngleWhenComputedThenAllThreeAreRecovered) {
+  // The middle angle of the decomposition is the carrying angle, so 120 deg of flexion is far
+  // from its singularity.
+  const auto q_WU = rz(15 * kDeg) * rx(-30 * kDeg);
+  const auto q_WF = q_WU * ry(-120 * kDeg) * rz(10 * kDeg) * rx(-20 * kDeg);
+  const JointAngles j = joint_angles(rpy_of(q_WU), rpy_of(q_WF));
+  EXPECT_NEAR(j.relative_rad[0], -20 * kDeg, 2e-5);
+  EXPECT_NEAR(j.relative_rad[1], -120 * kDeg, 2e-5);
+  EXPECT_NEAR(j.relative_rad[2], 10 * kDeg, 2e-5);
+}
+
 }  // namespace
 }  // namespace armtwin::firmware::node

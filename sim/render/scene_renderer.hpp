@@ -17,11 +17,11 @@ namespace armtwin::sim::render {
 // view direction (cos(el)cos(az), cos(el)sin(az), sin(el)) in W; elevation < 0 looks down.
 // The image is a symmetric perspective with vertical field of view `fovy_deg`, square pixels.
 struct Camera {
-  Eigen::Vector3d lookat_W_m{0.15, 0.0, -0.15};  // point at the image centre [m]
-  double distance_m = 1.9;                       // camera to lookat [m]
-  double azimuth_deg = 125.0;                    // view direction about +z, from +x [deg]
-  double elevation_deg = -15.0;                  // view direction above the horizon [deg]
-  double fovy_deg = 45.0;                        // vertical field of view [deg]
+  Eigen::Vector3d lookat_W_m{0.15, 0.0, 0.0};  // point at the image centre [m]
+  double distance_m = 2.1;                     // camera to lookat [m]
+  double azimuth_deg = 125.0;                  // view direction about +z, from +x [deg]
+  double elevation_deg = -15.0;                // view direction above the horizon [deg]
+  double fovy_deg = 45.0;                      // vertical field of view [deg]
 
   // Front-side view of the arm: camera in front of (+x) and to the right of (-y) the shoulder,
   // covering every pose within the arm's reach.
@@ -32,7 +32,8 @@ struct Camera {
 
 // Rendering quality against speed (OSMesa rasterises on the CPU).
 struct RenderOptions {
-  int multisamples = 4;             // offscreen MSAA samples (0 = none, fastest) [-]
+  int multisamples =
+      0;  // offscreen MSAA samples: 0 = none (speed goal); 4 = smooth stills, ~2.5x slower
   bool shadows = false;             // shadow mapping (expensive in software)
   bool reflections = false;         // floor reflection (draws the scene twice)
   bool skybox = false;              // MuJoCo's gradient skybox (slow in software: about -35 % fps)

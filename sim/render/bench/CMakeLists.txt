@@ -1,0 +1,5 @@
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_render bench_render.cpp)
+  target_link_libraries(bench_render PRIVATE armtwin::sim_render benchmark::benchmark)
+endif()

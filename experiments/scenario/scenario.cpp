@@ -139,6 +139,8 @@ sim::MotionSpec read_motion(TableReader t, sim::SceneKind scene, const models::A
     m.components = static_cast<int>(t.integer("components", m.components));
     if (m.components < 1 || m.components > 64) t.fail("components", "must be in 1..64");
     m.fixed = joints("fixed");
+    m.lead_in_s = t.quantity("lead_in", Dimension::kTime, m.lead_in_s);
+    m.fade_in_s = t.quantity("fade_in", Dimension::kTime, m.fade_in_s);
     out = m;
   } else {
     sim::RigSwing m;
@@ -148,6 +150,7 @@ sim::MotionSpec read_motion(TableReader t, sim::SceneKind scene, const models::A
     m.dwell_s = t.quantity("dwell", Dimension::kTime, m.dwell_s);
     m.max_step_rate_hz = t.quantity("max_step_rate", Dimension::kStepRate, m.max_step_rate_hz);
     m.accel_steps_s2 = t.quantity("step_accel", Dimension::kStepAccel, m.accel_steps_s2);
+    m.lead_in_s = t.quantity("lead_in", Dimension::kTime, m.lead_in_s);
     out = m;
   }
   t.finish();

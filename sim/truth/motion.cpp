@@ -92,7 +92,7 @@ double motion_duration_s(const MotionSpec& motion, const models::RigParams* rig)
     double operator()(const RigSwing& r) const {
       const double n = std::round(r.amplitude_rad / p.microstep_rad());
       TrapezoidMove m{n, r.max_step_rate_hz, r.accel_steps_s2};
-      return r.dwell_s + r.cycles * 2.0 * (m.duration_s() + r.dwell_s);
+      return r.lead_in_s + r.dwell_s + r.cycles * 2.0 * (m.duration_s() + r.dwell_s);
     }
   };
   return std::visit(V{rig ? rig->stepper : models::StepperParams{}}, motion);
@@ -129,6 +129,10 @@ void validate_motion(const MotionSpec& motion, const models::ArmModel* arm,
         bad("motion.smooth_random.margin: joint '" + j.name + "' range [" + deg(j.lower_rad) +
             ", " + deg(j.upper_rad) + "] deg is narrower than twice the margin");
     check_pose(a, s->fixed, "motion.smooth_random.fixed");
+    if (s->lead_in_s < 0) bad("motion.smooth_random.lead_in must not be negative");
+    if (s->lead_in_s > 0) positive(s->fade_in_s, "motion.smooth_random.fade_in");
+    if (s->lead_in_s >= s->duration_s)
+      bad("motion.smooth_random.lead_in must be shorter than the duration");
   } else if (const auto* g = std::get_if<RigSwing>(&motion)) {
     if (!rig) bad("motion 'rig_swing' needs the rig scene, not the arm");
     positive(g->amplitude_rad, "motion.rig_swing.amplitude");
@@ -136,6 +140,7 @@ void validate_motion(const MotionSpec& motion, const models::ArmModel* arm,
       bad("motion.rig_swing.amplitude = " + deg(g->amplitude_rad) + " deg exceeds 180 deg");
     if (g->cycles < 1) bad("motion.rig_swing.cycles must be at least 1");
     if (g->dwell_s < 0) bad("motion.rig_swing.dwell must not be negative");
+    if (g->lead_in_s < 0) bad("motion.rig_swing.lead_in must not be negative");
     positive(g->max_step_rate_hz, "motion.rig_swing.max_step_rate");
     positive(g->accel_steps_s2, "motion.rig_swing.accel");
     if (std::round(g->amplitude_rad / rig->stepper.microstep_rad()) < 1)

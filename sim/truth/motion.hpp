@@ -51,6 +51,10 @@ struct SmoothRandom {
   double margin_rad = 0.0872664626;      // 5 deg kept off each limit
   int components = 4;
   JointAngles fixed;  // joints listed here are held at the given angle instead of moving
+  // Stillness first (mid-range pose), so the nodes can boot and calibrate, then the motion fades
+  // in over fade_in_s (a quintic envelope keeps the reference C2; the rate cap holds after it).
+  double lead_in_s = 0.0;
+  double fade_in_s = 2.0;
 };
 
 // The paper's dynamic test: the platform turned 0 -> +amplitude -> 0, `cycles` times, with a dwell
@@ -61,6 +65,7 @@ struct RigSwing {
   double dwell_s = 0.5;             // at each end, and before the first move
   double max_step_rate_hz = 400.0;  // microsteps per second at cruise
   double accel_steps_s2 = 2000.0;   // step-rate ramp [microsteps/s^2]
+  double lead_in_s = 0.0;  // extra stillness before the first dwell (power-up, calibration)
 };
 
 using MotionSpec = std::variant<Rest, Hold, ElbowRamp, SmoothRandom, RigSwing>;

@@ -135,11 +135,23 @@ struct TruthGenerator::Impl {
         r = {e->from_rad + sgn * p, sgn * pd, sgn * pdd};
       }
       out[elbow] = r;
-    } else if (std::holds_alternative<SmoothRandom>(cfg.motion)) {
+    } else if (const auto* sr = std::get_if<SmoothRandom>(&cfg.motion)) {
+      // Envelope e(t): 0 during the lead-in, a quintic (C2) rise over the fade-in, then 1.
+      // Without a lead-in the motion starts at once (e = 1).
+      double e = 1, ed = 0, edd = 0;
+      if (sr->lead_in_s > 0) {
+        const double T = sr->fade_in_s;
+        const double u = std::clamp((t - sr->lead_in_s) / T, 0.0, 1.0);
+        e = u * u * u * (10 + u * (-15 + 6 * u));
+        ed = 30 * u * u * (1 - u) * (1 - u) / T;
+        edd = 60 * u * (1 - u) * (1 - 2 * u) / (T * T);
+      }
       for (size_t i = 0; i < n; ++i) {
         if (sines[i].amplitude <= 0) continue;
         exact ? sines[i].reset_exact(t) : sines[i].advance();
-        out[i] = sines[i].value();
+        const JointRef s = sines[i].value();
+        const double c = sines[i].center, d = s.q - c;
+        out[i] = JointRef{c + e * d, e * s.qd + ed * d, e * s.qdd + 2 * ed * s.qd + edd * d};
       }
     }
   }
@@ -149,7 +161,7 @@ struct TruthGenerator::Impl {
     const auto* g = std::get_if<RigSwing>(&cfg.motion);
     if (!g) return 0.0;
     const double P = 2.0 * (move_T + g->dwell_s);
-    const double tp = t - g->dwell_s;
+    const double tp = t - g->lead_in_s - g->dwell_s;
     if (tp <= 0.0) return 0.0;
     const double c = std::floor(tp / P);
     if (c >= g->cycles) return 0.0;

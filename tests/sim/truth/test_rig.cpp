@@ -31,6 +31,24 @@ TruthConfig rig_config(models::RigAxis axis, RigSwing swing) {
   return c;
 }
 
+// A lead-in delays the first move by exactly its length and adds it to the run.
+TEST(Rig, GivenLeadInWhenRunThenCommandStillUntilLeadInPlusDwell) {
+  RigSwing sw;
+  sw.cycles = 1;
+  sw.dwell_s = 0.5;
+  sw.lead_in_s = 1.5;
+  TruthGenerator g(rig_config(models::RigAxis::kY, sw));
+  const double T_move = 0.8675;  // as worked out below
+  EXPECT_EQ(g.total_samples(), std::llround((1.5 + 0.5 + 2 * (T_move + 0.5)) * 1000));
+  std::vector<double> cmd;
+  const auto v = run(g, &cmd);
+  for (size_t k = 0; k < 2000; ++k) {
+    ASSERT_EQ(cmd[k], 0.0) << k;
+    for (const auto& n : v[k].node) ASSERT_LT(n.omega_S.norm(), 1e-9) << k;
+  }
+  EXPECT_GT(cmd[2100], 0.0);
+}
+
 TEST(Rig, GivenThirtyDegreeSwingWhenRunThenTargetReachedWithinOneMicrostepAndBackToZero) {
   RigSwing sw;  // 30 deg, 400 microsteps/s, 2000 microsteps/s^2, 1/16 microstepping
   sw.cycles = 1;

@@ -270,3 +270,41 @@ TEST(EulerZyx, GivenKnownRotationWhenConvertedThenPaperAnglesComeBack) {
 
 }  // namespace
 }  // namespace armtwin::sim
+
+namespace armtwin::sim {
+namespace {
+
+// The nodes calibrate while the arm is still: a lead-in holds every joint exactly at mid-range,
+// then the motion fades in smoothly (the envelope's own rate adds at most
+// 1.875 * amplitude / fade_in to the cap, which bounds the fade-in).
+TEST(TruthGenerator, GivenSmoothRandomWithLeadInWhenGeneratedThenStillFirstThenMoving) {
+  SmoothRandom sr;
+  sr.seed = 4;
+  sr.bandwidth_hz = 1.0;
+  sr.max_rate_rad_s = 60 * kDeg;
+  sr.lead_in_s = 1.5;
+  sr.fade_in_s = 2.0;
+  TruthGenerator g(arm_config(sr, 6.0));
+  const auto arm = models::load_arm_urdf(kUrdf);
+  const auto v = run(g);
+  double moved = 0;
+  for (const auto& s : v) {
+    const double t = s.t_ns * 1e-9;
+    for (int j = 0; j < 5; ++j) {
+      const auto& jt = arm.joints[j];
+      if (t < 1.5) {
+        EXPECT_NEAR(s.q_joint[j], 0.5 * (jt.lower_rad + jt.upper_rad), 1e-6) << "t " << t;
+        EXPECT_NEAR(s.qd_joint[j], 0.0, 1e-6);
+      }
+      const double amp = 0.5 * (jt.upper_rad - jt.lower_rad);
+      EXPECT_LE(std::abs(s.qd_joint[j]), sr.max_rate_rad_s + 1.875 * amp / sr.fade_in_s + 1e-3);
+      if (t > 3.5) moved = std::max(moved, std::abs(s.qd_joint[j]));
+    }
+    for (const auto& n : s.node)
+      if (t < 1.5) EXPECT_LT(n.omega_S.norm(), 1e-6) << "t " << t;
+  }
+  EXPECT_GT(moved, 10 * kDeg);
+}
+
+}  // namespace
+}  // namespace armtwin::sim

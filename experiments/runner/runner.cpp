@@ -62,40 +62,48 @@ void write_text(const std::string& path, const std::string& text) {
   f.commit();
 }
 
-// Follows the rig's commanded angle and scores each estimate's response to every move.
+// Follows the rig's commanded angle and scores each estimate's response to every move. A move
+// is a run of command changes; it is over once the command has held for kHoldS (a stepper's first
+// microsteps come tens of ms apart, so a shorter hold would split one move). The response is
+// scored from the move's last microstep to the start of the next move.
 class RigMoveTracker {
  public:
-  RigMoveTracker(int axis, double band) : axis_(axis), band_(band) {}
+  static constexpr double kHoldS = 0.2;
+
+  explicit RigMoveTracker(double band) : band_(band) {}
 
   void add(double t, double cmd, double q_true, const std::array<std::array<double, 2>, 2>& est) {
-    const bool moving = have_prev_ && cmd != prev_cmd_;
-    if (moving && !in_move_) {
+    const bool changed = have_prev_ && cmd != prev_cmd_;
+    if (changed && !in_move_) {
       finish_window();
       in_move_ = true;
       cur_ = RigMove{};
       cur_.t_start_s = t;
       cur_.from_rad = prev_cmd_;
       est0_ = est_prev_;
-      settle_t_.clear();
-      for (auto& n : settle_)
-        for (auto& m : n) m.clear();
-      truth_max_ = 0.0;
+      clear_buffers();
     }
-    if (in_move_ && !moving && t - last_change_t_ > 0.02) {
-      // The command has held for 20 ms: the move is over, its response window begins.
-      in_move_ = false;
-      in_window_ = true;
-      cur_.t_end_s = last_change_t_;
+    if (changed) {
+      last_change_t_ = t;
       cur_.to_rad = cmd;
     }
-    if (moving) last_change_t_ = t;
-    if (in_window_) {
-      const double dir = cur_.to_rad >= cur_.from_rad ? 1.0 : -1.0;
-      truth_max_ = std::max(truth_max_, dir * (q_true - cur_.to_rad));
-      settle_t_.push_back(t);
+    if (in_move_) {
+      buf_t_.push_back(t);
+      buf_truth_.push_back(q_true);
       for (int n = 0; n < 2; ++n)
         for (int m = 0; m < 2; ++m)
-          settle_[n][m].push_back(cur_.from_rad + wrap_pi(est[n][m] - est0_[n][m]));
+          buf_[n][m].push_back(cur_.from_rad + wrap_pi(est[n][m] - est0_[n][m]));
+      if (!changed && t - last_change_t_ >= kHoldS) {
+        in_move_ = false;
+        in_window_ = true;
+        cur_.t_end_s = last_change_t_;
+      }
+    } else if (in_window_) {
+      buf_t_.push_back(t);
+      buf_truth_.push_back(q_true);
+      for (int n = 0; n < 2; ++n)
+        for (int m = 0; m < 2; ++m)
+          buf_[n][m].push_back(cur_.from_rad + wrap_pi(est[n][m] - est0_[n][m]));
     }
     prev_cmd_ = cmd;
     have_prev_ = true;
@@ -103,29 +111,50 @@ class RigMoveTracker {
   }
 
   std::vector<RigMove> finish() {
+    if (in_move_) {  // the run ended inside a move's hold: score what there is
+      in_move_ = false;
+      in_window_ = true;
+      cur_.t_end_s = last_change_t_;
+    }
     finish_window();
     return moves_;
   }
 
  private:
+  void clear_buffers() {
+    buf_t_.clear();
+    buf_truth_.clear();
+    for (auto& n : buf_)
+      for (auto& m : n) m.clear();
+  }
+
   void finish_window() {
     if (!in_window_) return;
     in_window_ = false;
-    cur_.truth_overshoot_rad = std::max(0.0, truth_max_);
+    size_t first = 0;
+    while (first < buf_t_.size() && buf_t_[first] < cur_.t_end_s) ++first;
+    const double dir = cur_.to_rad >= cur_.from_rad ? 1.0 : -1.0;
+    double truth_max = 0.0;
+    for (size_t i = first; i < buf_t_.size(); ++i)
+      truth_max = std::max(truth_max, dir * (buf_truth_[i] - cur_.to_rad));
+    cur_.truth_overshoot_rad = truth_max;
+    const std::vector<double> t(buf_t_.begin() + static_cast<std::ptrdiff_t>(first), buf_t_.end());
     for (int n = 0; n < 2; ++n)
-      for (int m = 0; m < 2; ++m)
-        cur_.est[n][m] = step_response(settle_t_, settle_[n][m], cur_.from_rad, cur_.to_rad, band_);
+      for (int m = 0; m < 2; ++m) {
+        const auto& b = buf_[n][m];
+        const std::vector<double> a(b.begin() + static_cast<std::ptrdiff_t>(first), b.end());
+        cur_.est[n][m] = step_response(t, a, cur_.from_rad, cur_.to_rad, band_);
+      }
     moves_.push_back(cur_);
   }
 
-  int axis_;
   double band_;
   bool have_prev_ = false, in_move_ = false, in_window_ = false;
-  double prev_cmd_ = 0.0, last_change_t_ = 0.0, truth_max_ = 0.0;
+  double prev_cmd_ = 0.0, last_change_t_ = 0.0;
   std::array<std::array<double, 2>, 2> est_prev_{}, est0_{};
   RigMove cur_;
-  std::vector<double> settle_t_;
-  std::array<std::array<std::vector<double>, 2>, 2> settle_;
+  std::vector<double> buf_t_, buf_truth_;
+  std::array<std::array<std::vector<double>, 2>, 2> buf_;
   std::vector<RigMove> moves_;
 };
 
@@ -226,7 +255,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   const int i_pron = index_of("forearm_pronation");
   const bool rig = sc.truth.scene == sim::SceneKind::kRig;
   if (rig) r.rig_axis = static_cast<int>(sc.truth.rig.axis);
-  RigMoveTracker moves(std::max(0, r.rig_axis), rc.settle_band_rad);
+  RigMoveTracker moves(rc.settle_band_rad);
 
   std::optional<AtomicFile> series;
   if (!out.dir.empty()) {

@@ -1,0 +1,388 @@
+#include "experiments/runner/sensor_stream.hpp"
+
+#include "firmware/ports/host/simulated_system.hpp"
+#include "sim/truth/truth_generator.hpp"
+
+#include <bit>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+namespace armtwin::experiments {
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "stream files are little-endian; add byte swapping for this host");
+
+constexpr char kMagic[8] = {'A', 'R', 'M', 'T', 'W', 'S', 'T', 'R'};
+constexpr uint32_t kVersion = 1;
+
+// Sequential binary writer/reader of plain values.
+class Writer {
+ public:
+  explicit Writer(std::FILE* f) : f_(f) {}
+  template <typename T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    raw(&v, sizeof v);
+  }
+  void raw(const void* p, size_t n) {
+    if (std::fwrite(p, 1, n, f_) != n) ok_ = false;
+  }
+  void vec3(const fusion::Vec3<float>& v) {
+    for (int i = 0; i < 3; ++i) put<float>(v[i]);
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  std::FILE* f_;
+  bool ok_ = true;
+};
+
+class Reader {
+ public:
+  Reader(std::FILE* f, std::string path) : f_(f), path_(std::move(path)) {}
+  template <typename T>
+  T get() {
+    T v{};
+    raw(&v, sizeof v);
+    return v;
+  }
+  void raw(void* p, size_t n) {
+    if (std::fread(p, 1, n, f_) != n)
+      throw std::runtime_error(path_ + ": truncated stream file (at byte " +
+                               std::to_string(std::ftell(f_)) + ")");
+  }
+  void vec3(fusion::Vec3<float>& v) {
+    for (int i = 0; i < 3; ++i) v[i] = get<float>();
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::FILE* f_;
+  std::string path_;
+};
+
+void put_params(Writer& w, const fusion::MahonyEkfParams<float>& p) {
+  const auto& m = p.mahony;
+  for (float v : {m.kp, m.ki, m.integral_limit_rad_s, m.accel_min_mps2, m.accel_max_mps2,
+                  m.mag_min_uT, m.mag_max_uT, m.mag_max_age_s, m.declination_rad})
+    w.put(v);
+  w.put<uint8_t>(m.use_magnetometer);
+  const auto& k = p.ekf;
+  w.vec3(k.q_rad2_s);
+  w.vec3(k.r0_rad2);
+  for (float v : {k.r_accel_gain, k.r_accel_deadzone, k.gravity_mps2}) w.put(v);
+  w.vec3(k.p0_rad2);
+  w.put(k.gimbal_pitch_rad);
+  w.put<uint8_t>(p.ekf_uses_bias_corrected_gyro);
+}
+
+fusion::MahonyEkfParams<float> get_params(Reader& r) {
+  fusion::MahonyEkfParams<float> p;
+  auto& m = p.mahony;
+  for (float* v : {&m.kp, &m.ki, &m.integral_limit_rad_s, &m.accel_min_mps2, &m.accel_max_mps2,
+                   &m.mag_min_uT, &m.mag_max_uT, &m.mag_max_age_s, &m.declination_rad})
+    *v = r.get<float>();
+  m.use_magnetometer = r.get<uint8_t>() != 0;
+  auto& k = p.ekf;
+  r.vec3(k.q_rad2_s);
+  r.vec3(k.r0_rad2);
+  for (float* v : {&k.r_accel_gain, &k.r_accel_deadzone, &k.gravity_mps2}) *v = r.get<float>();
+  r.vec3(k.p0_rad2);
+  k.gimbal_pitch_rad = r.get<float>();
+  p.ekf_uses_bias_corrected_gyro = r.get<uint8_t>() != 0;
+  return p;
+}
+
+void put_state(Writer& w, const fusion::MahonyEkfState<float>& s) {
+  const auto& q = s.mahony.q_WS;
+  for (float v : {q.w, q.x, q.y, q.z}) w.put(v);
+  w.vec3(s.mahony.integral_e);
+  w.put<uint8_t>(s.mahony.initialised);
+  w.put(s.mahony.mag_age_s);
+  w.vec3(s.ekf.x_rad);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) w.put<float>(s.ekf.P_rad2(i, j));
+  w.put<uint8_t>(s.ekf.initialised);
+}
+
+fusion::MahonyEkfState<float> get_state(Reader& r) {
+  fusion::MahonyEkfState<float> s;
+  auto& q = s.mahony.q_WS;
+  for (float* v : {&q.w, &q.x, &q.y, &q.z}) *v = r.get<float>();
+  r.vec3(s.mahony.integral_e);
+  s.mahony.initialised = r.get<uint8_t>() != 0;
+  s.mahony.mag_age_s = r.get<float>();
+  r.vec3(s.ekf.x_rad);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) s.ekf.P_rad2(i, j) = r.get<float>();
+  s.ekf.initialised = r.get<uint8_t>() != 0;
+  return s;
+}
+
+Eigen::Quaterniond from_rpy(const float rpy[3]) {
+  using Eigen::AngleAxisd;
+  return Eigen::Quaterniond(AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
+                            AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
+                            AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()));
+}
+
+// What NodeCore::output() holds: the estimates of the last fusion update.
+struct Output {
+  float rpy[2][3] = {};  // [method]
+  float q_mahony[4] = {1, 0, 0, 0};
+};
+
+template <bool kWithEkf>
+void evaluate_node(const SensorStream& s, const StreamNode& nd,
+                   const fusion::MahonyEkfParams<float>& params, const StreamScoreOptions& opt,
+                   std::array<NodeScore, 2>& score) {
+  if (nd.start_tick < 0) return;
+  using V = fusion::Vec3<float>;
+  fusion::MahonyEkf<float> mekf;
+  fusion::Mahony<float> mahony;
+  V z_rad = V::Zero();  // Mahony's Euler angles (MahonyEkf keeps the same)
+  Output o;
+  const size_t n = s.ticks();
+  const bool m_on[2] = {opt.method[kBefore], kWithEkf && opt.method[kAfter]};
+  for (size_t k = static_cast<size_t>(nd.start_tick); k < n; ++k) {
+    const StreamTick& tk = nd.ticks[k];
+    if (!(tk.flags & StreamTick::kRunning)) continue;
+    if (static_cast<int64_t>(k) == nd.start_tick) {
+      if constexpr (kWithEkf) {
+        mekf.setup(params, nd.dt_s);
+        mekf.setState(nd.start_state);
+      } else {
+        mahony.setup(params.mahony, nd.dt_s);
+        mahony.setState(nd.start_state.mahony);
+        z_rad = fusion::toVector(fusion::toEuler(mahony.quat_WS()));
+      }
+    }
+    if (tk.flags & StreamTick::kUpdated) {
+      const V omega(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]);
+      const V f(tk.f_S[0], tk.f_S[1], tk.f_S[2]);
+      const V m(tk.m_S[0], tk.m_S[1], tk.m_S[2]);
+      const bool fresh = (tk.flags & StreamTick::kMagFresh) != 0;
+      fusion::Quat<float> q;
+      fusion::EulerAngles<float> before;
+      if constexpr (kWithEkf) {
+        mekf.update(omega, f, m, nd.dt_s, fresh);
+        before = mekf.eulerBefore();
+        const auto after = mekf.eulerAfter();
+        o.rpy[kAfter][0] = after.roll_rad;
+        o.rpy[kAfter][1] = after.pitch_rad;
+        o.rpy[kAfter][2] = after.yaw_rad;
+        q = mekf.quatBefore_WS();
+      } else {
+        mahony.update(omega, f, m, nd.dt_s, fresh);
+        if (mahony.getState().initialised)
+          z_rad = fusion::toVector(fusion::toEuler(mahony.quat_WS()));
+        before = fusion::toEulerAngles(z_rad);
+        q = mahony.quat_WS();
+      }
+      o.rpy[kBefore][0] = before.roll_rad;
+      o.rpy[kBefore][1] = before.pitch_rad;
+      o.rpy[kBefore][2] = before.yaw_rad;
+      o.q_mahony[0] = q.w;
+      o.q_mahony[1] = q.x;
+      o.q_mahony[2] = q.y;
+      o.q_mahony[3] = q.z;
+    }
+    const double t = s.t_s[k];
+    if (!s.window.contains(t)) continue;
+    const StreamTruth& tr = nd.truth[k];
+    for (int meth = 0; meth < 2; ++meth) {
+      if (!m_on[meth]) continue;
+      NodeScore& ns = score[meth];
+      if (opt.euler) {
+        for (int a = 0; a < 3; ++a) {
+          const double e = wrap_pi(static_cast<double>(o.rpy[meth][a]) - tr.rpy_rad[a]);
+          ns.rpy[a].add(e);
+          ns.drift[a].add(t, e);
+        }
+      }
+      if (opt.quaternion) {
+        const Eigen::Quaterniond q_est =
+            meth == kBefore
+                ? Eigen::Quaterniond(o.q_mahony[0], o.q_mahony[1], o.q_mahony[2], o.q_mahony[3])
+                : from_rpy(o.rpy[kAfter]);
+        const AttitudeError ae = attitude_error(
+            q_est, Eigen::Quaterniond(tr.q_WS[0], tr.q_WS[1], tr.q_WS[2], tr.q_WS[3]));
+        ns.total.add(ae.total_rad);
+        ns.heading.add(ae.heading_rad);
+        ns.inclination.add(ae.inclination_rad);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+SensorStream record_stream(const Scenario& sc, const RunConfig& rc) {
+  sim::TruthGenerator gen(sc.truth);
+  firmware::host::SimulatedSystem system(rc.system);
+  SensorStream out;
+  out.scenario = sc.name;
+  out.seed = rc.system.seed;
+  out.window = rc.window;
+  const int64_t total = gen.total_samples();
+  if (total > 0) {
+    out.t_s.reserve(static_cast<size_t>(total));
+    for (auto& nd : out.node) {
+      nd.ticks.reserve(static_cast<size_t>(total));
+      nd.truth.reserve(static_cast<size_t>(total));
+    }
+  }
+  sim::TruthSample s;
+  while (gen.next(s)) {
+    system.step(s);
+    const size_t k = out.t_s.size();
+    out.t_s.push_back(static_cast<double>(s.t_ns) * 1e-9);
+    for (int n = 0; n < 2; ++n) {
+      StreamNode& nd = out.node[n];
+      const auto& core = system.core(static_cast<sim::Node>(n));
+      const auto& truth = s.node[static_cast<size_t>(n)];
+      StreamTruth tr;
+      tr.q_WS[0] = truth.q_WS.w();
+      tr.q_WS[1] = truth.q_WS.x();
+      tr.q_WS[2] = truth.q_WS.y();
+      tr.q_WS[3] = truth.q_WS.z();
+      for (int a = 0; a < 3; ++a) tr.rpy_rad[a] = truth.rpy[a];
+      nd.truth.push_back(tr);
+      StreamTick tk;
+      if (core.phase() == firmware::node::NodePhase::kRunning) {
+        tk.flags |= StreamTick::kRunning;
+        if (nd.start_tick < 0) {
+          nd.start_tick = static_cast<int64_t>(k);
+          nd.start_state = core.fusion().getState();
+          nd.params = core.fusion().params();
+          nd.dt_s = core.params().dt_s;
+        }
+        if (core.output().updated) {
+          const auto& smp = core.last_sample();
+          tk.flags |= StreamTick::kUpdated;
+          if (smp.m_fresh) tk.flags |= StreamTick::kMagFresh;
+          for (int i = 0; i < 3; ++i) {
+            tk.omega_S[i] = smp.omega_S[i];
+            tk.f_S[i] = smp.f_S[i];
+            tk.m_S[i] = smp.m_S[i];
+          }
+        }
+      }
+      nd.ticks.push_back(tk);
+    }
+  }
+  return out;
+}
+
+void save_stream(const SensorStream& s, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("cannot write " + tmp);
+  Writer w(f);
+  w.raw(kMagic, sizeof kMagic);
+  w.put(kVersion);
+  w.put<uint32_t>(static_cast<uint32_t>(s.scenario.size()));
+  w.raw(s.scenario.data(), s.scenario.size());
+  w.put(s.seed);
+  w.put(s.window.t_begin_s);
+  w.put(s.window.t_end_s);
+  const uint64_t n = s.ticks();
+  w.put(n);
+  for (const auto& nd : s.node) {
+    put_params(w, nd.params);
+    w.put(nd.dt_s);
+    w.put(nd.start_tick);
+    put_state(w, nd.start_state);
+  }
+  w.raw(s.t_s.data(), n * sizeof(double));
+  for (const auto& nd : s.node) {
+    for (const auto& tk : nd.ticks) {
+      w.raw(tk.omega_S, sizeof tk.omega_S);
+      w.raw(tk.f_S, sizeof tk.f_S);
+      w.raw(tk.m_S, sizeof tk.m_S);
+      w.put(tk.flags);
+    }
+    for (const auto& tr : nd.truth) {
+      w.raw(tr.q_WS, sizeof tr.q_WS);
+      w.raw(tr.rpy_rad, sizeof tr.rpy_rad);
+    }
+  }
+  const bool ok = w.ok() && std::fclose(f) == 0;
+  if (!ok) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+SensorStream load_stream(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw std::runtime_error(path + ": cannot open stream file");
+  struct Closer {
+    std::FILE* f;
+    ~Closer() { std::fclose(f); }
+  } closer{f};
+  Reader r(f, path);
+  char magic[8];
+  r.raw(magic, sizeof magic);
+  if (std::memcmp(magic, kMagic, sizeof magic) != 0)
+    throw std::runtime_error(path + ": not an armtwin stream file (bad magic)");
+  const uint32_t version = r.get<uint32_t>();
+  if (version != kVersion)
+    throw std::runtime_error(path + ": stream format version " + std::to_string(version) +
+                             ", this build reads " + std::to_string(kVersion));
+  SensorStream s;
+  const uint32_t len = r.get<uint32_t>();
+  if (len > 4096) throw std::runtime_error(path + ": corrupt stream file (name length)");
+  s.scenario.resize(len);
+  r.raw(s.scenario.data(), len);
+  s.seed = r.get<uint64_t>();
+  s.window.t_begin_s = r.get<double>();
+  s.window.t_end_s = r.get<double>();
+  const uint64_t n = r.get<uint64_t>();
+  if (n > (uint64_t{1} << 32)) throw std::runtime_error(path + ": corrupt stream file (length)");
+  for (auto& nd : s.node) {
+    nd.params = get_params(r);
+    nd.dt_s = r.get<float>();
+    nd.start_tick = r.get<int64_t>();
+    nd.start_state = get_state(r);
+    if (nd.start_tick >= static_cast<int64_t>(n))
+      throw std::runtime_error(path + ": corrupt stream file (start tick)");
+  }
+  s.t_s.resize(n);
+  r.raw(s.t_s.data(), n * sizeof(double));
+  for (auto& nd : s.node) {
+    nd.ticks.resize(n);
+    for (auto& tk : nd.ticks) {
+      r.raw(tk.omega_S, sizeof tk.omega_S);
+      r.raw(tk.f_S, sizeof tk.f_S);
+      r.raw(tk.m_S, sizeof tk.m_S);
+      tk.flags = r.get<uint8_t>();
+    }
+    nd.truth.resize(n);
+    for (auto& tr : nd.truth) {
+      r.raw(tr.q_WS, sizeof tr.q_WS);
+      r.raw(tr.rpy_rad, sizeof tr.rpy_rad);
+    }
+  }
+  if (std::fgetc(f) != EOF) throw std::runtime_error(path + ": trailing bytes after the stream");
+  return s;
+}
+
+StreamScore evaluate_stream(const SensorStream& s,
+                            const std::array<fusion::MahonyEkfParams<float>, 2>& params,
+                            const StreamScoreOptions& opt) {
+  StreamScore score;
+  for (int n = 0; n < 2; ++n) {
+    if (opt.method[kAfter])
+      evaluate_node<true>(s, s.node[n], params[n], opt, score[n]);
+    else
+      evaluate_node<false>(s, s.node[n], params[n], opt, score[n]);
+  }
+  return score;
+}
+
+}  // namespace armtwin::experiments

@@ -1,0 +1,78 @@
+// A recorded sensor stream: per node and per 1 kHz tick, the calibrated sample the firmware's
+// fusion saw (gyro bias removed), with the truth of the same tick. Replaying it through
+// fusion::MahonyEkf<float> with other gains reproduces what the firmware would have estimated,
+// without the physics, the chips or the drivers (the tuner's inner loop). Format: docs/tuning.md.
+#pragma once
+
+#include "experiments/runner/run_config.hpp"
+#include "experiments/runner/runner.hpp"
+#include "fusion/mahony_ekf.hpp"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace armtwin::experiments {
+
+// One node's sample of one tick.
+struct StreamTick {
+  enum Flags : uint8_t {
+    kRunning = 1,  // the node was in NodePhase::kRunning after the tick (the runner scores it)
+    kUpdated = 2,  // the tick ran a fusion update with the sample below
+    kMagFresh = 4  // m_S arrived this tick
+  };
+  float omega_S[3] = {};  // [rad/s], zero drift removed
+  float f_S[3] = {};      // [m/s^2]
+  float m_S[3] = {};      // last magnetometer sample [uT]
+  uint8_t flags = 0;
+};
+
+// One node's truth of one tick.
+struct StreamTruth {
+  double q_WS[4] = {1, 0, 0, 0};  // w x y z
+  double rpy_rad[3] = {};         // z-y-x Euler angles of q_WS
+};
+
+struct StreamNode {
+  fusion::MahonyEkfParams<float> params{};  // what the node's fusion ran with (6-axis if no mag)
+  float dt_s = 0.001f;                      // the firmware's nominal period [s]
+  int64_t start_tick = -1;  // tick on which calibration ended (the level start), -1: never
+  fusion::MahonyEkfState<float> start_state{};  // the fusion state right after the level start
+  std::vector<StreamTick> ticks;
+  std::vector<StreamTruth> truth;
+};
+
+struct SensorStream {
+  std::string scenario;  // scenario name
+  uint64_t seed = 0;
+  Window window;                   // the scenario's scoring window
+  std::vector<double> t_s;         // time of each tick (truth clock) [s]
+  std::array<StreamNode, 2> node;  // index sim::Node
+  size_t ticks() const { return t_s.size(); }
+};
+
+// Runs the scenario's physics, chips and firmware (as run_scenario does) and records the stream.
+SensorStream record_stream(const Scenario& sc, const RunConfig& rc);
+
+// Binary file, little-endian (docs/tuning.md "Stream file"); save writes via temp file + rename.
+void save_stream(const SensorStream& s, const std::string& path);
+SensorStream load_stream(const std::string& path);  // throws std::runtime_error naming the file
+
+// What to score; everything off that an objective does not need makes an evaluation cheaper.
+struct StreamScoreOptions {
+  bool method[2] = {true, true};  // kBefore, kAfter
+  bool euler = true;              // per-angle errors and drift
+  bool quaternion = true;         // total, heading, inclination
+};
+
+using StreamScore = std::array<std::array<NodeScore, 2>, 2>;  // [node][method], as RunResult::node
+
+// Replays the stream through the fusion with `params` per node (as NodeCore::update runs it) and
+// scores it exactly as run_scenario does: the same ticks, window and error definitions, so with
+// the recorded params it equals run_scenario's RunResult::node bit for bit.
+StreamScore evaluate_stream(const SensorStream& s,
+                            const std::array<fusion::MahonyEkfParams<float>, 2>& params,
+                            const StreamScoreOptions& opt = {});
+
+}  // namespace armtwin::experiments

@@ -1,0 +1,3 @@
+armtwin_add_test(NAME experiments_runner_test
+  SOURCES runner_test.cpp
+  LIBS armtwin::experiments_runner)

@@ -1,0 +1,148 @@
+#include "experiments/runner/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+namespace armtwin::experiments {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+// Chips with every error term off except what no chip can avoid: the DLPF, quantization and
+// saturation. Whatever error remains is the firmware's and the quantization's.
+const char* kIdealChips = R"(
+[sensors.icm20602.gyro.enable]
+white_noise = false
+bias = false
+turn_on_bias = false
+bias_instability = false
+random_walk = false
+scale_factor = false
+misalignment = false
+temperature = false
+g_sensitivity = false
+[sensors.icm20602.accel.enable]
+white_noise = false
+bias = false
+turn_on_bias = false
+bias_instability = false
+random_walk = false
+scale_factor = false
+misalignment = false
+temperature = false
+[sensors.ak8975.enable]
+noise = false
+hard_iron = false
+soft_iron = false
+dipoles = false
+)";
+
+Scenario static_scenario(const std::string& extra, double seconds) {
+  const std::string text =
+      "[scenario]\nname = \"static_test\"\nseed = 3\n[truth]\nscene = \"arm\"\n"
+      "[motion]\nkind = \"rest\"\nduration = \"" +
+      std::to_string(seconds) + " s\"\n" + extra;
+  return parse_scenario(text, std::string(ARMTWIN_SOURCE_DIR) + "/static_test.toml");
+}
+
+TEST(Runner, GivenIdealChipsAtRestWhenRunThenErrorsAtTheQuantizationFloor) {
+  const Scenario sc = static_scenario(kIdealChips, 4.0);
+  const RunResult r = run_scenario(sc, load_run_config(sc), RunOutputs{});
+  // Boot 0.11 s + 1 s calibration; both nodes run the rest of the 4 s.
+  EXPECT_GT(r.scored_samples, 2500);
+  EXPECT_LT(r.scored_samples, 2900);
+  for (int n = 0; n < 2; ++n) {
+    for (int m = 0; m < 2; ++m) {
+      const NodeScore& s = r.node[n][m];
+      // One accelerometer LSB at +-8 g is 1/4096 g: 0.014 deg of tilt.
+      EXPECT_LT(s.inclination.max_abs() * kRadToDeg, 0.05) << n << m;
+      // One AK8975 LSB (0.3 uT) of the 34 uT horizontal field turns the heading by 0.5 deg.
+      EXPECT_LT(s.heading.max_abs() * kRadToDeg, 0.5) << n << m;
+    }
+  }
+  EXPECT_EQ(r.host_frames_lost, 0u);
+  EXPECT_GT(r.host_frames, 1000u);
+}
+
+TEST(Runner, GivenDefaultChipsWhenRunTwiceThenSameMetricsAndOtherSeedDiffers) {
+  const Scenario a = static_scenario("", 2.0);
+  const RunConfig rc = load_run_config(a);
+  nlohmann::json j1 = run_scenario(a, rc, RunOutputs{}).to_json();
+  nlohmann::json j2 = run_scenario(a, rc, RunOutputs{}).to_json();
+  j1.erase("wall_s");
+  j2.erase("wall_s");
+  EXPECT_EQ(j1.dump(), j2.dump());
+  RunConfig other = rc;
+  other.system.seed = rc.system.seed + 1;
+  nlohmann::json j3 = run_scenario(a, other, RunOutputs{}).to_json();
+  j3.erase("wall_s");
+  EXPECT_NE(j1.dump(), j3.dump());
+}
+
+TEST(Runner, GivenRigSwingWhenRunThenEveryMoveFoundWithItsCommandedAngles) {
+  const std::string text = R"([scenario]
+name = "rig_test"
+[truth]
+scene = "rig"
+[truth.rig]
+axis = "y"
+[motion]
+kind = "rig_swing"
+amplitude = "30 deg"
+cycles = 2
+dwell = "0.5 s"
+lead_in = "1.5 s"
+)";
+  const Scenario sc = parse_scenario(text, "rig_test.toml");
+  const RunResult r = run_scenario(sc, load_run_config(sc), RunOutputs{});
+  EXPECT_EQ(r.rig_axis, 1);
+  ASSERT_EQ(r.rig_moves.size(), 4u);  // up, down, up, down
+  const double micro = 1.8 / 16 / kRadToDeg;
+  for (size_t i = 0; i < r.rig_moves.size(); ++i) {
+    const auto& mv = r.rig_moves[i];
+    const double top = 267 * micro;  // 30 deg rounded to whole microsteps
+    EXPECT_NEAR(mv.from_rad, i % 2 ? top : 0.0, 1e-12) << i;
+    EXPECT_NEAR(mv.to_rad, i % 2 ? 0.0 : top, 1e-12) << i;
+    EXPECT_GT(mv.t_end_s, mv.t_start_s + 0.8);  // a move lasts 0.8675 s
+    EXPECT_LT(mv.truth_overshoot_rad, 2 * micro);
+    for (int n = 0; n < 2; ++n)
+      for (int m = 0; m < 2; ++m) EXPECT_LT(mv.est[n][m].overshoot_rad * kRadToDeg, 3.0);
+  }
+}
+
+TEST(RunConfig, GivenFusionAndScoringTablesWhenLoadedThenApplied) {
+  const Scenario sc = static_scenario(
+      "[fusion]\nkp = 0.5\nki = 0.02\ndeclination = \"2 deg\"\nekf_r0 = [1e-3, 2e-3, 3e-3]\n"
+      "[scoring]\nwindow = [\"1 s\", \"3 s\"]\n",
+      4.0);
+  const RunConfig rc = load_run_config(sc);
+  for (const auto& node : rc.system.node) {
+    EXPECT_FLOAT_EQ(node.firmware.fusion.mahony.kp, 0.5f);
+    EXPECT_FLOAT_EQ(node.firmware.fusion.mahony.ki, 0.02f);
+    EXPECT_FLOAT_EQ(node.firmware.fusion.mahony.declination_rad, static_cast<float>(2 / kRadToDeg));
+    EXPECT_FLOAT_EQ(node.firmware.fusion.ekf.r0_rad2.y(), 2e-3f);
+  }
+  EXPECT_DOUBLE_EQ(rc.window.t_begin_s, 1.0);
+  EXPECT_DOUBLE_EQ(rc.window.t_end_s, 3.0);
+}
+
+TEST(RunConfig, GivenNoFusionTableThenDeclinationFollowsTheField) {
+  const RunConfig rc = load_run_config(static_scenario("", 1.0));
+  // Jingzhou: 2.58 uT west of 33.95 uT north = -4.35 deg.
+  EXPECT_NEAR(rc.system.node[0].firmware.fusion.mahony.declination_rad * kRadToDeg, -4.346, 1e-3);
+}
+
+TEST(RunConfig, GivenUnknownSensorKeyWhenLoadedThenErrorNamesItsLine) {
+  const Scenario sc = static_scenario("[sensors.ak8975]\nnoize = \"0.3 uT\"\n", 1.0);
+  try {
+    load_run_config(sc);
+    FAIL() << "no error";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.line(), 10) << e.what();
+    EXPECT_NE(std::string(e.what()).find("noize"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace armtwin::experiments

@@ -1,0 +1,11 @@
+# A tiny stand-in for `armtwin suite` until the lead wires register_suite_command into armtwin.
+add_executable(suite_driver suite_driver.cpp ${PROJECT_SOURCE_DIR}/experiments/cli/suite_command.cpp)
+target_link_libraries(suite_driver PRIVATE armtwin::experiments_suite armtwin::root CLI11::CLI11)
+
+armtwin_add_test(NAME experiments_suite_test
+  SOURCES suite_test.cpp
+  LIBS armtwin::experiments_suite
+  LABELS experiments)
+target_compile_definitions(experiments_suite_test PRIVATE
+  ARMTWIN_SUITE_DRIVER="$<TARGET_FILE:suite_driver>")
+add_dependencies(experiments_suite_test suite_driver)

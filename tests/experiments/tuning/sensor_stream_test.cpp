@@ -1,0 +1,147 @@
+// Fusion-only evaluation of a recorded stream against the full runner (physics, chips, drivers,
+// firmware): the same errors bit for bit, with the recorded gains and with other gains.
+#include "experiments/runner/sensor_stream.hpp"
+
+#include "experiments/scenario/scenario.hpp"
+#include "experiments/tuning/tuner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace armtwin::experiments {
+namespace {
+
+// 3.2 s: still for the boot and calibration, then a 60 deg elbow flexion at 60 deg/s, then still.
+constexpr const char* kScenario = R"(
+[scenario]
+name = "short_elbow"
+seed = 17
+[truth]
+scene = "arm"
+[motion]
+kind = "elbow_ramp"
+rate = "60 deg/s"
+from = "0 deg"
+to = "60 deg"
+hold_before = "1.5 s"
+hold_after = "0.7 s"
+[scoring]
+window = ["1.3 s", "10 s"]
+)";
+
+void expect_same(const RunningStats& a, const RunningStats& b, const char* what) {
+  EXPECT_EQ(a.count(), b.count()) << what;
+  EXPECT_EQ(a.mean(), b.mean()) << what;
+  EXPECT_EQ(a.rms(), b.rms()) << what;
+  EXPECT_EQ(a.max_abs(), b.max_abs()) << what;
+  EXPECT_EQ(a.stddev(), b.stddev()) << what;
+}
+
+void expect_same(const NodeScore& a, const NodeScore& b, bool euler, bool quaternion) {
+  if (euler) {
+    for (int k = 0; k < 3; ++k) {
+      expect_same(a.rpy[k], b.rpy[k], kAngleKeys[k]);
+      EXPECT_EQ(a.drift[k].slope_per_s(), b.drift[k].slope_per_s());
+    }
+  }
+  if (quaternion) {
+    expect_same(a.total, b.total, "total");
+    expect_same(a.heading, b.heading, "heading");
+    expect_same(a.inclination, b.inclination, "inclination");
+  }
+}
+
+class StreamVsRunner : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    sc_ = new Scenario(parse_scenario(kScenario, "tests/experiments/tuning/short_elbow.toml"));
+    rc_ = new RunConfig(load_run_config(*sc_));
+    stream_ = new SensorStream(record_stream(*sc_, *rc_));
+  }
+  static void TearDownTestSuite() {
+    delete stream_;
+    delete rc_;
+    delete sc_;
+  }
+  static std::array<fusion::MahonyEkfParams<float>, 2> recorded() {
+    return {stream_->node[0].params, stream_->node[1].params};
+  }
+  static Scenario* sc_;
+  static RunConfig* rc_;
+  static SensorStream* stream_;
+};
+Scenario* StreamVsRunner::sc_ = nullptr;
+RunConfig* StreamVsRunner::rc_ = nullptr;
+SensorStream* StreamVsRunner::stream_ = nullptr;
+
+TEST_F(StreamVsRunner, GivenTheRecordedGainsWhenReplayedThenErrorsEqualTheRunnersBitForBit) {
+  const RunResult r = run_scenario(*sc_, *rc_, RunOutputs{});
+  ASSERT_GT(r.scored_samples, 1500);  // the window holds the motion
+  const StreamScore s = evaluate_stream(*stream_, recorded());
+  for (int n = 0; n < 2; ++n)
+    for (int m = 0; m < 2; ++m) expect_same(s[n][m], r.node[n][m], true, true);
+  // Mahony alone (no EKF run) gives the same "before" errors.
+  StreamScoreOptions before_only;
+  before_only.method[kAfter] = false;
+  const StreamScore b = evaluate_stream(*stream_, recorded(), before_only);
+  for (int n = 0; n < 2; ++n) expect_same(b[n][kBefore], r.node[n][kBefore], true, true);
+}
+
+TEST_F(StreamVsRunner, GivenOtherGainsWhenReplayedThenErrorsEqualAFirmwareRunWithThoseGains) {
+  RunConfig rc = *rc_;
+  auto p = recorded();
+  for (int n = 0; n < 2; ++n) {
+    for (auto* q : {&rc.system.node[n].firmware.fusion, &p[n]}) {
+      q->mahony.kp = 4.0f;
+      q->mahony.ki = 0.02f;
+      q->ekf.r0_rad2 = fusion::Vec3<float>(2e-3f, 5e-4f, 1e-3f);
+      q->ekf.q_rad2_s = fusion::Vec3<float>::Constant(3e-4f);
+      q->ekf.r_accel_gain = 100.0f;
+    }
+  }
+  const RunResult r = run_scenario(*sc_, rc, RunOutputs{});
+  const StreamScore s = evaluate_stream(*stream_, p);
+  for (int n = 0; n < 2; ++n)
+    for (int m = 0; m < 2; ++m) expect_same(s[n][m], r.node[n][m], true, true);
+  // And the gains matter: the recorded ones give other errors.
+  const StreamScore d = evaluate_stream(*stream_, recorded());
+  EXPECT_NE(d[1][kAfter].total.rms(), s[1][kAfter].total.rms());
+}
+
+TEST_F(StreamVsRunner, GivenASavedStreamWhenLoadedThenItReplaysIdentically) {
+  const auto path =
+      (std::filesystem::temp_directory_path() / "armtwin_stream_test.stream").string();
+  save_stream(*stream_, path);
+  const SensorStream l = load_stream(path);
+  EXPECT_EQ(l.ticks(), stream_->ticks());
+  EXPECT_EQ(l.seed, 17u);
+  EXPECT_EQ(l.scenario, "short_elbow");
+  EXPECT_EQ(l.node[1].start_tick, stream_->node[1].start_tick);
+  const StreamScore a = evaluate_stream(*stream_, recorded());
+  const StreamScore b = evaluate_stream(l, recorded());
+  for (int n = 0; n < 2; ++n)
+    for (int m = 0; m < 2; ++m) expect_same(a[n][m], b[n][m], true, true);
+  // A truncated file is refused with its name.
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
+  try {
+    (void)load_stream(path);
+    FAIL() << "truncated stream accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
+  }
+  std::filesystem::remove(path);
+}
+
+TEST_F(StreamVsRunner, GivenTheCalibrationWhenRecordedThenTheNodesStartAfterBootAndOneSecond) {
+  // Boot ~0.11 s, then 1000 calibration ticks: the level start falls near 1.11 s.
+  for (int n = 0; n < 2; ++n) {
+    ASSERT_GE(stream_->node[n].start_tick, 0);
+    const double t = stream_->t_s[static_cast<size_t>(stream_->node[n].start_tick)];
+    EXPECT_GT(t, 1.0);
+    EXPECT_LT(t, 1.25);
+  }
+}
+
+}  // namespace
+}  // namespace armtwin::experiments

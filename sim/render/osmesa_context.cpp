@@ -2,6 +2,13 @@
 
 #include <GL/osmesa.h>
 
+// Mesa's OSMesa keeps a small framebuffer record per context that OSMesaDestroyContext never frees
+// (~200 bytes per context, inside libOSMesa); LeakSanitizer would report it at exit in sanitizer
+// builds. Weak, so an executable may define its own list instead.
+extern "C" __attribute__((weak)) const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n";
+}
+
 namespace armtwin::sim::render {
 namespace {
 // The default framebuffer is never drawn into (MuJoCo renders into its own FBO), so it stays small.
@@ -32,6 +39,7 @@ OsMesaContext::OsMesaContext(const mjModel* model) {
 OsMesaContext::~OsMesaContext() {
   make_current();
   mjr_freeContext(&con_);
+  OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // release it, so Mesa can drop its buffer
   OSMesaDestroyContext(static_cast<OSMesaContext>(ctx_));
 }
 

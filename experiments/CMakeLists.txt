@@ -32,3 +32,6 @@ if(NOT EXISTS ${CMAKE_BINARY_DIR}/data/broad/30_disturbed_stationary_magnet_C.cs
   file(ARCHIVE_EXTRACT INPUT ${ARMTWIN_BROAD_ARCHIVE} DESTINATION ${CMAKE_BINARY_DIR}/data/broad)
 endif()
 set_target_properties(armtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_subdirectory(tuning)
+add_subdirectory(gates)
+add_subdirectory(suite)

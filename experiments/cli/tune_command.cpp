@@ -1,0 +1,173 @@
+#include "experiments/cli/tune_command.hpp"
+
+#include "experiments/gates/gates.hpp"
+#include "experiments/scenario/scenario.hpp"
+#include "experiments/tuning/tuner.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace armtwin::experiments::cli {
+
+void register_tune_commands(CLI::App& app,
+                            std::function<void(CLI::App*, std::function<int()>)> add) {
+  {
+    struct Opts {
+      std::string scenario, out, fusion;
+      int64_t seed = -1;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* sub = app.add_subcommand(
+        "record-stream",
+        "Run a scenario (physics, chips, firmware) and record per node and 1 kHz tick the "
+        "calibrated sensor sample the fusion sees, with the truth: the input of 'armtwin tune'.");
+    sub->add_option("scenario", o->scenario, "Scenario file (TOML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_option("-o,--output", o->out, "Stream file (default: out/streams/<name>.stream)");
+    sub->add_option("--seed", o->seed, "Replace the scenario's seed");
+    sub->add_option("--fusion", o->fusion, "A [fusion] TOML file applied to the run")
+        ->check(CLI::ExistingFile);
+    add(sub, [o] {
+      const auto s = tuning::record_scenario_stream(
+          o->scenario, o->seed >= 0 ? std::optional<uint64_t>(o->seed) : std::nullopt, o->fusion);
+      const std::string out = o->out.empty() ? "out/streams/" + s.scenario + ".stream" : o->out;
+      const auto parent = std::filesystem::path(out).parent_path();
+      if (!parent.empty()) std::filesystem::create_directories(parent);
+      save_stream(s, out);
+      std::printf("wrote %s: %zu ticks, seed %llu\n", out.c_str(), s.ticks(),
+                  static_cast<unsigned long long>(s.seed));
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string def, out, streams, shard;
+      std::vector<std::string> merge;
+      int jobs = 0;
+      bool no_plot = false;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* sub = app.add_subcommand(
+        "tune",
+        "Tune fusion parameters on recorded streams (coarse grid, then Nelder-Mead): writes "
+        "best.toml ([fusion]), trace.csv, sensitivity.csv/.png, scores.csv (held-out) and a "
+        "journal that makes a rerun resume.");
+    sub->add_option("definition", o->def, "Tuning definition (TOML, docs/tuning.md)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_option("-o,--out", o->out, "Output directory (default: out/tune/<name>)");
+    sub->add_option("--streams", o->streams,
+                    "Directory of recorded streams (default: <out>/streams)");
+    sub->add_option("-j,--jobs", o->jobs, "Threads (default: every core)");
+    sub->add_option("--shard", o->shard,
+                    "i/N: evaluate only shard i (0-based) of N of the grid, then stop");
+    sub->add_option("--merge", o->merge,
+                    "Output directories of shard runs: merge their journals, then finish the "
+                    "search (gives exactly the unsharded result)");
+    sub->add_flag("--no-plot", o->no_plot, "Do not draw sensitivity.png");
+    add(sub, [o] {
+      tuning::TuneDefinition def = tuning::load_tune_definition(o->def);
+      if (!o->shard.empty()) {
+        int i = -1, n = -1;
+        char extra = 0;
+        if (std::sscanf(o->shard.c_str(), "%d/%d%c", &i, &n, &extra) != 2 || n < 1 || i < 0 ||
+            i >= n) {
+          std::fprintf(stderr, "--shard %s: expected i/N with 0 <= i < N\n", o->shard.c_str());
+          return 2;
+        }
+        def.search.shard_index = i;
+        def.search.shard_count = n;
+      }
+      tuning::TuneOptions opt;
+      opt.out_dir = o->out;
+      opt.stream_dir = o->streams;
+      opt.jobs = o->jobs;
+      opt.merge_dirs = o->merge;
+      opt.plot = !o->no_plot;
+      tuning::run_tune(def, opt);
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string stream;
+      double seconds = 5.0;
+      int jobs = 2;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* sub = app.add_subcommand(
+        "tune-bench",
+        "Fusion-only evaluations per minute of a recorded stream (objective: total RMS after "
+        "the EKF, both nodes) on N threads.");
+    sub->add_option("stream", o->stream, "Stream file (armtwin record-stream)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_option("--seconds", o->seconds, "How long to measure")->capture_default_str();
+    sub->add_option("-j,--jobs", o->jobs, "Threads")->capture_default_str();
+    add(sub, [o] {
+      const SensorStream s = load_stream(o->stream);
+      const std::array<fusion::MahonyEkfParams<float>, 2> p{s.node[0].params, s.node[1].params};
+      StreamScoreOptions so;
+      so.method[kBefore] = false;
+      so.euler = false;
+      std::atomic<int64_t> done{0};
+      const auto t0 = std::chrono::steady_clock::now();
+      const auto until = t0 + std::chrono::duration<double>(o->seconds);
+      tuning::parallel_for(static_cast<size_t>(o->jobs), o->jobs, [&](size_t) {
+        while (std::chrono::steady_clock::now() < until) {
+          const auto sc = evaluate_stream(s, p, so);
+          if (sc[0][kAfter].total.count() < 0) std::abort();  // keep the work observable
+          ++done;
+        }
+      });
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf(
+          "%s: %zu ticks x 2 nodes; %lld evaluations in %.2f s on %d threads = %.0f "
+          "evaluations per minute\n",
+          o->stream.c_str(), s.ticks(), static_cast<long long>(done.load()), wall, o->jobs,
+          static_cast<double>(done.load()) / wall * 60.0);
+      return 0;
+    });
+  }
+  {
+    struct Opts {
+      std::string file, fusion;
+      int jobs = 0;
+      bool quiet = false;
+    };
+    auto o = std::make_shared<Opts>();
+    auto* sub = app.add_subcommand(
+        "gates",
+        "Run accuracy gates (docs/gates.md): prints a table of each gate's value, threshold and "
+        "margin; exit 0 all passed, 1 a gate failed, 2 bad input.");
+    sub->add_option("gates", o->file, "Gates file (TOML)")->required();
+    sub->add_option("--fusion", o->fusion, "A [fusion] TOML file applied to every run");
+    sub->add_option("-j,--jobs", o->jobs, "Scenarios run in parallel (default: every core)");
+    sub->add_flag("-q,--quiet", o->quiet, "No progress lines");
+    add(sub, [o] {
+      try {
+        if (!std::filesystem::exists(o->file))
+          throw std::runtime_error(o->file + ": no such gates file");
+        if (!o->fusion.empty() && !std::filesystem::exists(o->fusion))
+          throw std::runtime_error(o->fusion + ": no such fusion file");
+        const auto gf = gates::load_gates(o->file);
+        gates::GatesOptions opt;
+        opt.jobs = o->jobs;
+        opt.fusion_file = o->fusion;
+        opt.quiet = o->quiet;
+        const auto results = gates::run_gates(gf, opt);
+        std::fputs(gates::gates_table(results).c_str(), stdout);
+        return gates::all_passed(results) ? 0 : 1;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "gates: %s\n", e.what());
+        return 2;
+      }
+    });
+  }
+}
+
+}  // namespace armtwin::experiments::cli

@@ -1,0 +1,14 @@
+// `armtwin record-stream`, `armtwin tune`, `armtwin tune-bench` and `armtwin gates`
+// (docs/tuning.md, docs/gates.md).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace armtwin::experiments::cli {
+
+void register_tune_commands(CLI::App& app,
+                            std::function<void(CLI::App*, std::function<int()>)> add);
+
+}  // namespace armtwin::experiments::cli

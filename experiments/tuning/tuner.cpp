@@ -1,0 +1,896 @@
+#include "experiments/tuning/tuner.hpp"
+
+#include "experiments/scenario/scenario.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numbers>
+#include <random>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace armtwin::experiments::tuning {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kBad = 1e9;  // objective of a non-finite result
+
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string hex(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%a", v);
+  return buf;
+}
+
+int axis_of(const std::string& suffix) {
+  if (suffix == "roll") return 0;
+  if (suffix == "pitch") return 1;
+  if (suffix == "yaw") return 2;
+  return -1;
+}
+
+// Splits "ekf_q.pitch" into base and axis (-1: all three).
+bool split_key(const std::string& key, std::string& base, int& axis) {
+  const auto dot = key.find('.');
+  base = key.substr(0, dot);
+  axis = -1;
+  if (dot != std::string::npos) {
+    axis = axis_of(key.substr(dot + 1));
+    if (axis < 0) return false;
+    if (base != "ekf_q" && base != "ekf_r0") return false;
+  }
+  return base == "kp" || base == "ki" || base == "r_accel_gain" || base == "r_accel_deadzone" ||
+         base == "ekf_q" || base == "ekf_r0";
+}
+
+int line_of(const toml::node& n) {
+  return static_cast<int>(n.source().begin.line);
+}
+
+// Rejects keys of `t` not in `allowed`, naming file, line and key.
+void check_keys(const toml::table& t, const std::string& file, const std::string& prefix,
+                const std::vector<std::string>& allowed) {
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      throw ScenarioError(file, line_of(v), 0, prefix.empty() ? key : prefix + "." + key,
+                          "unknown key");
+  }
+}
+
+std::string resolve_path(const std::string& p, const std::string& relative_to_file) {
+  if (std::filesystem::exists(p) || std::filesystem::path(p).is_absolute()) return p;
+  const auto alt = std::filesystem::path(relative_to_file).parent_path() / p;
+  if (std::filesystem::exists(alt)) return alt.string();
+  const auto src = std::filesystem::path(ARMTWIN_SOURCE_DIR) / p;
+  if (std::filesystem::exists(src)) return src.string();
+  return p;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+bool is_param_key(const std::string& key) {
+  std::string base;
+  int axis;
+  return split_key(key, base, axis);
+}
+
+void apply_param(fusion::MahonyEkfParams<float>& p, const std::string& key, double value) {
+  std::string base;
+  int axis;
+  if (!split_key(key, base, axis)) throw std::invalid_argument("unknown fusion parameter " + key);
+  const float v = static_cast<float>(value);
+  if (base == "kp") p.mahony.kp = v;
+  if (base == "ki") p.mahony.ki = v;
+  if (base == "r_accel_gain") p.ekf.r_accel_gain = v;
+  if (base == "r_accel_deadzone") p.ekf.r_accel_deadzone = v;
+  auto set3 = [&](fusion::Vec3<float>& x) {
+    if (axis < 0)
+      x = fusion::Vec3<float>::Constant(v);
+    else
+      x[axis] = v;
+  };
+  if (base == "ekf_q") set3(p.ekf.q_rad2_s);
+  if (base == "ekf_r0") set3(p.ekf.r0_rad2);
+}
+
+double get_param(const fusion::MahonyEkfParams<float>& p, const std::string& key) {
+  std::string base;
+  int axis;
+  if (!split_key(key, base, axis)) throw std::invalid_argument("unknown fusion parameter " + key);
+  if (base == "kp") return p.mahony.kp;
+  if (base == "ki") return p.mahony.ki;
+  if (base == "r_accel_gain") return p.ekf.r_accel_gain;
+  if (base == "r_accel_deadzone") return p.ekf.r_accel_deadzone;
+  const auto& x = base == "ekf_q" ? p.ekf.q_rad2_s : p.ekf.r0_rad2;
+  return x[std::max(axis, 0)];
+}
+
+double to_value(const ParamSpec& s, double u) {
+  u = std::clamp(u, 0.0, 1.0);
+  if (s.log) return std::exp(std::log(s.min) + u * (std::log(s.max) - std::log(s.min)));
+  return s.min + u * (s.max - s.min);
+}
+
+double to_unit(const ParamSpec& s, double value) {
+  double u = s.log ? (std::log(value) - std::log(s.min)) / (std::log(s.max) - std::log(s.min))
+                   : (value - s.min) / (s.max - s.min);
+  return std::clamp(u, 0.0, 1.0);
+}
+
+StreamMetrics stream_metrics(const StreamScore& s, const ObjectiveSpec& o) {
+  StreamMetrics m;
+  int nodes = 0;
+  for (int n = 0; n < 2; ++n) {
+    if (!o.node[n]) continue;
+    const NodeScore& ns = s[n][o.method];
+    ++nodes;
+    m.total_rms_deg += ns.total.rms() * kRadToDeg;
+    m.heading_rms_deg += ns.heading.rms() * kRadToDeg;
+    m.inclination_rms_deg += ns.inclination.rms() * kRadToDeg;
+    m.worst_deg = std::max(m.worst_deg, ns.total.max_abs() * kRadToDeg);
+  }
+  if (nodes > 0) {
+    m.total_rms_deg /= nodes;
+    m.heading_rms_deg /= nodes;
+    m.inclination_rms_deg /= nodes;
+  }
+  return m;
+}
+
+double combine(const StreamMetrics& m, const ObjectiveSpec& o) {
+  const double v = o.w_total_rms * m.total_rms_deg + o.w_heading_rms * m.heading_rms_deg +
+                   o.w_inclination_rms * m.inclination_rms_deg + o.w_worst * m.worst_deg;
+  return std::isfinite(v) ? v : kBad;
+}
+
+void parallel_for(size_t n, int jobs, const std::function<void(size_t)>& fn) {
+  size_t threads = jobs > 0 ? static_cast<size_t>(jobs) : std::thread::hardware_concurrency();
+  threads = std::max<size_t>(1, std::min(threads, n));
+  if (threads <= 1) {
+    for (size_t i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  std::atomic<size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  std::vector<std::thread> pool;
+  for (size_t t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (size_t i; (i = next.fetch_add(1)) < n;) {
+        try {
+          fn(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(error_mutex);
+          if (!error) error = std::current_exception();
+          next = n;
+        }
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Journal: one line per point, "u0,u1,...<TAB>objective<TAB>extra0,extra1,..." in hex floats.
+
+std::string Journal::key(const std::vector<double>& u) {
+  std::string k;
+  for (size_t i = 0; i < u.size(); ++i) {
+    if (i) k += ",";
+    k += hex(u[i]);
+  }
+  return k;
+}
+
+static std::vector<double> parse_list(const std::string& s) {
+  std::vector<double> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    size_t used = 0;
+    out.push_back(std::stod(item, &used));
+    if (used != item.size()) throw std::invalid_argument(item);
+  }
+  return out;
+}
+
+void Journal::load() {
+  std::ifstream in(path_, std::ios::binary);
+  if (!in) return;
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  size_t pos = 0;
+  int line = 0;
+  while (true) {
+    const size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;  // no newline: a torn last line, dropped
+    const std::string l = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    ++line;
+    if (l.empty() || l[0] == '#') continue;
+    const auto t1 = l.find('\t');
+    const auto t2 = t1 == std::string::npos ? t1 : l.find('\t', t1 + 1);
+    try {
+      if (t2 == std::string::npos) throw std::invalid_argument("fields");
+      Evaluation e;
+      e.u = parse_list(l.substr(0, t1));
+      e.objective = std::stod(l.substr(t1 + 1, t2 - t1 - 1));
+      e.extra = parse_list(l.substr(t2 + 1));
+      add(e);
+    } catch (const std::exception&) {
+      throw std::runtime_error(path_ + ":" + std::to_string(line) + ": bad journal line");
+    }
+  }
+}
+
+void Journal::save() const {
+  if (path_.empty()) return;
+  std::string text = "# armtwin tune journal: unit-cube point, objective, extras (hex floats)\n";
+  for (const auto& [k, e] : map_) {
+    text += k + "\t" + hex(e.objective) + "\t";
+    for (size_t i = 0; i < e.extra.size(); ++i) {
+      if (i) text += ",";
+      text += hex(e.extra[i]);
+    }
+    text += "\n";
+  }
+  write_atomically(path_, text);
+}
+
+void Journal::merge(const Journal& other) {
+  for (const auto& [k, e] : other.map_) {
+    auto it = map_.find(k);
+    if (it != map_.end() && (it->second.objective != e.objective || it->second.extra != e.extra))
+      throw std::runtime_error("journals disagree at point " + k + " (" + path_ + ", " +
+                               other.path_ + "): were they made with the same streams?");
+    map_[k] = e;
+  }
+}
+
+const Evaluation* Journal::find(const std::vector<double>& u) const {
+  auto it = map_.find(key(u));
+  return it == map_.end() ? nullptr : &it->second;
+}
+
+void Journal::add(const Evaluation& e) {
+  map_[key(e.u)] = e;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Search.
+
+std::vector<std::vector<double>> grid_points(int dims, int per_dim) {
+  std::vector<std::vector<double>> pts;
+  if (per_dim < 2 || dims <= 0) return pts;
+  size_t total = 1;
+  for (int d = 0; d < dims; ++d) total *= static_cast<size_t>(per_dim);
+  pts.reserve(total);
+  for (size_t i = 0; i < total; ++i) {
+    std::vector<double> u(static_cast<size_t>(dims));
+    size_t r = i;
+    for (int d = 0; d < dims; ++d) {
+      // Cell centres: the grid never sits on a bound (kp = 0 and the like).
+      u[static_cast<size_t>(d)] = (static_cast<double>(r % per_dim) + 0.5) / per_dim;
+      r /= static_cast<size_t>(per_dim);
+    }
+    pts.push_back(std::move(u));
+  }
+  return pts;
+}
+
+namespace {
+
+class Searcher {
+ public:
+  Searcher(const BatchObjective& f, Journal* j, const std::function<void(const SearchResult&)>& cb)
+      : f_(f), journal_(j), cb_(cb) {}
+
+  std::vector<Evaluation> batch(const std::vector<std::vector<double>>& pts, const char* phase) {
+    std::vector<Evaluation> out(pts.size());
+    std::vector<std::vector<double>> missing;
+    std::map<std::string, size_t> missing_index;
+    std::vector<int> from_missing(pts.size(), -1);
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const std::string k = Journal::key(pts[i]);
+      if (const Evaluation* e = journal_ ? journal_->find(pts[i]) : nullptr) {
+        out[i] = *e;
+      } else if (auto it = local_.find(k); it != local_.end()) {
+        out[i] = it->second;
+      } else {
+        auto [it2, fresh] = missing_index.emplace(k, missing.size());
+        if (fresh) missing.push_back(pts[i]);
+        from_missing[i] = static_cast<int>(it2->second);
+      }
+    }
+    if (!missing.empty()) {
+      std::vector<Evaluation> got = f_(missing);
+      if (got.size() != missing.size()) throw std::logic_error("objective returned wrong count");
+      for (size_t m = 0; m < missing.size(); ++m) {
+        got[m].u = missing[m];
+        if (!std::isfinite(got[m].objective)) got[m].objective = kBad;
+        if (journal_)
+          journal_->add(got[m]);
+        else
+          local_[Journal::key(missing[m])] = got[m];
+      }
+      for (size_t i = 0; i < pts.size(); ++i)
+        if (from_missing[i] >= 0) out[i] = got[static_cast<size_t>(from_missing[i])];
+      res_.evaluated += static_cast<int>(missing.size());
+      if (journal_) journal_->save();
+    }
+    for (size_t i = 0; i < pts.size(); ++i) {
+      out[i].u = pts[i];
+      if (!traced_.insert(Journal::key(pts[i])).second) continue;
+      TraceRow row{static_cast<int>(res_.trace.size()), phase, out[i]};
+      if (res_.trace.empty() || out[i].objective < res_.best.objective) res_.best = out[i];
+      res_.trace.push_back(std::move(row));
+    }
+    if (cb_) cb_(res_);
+    return out;
+  }
+  SearchResult& result() { return res_; }
+
+ private:
+  const BatchObjective& f_;
+  Journal* journal_;
+  const std::function<void(const SearchResult&)>& cb_;
+  std::map<std::string, Evaluation> local_;
+  std::set<std::string> traced_;
+  SearchResult res_;
+};
+
+std::vector<double> clamp01(std::vector<double> x) {
+  for (auto& v : x) v = std::clamp(v, 0.0, 1.0);
+  return x;
+}
+
+}  // namespace
+
+SearchResult search(int dims, const BatchObjective& f, const SearchConfig& cfg, Journal* journal,
+                    const std::function<void(const SearchResult&)>& after_batch) {
+  if (dims <= 0) throw std::invalid_argument("nothing to tune: no parameters");
+  Searcher s(f, journal, after_batch);
+  const size_t d = static_cast<size_t>(dims);
+
+  // 1. Coarse grid (only this shard of it when sharded), in chunks so the journal grows steadily.
+  const auto grid = grid_points(dims, cfg.grid);
+  if (cfg.shard_count < 1 || cfg.shard_index < 0 || cfg.shard_index >= cfg.shard_count)
+    throw std::invalid_argument("bad shard " + std::to_string(cfg.shard_index) + "/" +
+                                std::to_string(cfg.shard_count));
+  std::vector<std::vector<double>> mine;
+  for (size_t i = 0; i < grid.size(); ++i)
+    if (static_cast<int>(i % static_cast<size_t>(cfg.shard_count)) == cfg.shard_index)
+      mine.push_back(grid[i]);
+  for (size_t b = 0; b < mine.size(); b += 64)
+    s.batch({mine.begin() + static_cast<long>(b),
+             mine.begin() + static_cast<long>(std::min(mine.size(), b + 64))},
+            "grid");
+  if (cfg.shard_count > 1) {
+    s.result().complete = false;
+    return s.result();
+  }
+
+  // 2. Nelder-Mead from the best grid point (or the given start), in the unit cube.
+  std::vector<double> x0 = !s.result().trace.empty() ? s.result().best.u
+                           : cfg.start_u.size() == d ? cfg.start_u
+                                                     : std::vector<double>(d, 0.5);
+  std::mt19937_64 rng(cfg.seed);
+  std::vector<size_t> perm(d);
+  for (size_t i = 0; i < d; ++i) perm[i] = i;
+  for (size_t i = d; i > 1; --i) std::swap(perm[i - 1], perm[rng() % i]);  // Fisher-Yates
+  std::vector<std::vector<double>> simplex{x0};
+  for (size_t i = 0; i < d; ++i) {
+    std::vector<double> v = x0;
+    const double sign = (rng() & 1) ? 1.0 : -1.0;
+    double nv = v[perm[i]] + sign * cfg.step;
+    if (nv < 0.0 || nv > 1.0) nv = v[perm[i]] - sign * cfg.step;
+    v[perm[i]] = std::clamp(nv, 0.0, 1.0);
+    simplex.push_back(v);
+  }
+  std::vector<double> fs;
+  for (const auto& e : s.batch(simplex, "simplex")) fs.push_back(e.objective);
+
+  int used = 0;
+  auto order = [&] {
+    std::vector<size_t> idx(simplex.size());
+    for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::stable_sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return fs[a] < fs[b]; });
+    std::vector<std::vector<double>> s2;
+    std::vector<double> f2;
+    for (size_t i : idx) {
+      s2.push_back(simplex[i]);
+      f2.push_back(fs[i]);
+    }
+    simplex.swap(s2);
+    fs.swap(f2);
+  };
+  while (used < cfg.max_evals) {
+    order();
+    double size = 0.0;
+    for (size_t i = 1; i <= d; ++i)
+      for (size_t k = 0; k < d; ++k) size = std::max(size, std::abs(simplex[i][k] - simplex[0][k]));
+    if (fs[d] - fs[0] <= cfg.f_tol && size <= cfg.x_tol) break;
+    if (size <= 1e-12) break;  // collapsed onto a bound
+    std::vector<double> c(d, 0.0);
+    for (size_t i = 0; i < d; ++i)
+      for (size_t k = 0; k < d; ++k) c[k] += simplex[i][k] / static_cast<double>(d);
+    auto along = [&](double t) {
+      std::vector<double> x(d);
+      for (size_t k = 0; k < d; ++k) x[k] = c[k] + t * (c[k] - simplex[d][k]);
+      return clamp01(x);
+    };
+    // The four candidates of one iteration, evaluated together (in parallel); the choice below is
+    // the textbook one, so the path does not depend on the speculation.
+    const auto ev = s.batch({along(1.0), along(2.0), along(0.5), along(-0.5)}, "nm");
+    used += 4;
+    const double fr = ev[0].objective, fe = ev[1].objective, foc = ev[2].objective,
+                 fic = ev[3].objective;
+    auto accept = [&](const Evaluation& e) {
+      simplex[d] = e.u;
+      fs[d] = e.objective;
+    };
+    if (fr < fs[0]) {
+      accept(fe < fr ? ev[1] : ev[0]);
+    } else if (fr < fs[d - 1]) {
+      accept(ev[0]);
+    } else if (fr < fs[d] && foc <= fr) {
+      accept(ev[2]);
+    } else if (fr >= fs[d] && fic < fs[d]) {
+      accept(ev[3]);
+    } else {
+      std::vector<std::vector<double>> shrunk;
+      for (size_t i = 1; i <= d; ++i) {
+        std::vector<double> x(d);
+        for (size_t k = 0; k < d; ++k) x[k] = simplex[0][k] + 0.5 * (simplex[i][k] - simplex[0][k]);
+        shrunk.push_back(x);
+      }
+      const auto es = s.batch(shrunk, "nm");
+      used += static_cast<int>(d);
+      for (size_t i = 1; i <= d; ++i) {
+        simplex[i] = es[i - 1].u;
+        fs[i] = es[i - 1].objective;
+      }
+    }
+  }
+  return s.result();
+}
+
+// ---------------------------------------------------------------------------------------------
+// Definition file.
+
+TuneDefinition load_tune_definition(const std::string& path) {
+  const toml::table root = parse_toml_file(path);
+  TuneDefinition def;
+  def.path = path;
+  def.name = std::filesystem::path(path).stem().string();
+  check_keys(root, path, "", {"tune", "objective", "search", "param", "train", "held_out"});
+  if (const auto* t = root["tune"].as_table()) {
+    TableReader r(*t, path, "tune");
+    def.name = r.string("name", def.name);
+    def.search.seed = static_cast<uint64_t>(r.integer("seed", 1));
+    def.sensitivity_points = static_cast<int>(r.integer("sensitivity_points", 11));
+    def.sensitivity_span = r.number("sensitivity_span", 0.2);
+    if (def.sensitivity_points < 3) r.fail("sensitivity_points", "must be at least 3");
+    r.finish();
+  }
+  if (const auto* t = root["objective"].as_table()) {
+    TableReader r(*t, path, "objective");
+    auto& o = def.objective;
+    o.method = r.choice("method", {"before", "after"}, "after") == "before" ? kBefore : kAfter;
+    o.w_total_rms = r.number("total_rms", 1.0);
+    o.w_heading_rms = r.number("heading_rms", 0.0);
+    o.w_inclination_rms = r.number("inclination_rms", 0.0);
+    o.w_worst = r.number("worst", 0.0);
+    for (const char* k : {"total_rms", "heading_rms", "inclination_rms", "worst"})
+      if (r.number(k, 0.0) < 0) r.fail(k, "weights must not be negative");
+    const auto nodes = r.strings("nodes", std::vector<std::string>{"upper_arm", "forearm"});
+    o.node[0] = o.node[1] = false;
+    for (const auto& n : nodes) {
+      if (n == "upper_arm")
+        o.node[0] = true;
+      else if (n == "forearm")
+        o.node[1] = true;
+      else
+        r.fail("nodes", "\"" + n + "\" is not upper_arm or forearm");
+    }
+    if (!o.node[0] && !o.node[1]) r.fail("nodes", "no node selected");
+    r.finish();
+  }
+  if (const auto* t = root["search"].as_table()) {
+    TableReader r(*t, path, "search");
+    auto& s = def.search;
+    s.grid = static_cast<int>(r.integer("grid", s.grid));
+    s.max_evals = static_cast<int>(r.integer("max_evals", s.max_evals));
+    s.step = r.number("step", s.step);
+    s.f_tol = r.number("f_tol", s.f_tol);
+    s.x_tol = r.number("x_tol", s.x_tol);
+    if (s.grid < 0 || s.grid > 50) r.fail("grid", "points per dimension must be in 0..50");
+    if (s.max_evals < 0) r.fail("max_evals", "must not be negative");
+    if (!(s.step > 0 && s.step <= 0.5)) r.fail("step", "must be in (0, 0.5]");
+    r.finish();
+  }
+  const auto* params = root["param"].as_array();
+  if (!params || params->empty())
+    throw ScenarioError(path, 1, 0, "param", "at least one [[param]] table is required");
+  for (size_t i = 0; i < params->size(); ++i) {
+    const auto* t = params->get(i)->as_table();
+    const std::string prefix = "param[" + std::to_string(i) + "]";
+    if (!t) throw ScenarioError(path, line_of(*params->get(i)), 0, prefix, "expected a table");
+    TableReader r(*t, path, prefix);
+    ParamSpec p;
+    p.key = r.string("key");
+    if (!is_param_key(p.key))
+      r.fail("key", "\"" + p.key +
+                        "\" is not one of kp, ki, ekf_q, ekf_r0 (optionally .roll/.pitch/.yaw), "
+                        "r_accel_gain, r_accel_deadzone");
+    p.min = r.number("min");
+    p.max = r.number("max");
+    p.log = r.boolean("log", false);
+    if (!(p.max > p.min)) r.fail("max", "must be greater than min");
+    if (p.log && !(p.min > 0)) r.fail("min", "a log-scaled parameter needs min > 0");
+    if (p.min < 0) r.fail("min", "fusion gains and covariances are not negative");
+    if (r.has("initial")) {
+      p.initial = r.number("initial");
+      p.has_initial = true;
+      if (p.initial < p.min || p.initial > p.max) r.fail("initial", "outside [min, max]");
+    }
+    for (const auto& q : def.params)
+      if (q.key == p.key) r.fail("key", "\"" + p.key + "\" is listed twice");
+    r.finish();
+    def.params.push_back(p);
+  }
+  auto refs = [&](const char* key, std::vector<StreamRef>& out) {
+    const auto* arr = root[key].as_array();
+    if (!arr) return;
+    for (size_t i = 0; i < arr->size(); ++i) {
+      const std::string prefix = std::string(key) + "[" + std::to_string(i) + "]";
+      const auto* t = arr->get(i)->as_table();
+      if (!t) throw ScenarioError(path, line_of(*arr->get(i)), 0, prefix, "expected a table");
+      check_keys(*t, path, prefix, {"scenario", "seeds"});
+      TableReader r(*t, path, prefix);
+      const std::string sc = resolve_path(r.string("scenario"), path);
+      if (!std::filesystem::exists(sc)) r.fail("scenario", "no such file: " + sc);
+      std::vector<uint64_t> seeds;
+      if (const auto* node = t->get("seeds")) {
+        const auto* a = node->as_array();
+        if (!a || a->empty()) r.fail("seeds", "expected a non-empty array of integers");
+        for (const auto& e : *a) {
+          if (!e.is_integer() || e.as_integer()->get() < 0)
+            r.fail("seeds", "expected non-negative integers");
+          seeds.push_back(static_cast<uint64_t>(e.as_integer()->get()));
+        }
+      }
+      if (seeds.empty()) out.push_back({sc, 0, false});
+      for (uint64_t s : seeds) out.push_back({sc, s, true});
+    }
+  };
+  refs("train", def.train);
+  refs("held_out", def.held_out);
+  if (def.train.empty())
+    throw ScenarioError(path, 1, 0, "train", "at least one [[train]] scenario is required");
+  def.search.start_u.clear();
+  for (const auto& p : def.params)
+    def.search.start_u.push_back(p.has_initial ? to_unit(p, p.initial) : 0.5);
+  return def;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Streams, [fusion] files, the job.
+
+void apply_fusion_file(const std::string& path, RunConfig& rc) {
+  const toml::table root = parse_toml_file(path);
+  check_keys(root, path, "", {"fusion"});
+  const auto* t = root["fusion"].as_table();
+  if (!t) throw ScenarioError(path, 1, 0, "fusion", "missing [fusion] table");
+  TableReader f(*t, path, "fusion");
+  for (int n = 0; n < 2; ++n) {
+    auto& p = rc.system.node[n].firmware.fusion;
+    p.mahony.kp = static_cast<float>(f.number("kp", p.mahony.kp));
+    p.mahony.ki = static_cast<float>(f.number("ki", p.mahony.ki));
+    if (p.mahony.kp < 0 || p.mahony.ki < 0)
+      f.fail(p.mahony.kp < 0 ? "kp" : "ki", "gains must not be negative");
+    auto vec = [&](const char* key, fusion::Vec3<float>& v) {
+      if (!f.has(key)) return;
+      const Eigen::Vector3d d = f.vector3(key, Dimension::kDimensionless);
+      if ((d.array() <= 0).any()) f.fail(key, "covariances must be positive");
+      v = d.cast<float>();
+    };
+    vec("ekf_q", p.ekf.q_rad2_s);
+    vec("ekf_r0", p.ekf.r0_rad2);
+    p.ekf.r_accel_gain = static_cast<float>(f.number("r_accel_gain", p.ekf.r_accel_gain));
+    p.ekf.r_accel_deadzone =
+        static_cast<float>(f.number("r_accel_deadzone", p.ekf.r_accel_deadzone));
+  }
+  f.finish();
+}
+
+SensorStream record_scenario_stream(const std::string& scenario_path, std::optional<uint64_t> seed,
+                                    const std::string& fusion_file) {
+  Scenario sc = load_scenario(scenario_path);
+  if (seed) {
+    // A seed replaces the scenario's everywhere it was used: chips, and a random motion that
+    // had no seed of its own.
+    if (auto* m = std::get_if<sim::SmoothRandom>(&sc.truth.motion); m && m->seed == sc.seed)
+      m->seed = *seed;
+    sc.seed = *seed;
+  }
+  RunConfig rc = load_run_config(sc);
+  rc.system.seed = sc.seed;
+  if (!fusion_file.empty()) apply_fusion_file(fusion_file, rc);
+  return record_stream(sc, rc);
+}
+
+namespace {
+
+std::string stream_file_name(const StreamRef& r) {
+  const std::string stem = std::filesystem::path(r.scenario_path).stem().string();
+  return stem + (r.seed_given ? "_seed" + std::to_string(r.seed) : "") + ".stream";
+}
+
+std::vector<SensorStream> streams_for(const std::vector<StreamRef>& refs, const std::string& dir,
+                                      int jobs, bool quiet) {
+  std::vector<SensorStream> out(refs.size());
+  std::filesystem::create_directories(dir);
+  parallel_for(refs.size(), jobs, [&](size_t i) {
+    const std::string file = dir + "/" + stream_file_name(refs[i]);
+    if (std::filesystem::exists(file)) {
+      out[i] = load_stream(file);
+      return;
+    }
+    if (!quiet) std::fprintf(stderr, "recording %s\n", file.c_str());
+    out[i] = record_scenario_stream(
+        refs[i].scenario_path,
+        refs[i].seed_given ? std::optional<uint64_t>(refs[i].seed) : std::nullopt);
+    save_stream(out[i], file);
+  });
+  return out;
+}
+
+using NodeParams2 = std::array<fusion::MahonyEkfParams<float>, 2>;
+
+NodeParams2 params_at(const SensorStream& s, const TuneDefinition& def,
+                      const std::vector<double>* u) {
+  NodeParams2 p{s.node[0].params, s.node[1].params};
+  if (u)
+    for (auto& np : p)
+      for (size_t i = 0; i < def.params.size(); ++i)
+        apply_param(np, def.params[i].key, to_value(def.params[i], (*u)[i]));
+  return p;
+}
+
+// Per point: the objective (mean over streams) and the mean metrics as extras.
+std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
+                                        const std::vector<SensorStream>& streams,
+                                        const std::vector<const std::vector<double>*>& points,
+                                        int jobs) {
+  StreamScoreOptions so;
+  so.method[0] = def.objective.method == kBefore;
+  so.method[1] = def.objective.method == kAfter;
+  so.euler = false;
+  const size_t ns = streams.size();
+  std::vector<StreamMetrics> m(points.size() * ns);
+  parallel_for(m.size(), jobs, [&](size_t k) {
+    const size_t p = k / ns, s = k % ns;
+    m[k] = stream_metrics(evaluate_stream(streams[s], params_at(streams[s], def, points[p]), so),
+                          def.objective);
+  });
+  std::vector<Evaluation> out(points.size());
+  for (size_t p = 0; p < points.size(); ++p) {
+    StreamMetrics mean;
+    double obj = 0.0;
+    for (size_t s = 0; s < ns; ++s) {
+      const StreamMetrics& x = m[p * ns + s];
+      obj += combine(x, def.objective) / static_cast<double>(ns);
+      mean.total_rms_deg += x.total_rms_deg / static_cast<double>(ns);
+      mean.heading_rms_deg += x.heading_rms_deg / static_cast<double>(ns);
+      mean.inclination_rms_deg += x.inclination_rms_deg / static_cast<double>(ns);
+      mean.worst_deg = std::max(mean.worst_deg, x.worst_deg);
+    }
+    if (points[p]) out[p].u = *points[p];
+    out[p].objective = std::isfinite(obj) ? obj : kBad;
+    out[p].extra = {mean.total_rms_deg, mean.heading_rms_deg, mean.inclination_rms_deg,
+                    mean.worst_deg};
+  }
+  return out;
+}
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string trace_csv(const TuneDefinition& def, const std::vector<TraceRow>& rows) {
+  std::string s = "index,phase";
+  for (const auto& p : def.params) {
+    s += ",";
+    s += p.key;
+  }
+  s += ",objective,total_rms_deg,heading_rms_deg,inclination_rms_deg,worst_deg\n";
+  for (const auto& r : rows) {
+    s += std::to_string(r.index) + "," + r.phase;
+    for (size_t i = 0; i < def.params.size(); ++i) {
+      s += ",";
+      s += fmt(to_value(def.params[i], r.eval.u[i]));
+    }
+    s += ",";
+    s += fmt(r.eval.objective);
+    for (double e : r.eval.extra) {
+      s += ",";
+      s += fmt(e);
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+}  // namespace
+
+TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
+  const std::string out = opt.out_dir.empty() ? "out/tune/" + def.name : opt.out_dir;
+  const std::string stream_dir = opt.stream_dir.empty() ? out + "/streams" : opt.stream_dir;
+  std::filesystem::create_directories(out);
+  const auto train = streams_for(def.train, stream_dir, opt.jobs, opt.quiet);
+  const auto held = streams_for(def.held_out, stream_dir, opt.jobs, opt.quiet);
+
+  Journal journal(out + "/journal.tsv");
+  journal.load();
+  for (const auto& dir : opt.merge_dirs) {
+    Journal other(dir + "/journal.tsv");
+    if (!std::filesystem::exists(dir + "/journal.tsv"))
+      throw std::runtime_error(dir + "/journal.tsv: no such journal to merge");
+    other.load();
+    journal.merge(other);
+  }
+  journal.save();
+
+  const BatchObjective f = [&](const std::vector<std::vector<double>>& pts) {
+    std::vector<const std::vector<double>*> ptrs;
+    for (const auto& p : pts) ptrs.push_back(&p);
+    return evaluate_points(def, train, ptrs, opt.jobs);
+  };
+  const auto write_trace = [&](const SearchResult& r) {
+    write_atomically(out + "/trace.csv", trace_csv(def, r.trace));
+  };
+  TuneReport rep;
+  rep.result = search(static_cast<int>(def.params.size()), f, def.search, &journal, write_trace);
+  write_trace(rep.result);
+  if (!rep.result.complete) {
+    if (!opt.quiet)
+      std::printf("shard %d/%d: %zu grid points in %s/journal.tsv (%d evaluated now)\n",
+                  def.search.shard_index, def.search.shard_count, rep.result.trace.size(),
+                  out.c_str(), rep.result.evaluated);
+    return rep;
+  }
+  const auto& best = rep.result.best;
+  for (size_t i = 0; i < def.params.size(); ++i)
+    rep.best_values.push_back(to_value(def.params[i], best.u[i]));
+
+  // Sensitivity: one parameter at a time through the optimum, the others held; journaled too.
+  std::vector<std::vector<double>> sens;
+  std::vector<size_t> sens_dim;
+  for (size_t d = 0; d < def.params.size(); ++d)
+    for (int k = 0; k < def.sensitivity_points; ++k) {
+      std::vector<double> u = best.u;
+      const double t = -1.0 + 2.0 * k / (def.sensitivity_points - 1);
+      u[d] = std::clamp(best.u[d] + t * def.sensitivity_span, 0.0, 1.0);
+      sens.push_back(u);
+      sens_dim.push_back(d);
+    }
+  std::vector<std::vector<double>> todo;
+  for (const auto& u : sens)
+    if (!journal.find(u)) todo.push_back(u);
+  if (!todo.empty()) {
+    for (auto& e : f(todo)) {
+      journal.add(e);
+    }
+    journal.save();
+  }
+  std::string csv =
+      "param,value,objective,total_rms_deg,heading_rms_deg,inclination_rms_deg,"
+      "worst_deg,is_optimum\n";
+  for (size_t i = 0; i < sens.size(); ++i) {
+    const Evaluation& e = *journal.find(sens[i]);
+    const size_t d = sens_dim[i];
+    csv +=
+        def.params[d].key + "," + fmt(to_value(def.params[d], sens[i][d])) + "," + fmt(e.objective);
+    for (double x : e.extra) {
+      csv += ",";
+      csv += fmt(x);
+    }
+    csv += std::string(",") + (sens[i][d] == best.u[d] ? "1" : "0") + "\n";
+  }
+  write_atomically(out + "/sensitivity.csv", csv);
+  if (opt.plot) {
+    // The system interpreter carries python3-matplotlib; a PATH one (pyenv) may not.
+    const std::string py =
+        std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = py + " '" + ARMTWIN_SOURCE_DIR +
+                            "/experiments/tuning/plot_sensitivity.py' '" + out +
+                            "/sensitivity.csv' '" + out + "/sensitivity.png' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0 && !opt.quiet)
+      std::fprintf(stderr, "warning: no sensitivity.png (python3-matplotlib missing?)\n");
+  }
+
+  // Train and held-out scores, with the streams' own parameters and with the best.
+  auto score = [&](const std::vector<SensorStream>& ss, const std::vector<double>* u) {
+    if (ss.empty()) return std::nan("");
+    return evaluate_points(def, ss, {u}, opt.jobs)[0].objective;
+  };
+  rep.train_default = score(train, nullptr);
+  rep.train_best = best.objective;
+  rep.held_out_default = score(held, nullptr);
+  rep.held_out_best = score(held, &best.u);
+
+  std::string toml = "# armtwin tune " + def.path + ": best of " +
+                     std::to_string(rep.result.trace.size()) + " evaluated points\n";
+  toml += "# objective (" + std::string(kMethodKeys[def.objective.method]) + " the EKF): train " +
+          fmt(rep.train_best) + " (defaults " + fmt(rep.train_default) + "), held-out " +
+          fmt(rep.held_out_best) + " (defaults " + fmt(rep.held_out_default) + ")\n";
+  toml += "# paste into a scenario's [fusion] table, or pass with --fusion\n[fusion]\n";
+  const auto best_params = params_at(train[0], def, &best.u)[0];
+  std::set<std::string> written;
+  for (const auto& p : def.params) {
+    std::string base = p.key.substr(0, p.key.find('.'));
+    if (!written.insert(base).second) continue;
+    if (base == "ekf_q" || base == "ekf_r0") {
+      const auto& v = base == "ekf_q" ? best_params.ekf.q_rad2_s : best_params.ekf.r0_rad2;
+      toml += base + " = [" + fmt(v[0]) + ", " + fmt(v[1]) + ", " + fmt(v[2]) + "]\n";
+    } else {
+      toml += base + " = " + fmt(get_param(best_params, base)) + "\n";
+    }
+  }
+  rep.best_file = out + "/best.toml";
+  write_atomically(rep.best_file, toml);
+
+  std::string held_csv = "set,scenario,seed,objective_default,objective_best\n";
+  auto rows = [&](const char* set, const std::vector<SensorStream>& ss) {
+    for (const auto& s : ss) {
+      const std::vector<SensorStream> one{s};
+      held_csv += std::string(set) + "," + s.scenario + "," + std::to_string(s.seed) + "," +
+                  fmt(score(one, nullptr)) + "," + fmt(score(one, &best.u)) + "\n";
+    }
+  };
+  rows("train", train);
+  rows("held_out", held);
+  write_atomically(out + "/scores.csv", held_csv);
+  if (!opt.quiet) {
+    std::printf("tune %s: %zu points (%d evaluated now), best objective %.6g\n", def.name.c_str(),
+                rep.result.trace.size(), rep.result.evaluated, rep.train_best);
+    for (size_t i = 0; i < def.params.size(); ++i)
+      std::printf("  %-18s %.6g\n", def.params[i].key.c_str(), rep.best_values[i]);
+    std::printf("  train:    %.6g (defaults %.6g)\n", rep.train_best, rep.train_default);
+    if (!held.empty())
+      std::printf("  held-out: %.6g (defaults %.6g)%s\n", rep.held_out_best, rep.held_out_default,
+                  rep.held_out_best > rep.train_best * 1.5 ? "  <- much worse: over-fitting?" : "");
+    std::printf("wrote %s, trace.csv, sensitivity.csv/.png, scores.csv, journal.tsv in %s\n",
+                rep.best_file.c_str(), out.c_str());
+  }
+  return rep;
+}
+
+}  // namespace armtwin::experiments::tuning

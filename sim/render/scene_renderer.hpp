@@ -32,11 +32,11 @@ struct Camera {
 
 // Rendering quality against speed (OSMesa rasterises on the CPU).
 struct RenderOptions {
-  int multisamples =
-      0;  // offscreen MSAA samples: 0 = none (speed goal); 4 = smooth stills, ~2.5x slower
+  // Offscreen MSAA samples: 0 = none (meets the 25 fps goal); 4 = smooth stills, 2.5-3.5x slower.
+  int multisamples = 0;
   bool shadows = false;             // shadow mapping (expensive in software)
   bool reflections = false;         // floor reflection (draws the scene twice)
-  bool skybox = false;              // MuJoCo's gradient skybox (slow in software: about -35 % fps)
+  bool skybox = false;              // MuJoCo's gradient skybox (slow in software: about -40 % fps)
   bool gradient_background = true;  // without skybox: a grey gradient put on the CPU into the
                                     // pixels left exactly black (the clear colour; lit geometry
                                     // never is); off: black

@@ -227,5 +227,27 @@ TEST(RigView, GivenPlatformTurned90DegWhenRenderedThenPlatformEndAndGhostWhereEx
       count_near(img, px_true, 1, [](const uint8_t* p) { return p[0] > 125 && !is_ghost(p); }), 5);
 }
 
+TEST(Views, GivenTwoViewsOfDifferentSizesWhenRenderedInTurnThenEachDrawsItsOwnScene) {
+  // GIVEN an arm view and a rig view alive in the same thread (two OSMesa contexts)
+  ArmView a(arm(), models::SceneOptions{}, 96, 72, fast_options());
+  RigView r(models::RigParams{}, models::SceneOptions{}, 64, 48, fast_options());
+  const TruthSample arm_pose = pose({0.5, 0.6, 0.3, 1.1, 0.7});
+  TruthSample rig_pose;
+  rig_pose.joint_count = 1;
+  // WHEN they render alternately
+  const Image a1 = a.render(arm_pose, nullptr, Camera::arm_default());
+  const Image r1 = r.render(rig_pose, nullptr, Camera::rig_default());
+  const Image a2 = a.render(arm_pose, nullptr, Camera::arm_default());
+  // THEN each image has its view's size and the arm picture does not change in between
+  EXPECT_EQ(r1.width, 64);
+  EXPECT_EQ(r1.height, 48);
+  EXPECT_EQ(a2.width, 96);
+  EXPECT_EQ(a1.rgb, a2.rgb);
+  int arm_px = 0;
+  for (int y = 0; y < a2.height; ++y)
+    for (int x = 0; x < a2.width; ++x) arm_px += is_arm(a2.at(x, y));
+  EXPECT_GT(arm_px, 10);
+}
+
 }  // namespace
 }  // namespace armtwin::sim::render

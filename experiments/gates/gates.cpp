@@ -66,6 +66,7 @@ GatesFile load_gates(const std::string& path) {
              "expected a JSON pointer into metrics.json, e.g. /nodes/forearm/after/total/rms_deg");
     g.comparison = r.choice("comparison", {"<", "<=", ">", ">="}, "<=");
     g.threshold = r.number("threshold");
+    g.abs = r.boolean("abs", false);
     g.why = r.string("why", "");
     g.fusion_file = r.has("fusion") ? resolve_path(r.string("fusion"), path) : default_fusion;
     if (!g.fusion_file.empty() && !std::filesystem::exists(g.fusion_file))
@@ -130,6 +131,7 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
     GateResult r;
     r.gate = g;
     r.value = j.at(ptr).get<double>();
+    if (g.abs) r.value = std::abs(r.value);
     r.passed = std::isfinite(r.value) && compare(r.value, g.comparison, g.threshold);
     r.margin = g.comparison[0] == '<' ? g.threshold - r.value : r.value - g.threshold;
     out.push_back(r);
@@ -140,7 +142,7 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
 std::string gates_table(const std::vector<GateResult>& results) {
   std::string s;
   char buf[512];
-  std::snprintf(buf, sizeof buf, "%-6s %-20s %-44s %12s %-14s %12s\n", "result", "scenario",
+  std::snprintf(buf, sizeof buf, "%-6s %-22s %-48s %12s %-14s %12s\n", "result", "scenario",
                 "metric", "value", "test", "margin");
   s += buf;
   int failed = 0;
@@ -151,8 +153,9 @@ std::string gates_table(const std::vector<GateResult>& results) {
       name += std::to_string(*r.gate.seed);
     }
     char test[40];
-    std::snprintf(test, sizeof test, "%s %.6g", r.gate.comparison.c_str(), r.gate.threshold);
-    std::snprintf(buf, sizeof buf, "%-6s %-20s %-44s %12.6g %-14s %+12.6g\n",
+    std::snprintf(test, sizeof test, "%s%s %.6g", r.gate.abs ? "|x| " : "",
+                  r.gate.comparison.c_str(), r.gate.threshold);
+    std::snprintf(buf, sizeof buf, "%-6s %-22s %-48s %12.6g %-14s %+12.6g\n",
                   r.passed ? "PASS" : "FAIL", name.c_str(), r.gate.metric.c_str(), r.value, test,
                   r.margin);
     s += buf;

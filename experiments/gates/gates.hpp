@@ -16,6 +16,7 @@ struct Gate {
   std::string metric;             // JSON pointer, e.g. /nodes/forearm/after/total/rms_deg
   std::string comparison = "<=";  // value <op> threshold: <, <=, >, >=
   double threshold = 0.0;
+  bool abs = false;              // compare |value| (e.g. a drift of either sign)
   std::string why;               // what the gate protects (printed on failure)
   std::string fusion_file;       // optional [fusion] file applied to the run
   std::optional<uint64_t> seed;  // optional seed override

@@ -1,17 +1,35 @@
 // The project's own accuracy gates (experiments/gates/paper.toml) as a regression net for the
-// paper's claims, and proof that they can fail: a degraded parameter set must fail its gate.
+// paper's claims, and proof that they can fail: degraded parameter sets must fail their gates.
 #include "experiments/gates/gates.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 
 namespace armtwin::experiments::gates {
 namespace {
 
+// The gates of paper.toml on one scenario.
+GatesFile gates_on(const std::string& scenario_stem) {
+  GatesFile gf = load_gates("experiments/gates/paper.toml");
+  std::vector<Gate> keep;
+  for (const auto& g : gf.gates)
+    if (std::filesystem::path(g.scenario_path).stem() == scenario_stem) keep.push_back(g);
+  gf.gates = keep;
+  return gf;
+}
+
+bool failed(const std::vector<GateResult>& rs, const std::string& metric) {
+  for (const auto& r : rs)
+    if (r.gate.metric == metric) return !r.passed;
+  ADD_FAILURE() << "no gate on " << metric;
+  return false;
+}
+
 TEST(ProjectGates, GivenTheCurrentFirmwareWhenThePaperGatesRunThenAllPass) {
   const GatesFile gf = load_gates("experiments/gates/paper.toml");
-  ASSERT_GE(gf.gates.size(), 4u);
+  ASSERT_GE(gf.gates.size(), 15u);
   const auto results = run_gates(gf, GatesOptions{0, "", true});
   std::fputs(gates_table(results).c_str(), stdout);
   for (const auto& r : results)
@@ -19,17 +37,21 @@ TEST(ProjectGates, GivenTheCurrentFirmwareWhenThePaperGatesRunThenAllPass) {
                           << " (" << r.gate.comparison << " " << r.gate.threshold << ")";
 }
 
-TEST(ProjectGates, GivenHugeMeasurementNoiseInTheEkfWhenGatedThenTheStaticGateFails) {
-  // ekf_r0 = 10 rad^2 makes the EKF all but ignore Mahony: it integrates the gyro alone, so the
-  // residual zero drift walks its heading off; the static heading gate must catch that.
-  const GatesFile gf = load_gates("experiments/gates/degraded_check.toml");
+TEST(ProjectGates, GivenAnEkfThatIgnoresItsMeasurementWhenGatedThenTheStaticDriftGateFails) {
+  // ekf_r0 = 1e6 rad^2: the EKF integrates the gyro alone and the residual zero drift shows.
   const auto results =
-      run_gates(gf, GatesOptions{0, "experiments/gates/degraded_ekf_r0.toml", true});
+      run_gates(gates_on("gate_static"),
+                GatesOptions{0, "experiments/gates/degraded_no_correction.toml", true});
   std::fputs(gates_table(results).c_str(), stdout);
-  ASSERT_FALSE(results.empty());
-  EXPECT_FALSE(all_passed(results));
-  // The same gates with the shipped parameters pass, so it is the parameters that fail them.
-  EXPECT_TRUE(all_passed(run_gates(gf, GatesOptions{0, "", true})));
+  EXPECT_TRUE(failed(results, "/nodes/forearm/after/roll/drift_deg_per_min"));
+}
+
+TEST(ProjectGates, GivenAFiftyTimesHigherKpWhenGatedThenTheRigOvershootGatesFail) {
+  const auto results = run_gates(gates_on("gate_rig_pitch"),
+                                 GatesOptions{0, "experiments/gates/degraded_high_kp.toml", true});
+  std::fputs(gates_table(results).c_str(), stdout);
+  EXPECT_TRUE(failed(results, "/rig/moves/0/forearm/after/overshoot_deg"));
+  EXPECT_TRUE(failed(results, "/rig/moves/0/upper_arm/after/overshoot_deg"));
 }
 
 }  // namespace

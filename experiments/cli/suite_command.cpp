@@ -1,0 +1,50 @@
+#include "experiments/cli/suite_command.hpp"
+
+#include <cstdio>
+#include <memory>
+
+namespace armtwin::experiments::cli {
+
+int run_suite_and_print(const suite::SuiteOptions& options) {
+  try {
+    const suite::SuiteResult r = suite::run_suite(options);
+    std::printf("suite: %zu runs, %.1f s (runs %.1f s, plots %.1f s, stills %.1f s)\n",
+                r.runs.size(), r.wall_s, r.runs_s, r.plots_s, r.stills_s);
+    for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
+    std::printf("wrote %s (tables: %s/tables/tables.md, figures: %s)\n", r.report_html.c_str(),
+                r.out_dir.c_str(), r.summary_json.c_str());
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armtwin suite: %s\n", e.what());
+    return 1;
+  }
+}
+
+void register_suite_command(CLI::App& app,
+                            std::function<void(CLI::App*, std::function<int()>)> add) {
+  auto o = std::make_shared<suite::SuiteOptions>();
+  auto* sub = app.add_subcommand(
+      "suite",
+      "Run the paper's experiments (static test, stepper rig, elbow bending, goniometer trials, "
+      "arm tracking) over Monte Carlo seeds; write per-run directories, the paper's tables with "
+      "its values beside ours, PNG plots and an HTML report (<out>/index.html).");
+  sub->add_option("--experiments", o->experiments,
+                  "Comma-separated experiment ids (default: all of the suite file)")
+      ->delimiter(',');
+  sub->add_option("--seeds", o->seeds, "Monte Carlo draws per run (default: the suite file's)")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--short", o->short_run, "The quick configuration (shorter runs, fewer seeds)");
+  sub->add_option("-o,--out", o->out_dir, "Output directory")->capture_default_str();
+  sub->add_option("-j,--jobs", o->jobs, "Runs in parallel (default: min(2, cores))")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--suite", o->definition,
+                  "Suite definition (default: experiments/suite/suite.toml)")
+      ->check(CLI::ExistingFile);
+  sub->add_flag(
+      "--no-plots", [o](int64_t) { o->plots = false; }, "Skip the PNG plots (no python3)");
+  sub->add_flag(
+      "--no-stills", [o](int64_t) { o->stills = false; }, "Skip the renders");
+  add(sub, [o] { return run_suite_and_print(*o); });
+}
+
+}  // namespace armtwin::experiments::cli

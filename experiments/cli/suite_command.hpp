@@ -1,0 +1,21 @@
+// `armtwin suite`: the paper's experiments end to end (experiments/suite, docs/suite.md).
+#pragma once
+
+#include "experiments/suite/suite.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace armtwin::experiments::cli {
+
+// Adds `armtwin suite [--experiments a,b] [--seeds N] [--short] [--out DIR] [--jobs N]
+// [--suite FILE] [--no-plots] [--no-stills]`; `add` binds the subcommand to its action.
+void register_suite_command(CLI::App& app,
+                            std::function<void(CLI::App*, std::function<int()>)> add);
+
+// Runs the suite and prints where the report is: the body of `armtwin suite` (and of
+// `armtwin main`). Returns the exit code; errors are printed to stderr.
+int run_suite_and_print(const suite::SuiteOptions& options);
+
+}  // namespace armtwin::experiments::cli

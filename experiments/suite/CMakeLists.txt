@@ -1,0 +1,12 @@
+# The experiment suite (docs/suite.md): generated runs over points and seeds, tables, plots
+# (python3 + matplotlib at run time), stills (sim/render when built) and the HTML report.
+add_library(armtwin_experiments_suite suite.cpp tables.cpp report.cpp still.cpp)
+add_library(armtwin::experiments_suite ALIAS armtwin_experiments_suite)
+target_link_libraries(armtwin_experiments_suite PUBLIC armtwin::experiments_runner
+                                                       nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(armtwin_experiments_suite PRIVATE Threads::Threads)
+if(TARGET armtwin::sim_render)
+  target_link_libraries(armtwin_experiments_suite PRIVATE armtwin::sim_render)
+  target_compile_definitions(armtwin_experiments_suite PRIVATE ARMTWIN_SUITE_HAVE_RENDER=1)
+endif()

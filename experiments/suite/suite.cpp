@@ -1,0 +1,476 @@
+#include "experiments/suite/suite.hpp"
+
+#include "experiments/scenario/toml_reader.hpp"
+#include "experiments/suite/report.hpp"
+#include "experiments/suite/tables.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+#include <thread>
+
+namespace armtwin::experiments::suite {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+int line_of(const toml::node& n) {
+  return static_cast<int>(n.source().begin.line);
+}
+
+[[noreturn]] void fail_at(const std::string& file, const toml::node& n, const std::string& key,
+                          const std::string& why) {
+  throw SuiteError(file + ":" + std::to_string(line_of(n)) + ": key '" + key + "': " + why);
+}
+
+// A table of dotted-path overrides ({"motion.rate" = "3 deg/s"}), checked to be one.
+toml::table read_overrides(const toml::table& t, std::string_view key, const std::string& file,
+                           const std::string& prefix) {
+  const toml::node* n = t.get(key);
+  if (!n) return {};
+  if (!n->is_table()) fail_at(file, *n, prefix + std::string(key), "must be a table of overrides");
+  return *n->as_table();
+}
+
+// Rejects keys outside `allowed` (typos would otherwise be ignored silently).
+void check_keys(const toml::table& t, std::initializer_list<std::string_view> allowed,
+                const std::string& file, const std::string& prefix) {
+  for (const auto& [k, v] : t) {
+    bool ok = false;
+    for (auto a : allowed) ok = ok || a == k.str();
+    if (!ok)
+      fail_at(file, v, (prefix.empty() ? "" : prefix + ".") + std::string(k.str()), "unknown key");
+  }
+}
+
+std::string resolve(const std::string& rel, const fs::path& base_dir) {
+  if (rel.empty()) return rel;
+  const fs::path p(rel);
+  return p.is_absolute() ? rel : (base_dir / p).lexically_normal().string();
+}
+
+// Sets a dotted path in a table, creating the tables on the way.
+void set_dotted(toml::table& root, const std::string& path, const toml::node& value,
+                const std::string& where) {
+  toml::table* t = &root;
+  size_t start = 0;
+  while (true) {
+    const size_t dot = path.find('.', start);
+    const std::string part = path.substr(start, dot == std::string::npos ? dot : dot - start);
+    if (part.empty()) throw SuiteError(where + ": bad override path '" + path + "'");
+    if (dot == std::string::npos) {
+      value.visit([&](const auto& v) { t->insert_or_assign(part, v); });
+      return;
+    }
+    toml::node* child = t->get(part);
+    if (!child) {
+      t->insert_or_assign(part, toml::table{});
+      child = t->get(part);
+    }
+    if (!child->is_table())
+      throw SuiteError(where + ": override '" + path + "': '" + part + "' is not a table");
+    t = child->as_table();
+    start = dot + 1;
+  }
+}
+
+void apply_overrides(toml::table& scenario, const toml::table& set, const std::string& where) {
+  for (const auto& [k, v] : set) set_dotted(scenario, std::string(k.str()), v, where);
+}
+
+std::string slug(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c));
+    if (ok)
+      o += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    else if (!o.empty() && o.back() != '_')
+      o += '_';
+  }
+  while (!o.empty() && o.back() == '_') o.pop_back();
+  return o.empty() ? "point" : o;
+}
+
+Kind parse_kind(const std::string& s) {
+  if (s == "static") return Kind::kStatic;
+  if (s == "rig") return Kind::kRig;
+  if (s == "elbow") return Kind::kElbow;
+  if (s == "goniometer") return Kind::kGoniometer;
+  return Kind::kTracking;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+    o << text;
+    o.close();
+    if (!o) throw SuiteError("cannot write " + tmp);
+  }
+  fs::rename(tmp, path);
+}
+
+// Circular means of the true Euler angles over the scoring window, from the run's series.csv.
+std::array<std::array<double, 3>, 2> truth_means(const std::string& csv, const Window& w) {
+  std::ifstream in(csv);
+  if (!in) throw SuiteError("cannot read " + csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cols.push_back(c);
+  }
+  std::array<std::array<int, 3>, 2> idx{};
+  const char* nodes[2] = {"ua", "fa"};
+  for (int n = 0; n < 2; ++n)
+    for (int a = 0; a < 3; ++a) {
+      const std::string want = std::string(nodes[n]) + "_true_" + kAngleKeys[a] + "_deg";
+      idx[n][a] = -1;
+      for (size_t i = 0; i < cols.size(); ++i)
+        if (cols[i] == want) idx[n][a] = static_cast<int>(i);
+      if (idx[n][a] < 0) throw SuiteError(csv + ": no column " + want);
+    }
+  std::array<std::array<double, 3>, 2> s{}, c{};
+  std::vector<double> row;
+  while (std::getline(in, line)) {
+    row.clear();
+    const char* p = line.c_str();
+    while (*p) {
+      char* end = nullptr;
+      row.push_back(std::strtod(p, &end));
+      p = end;
+      if (*p == ',')
+        ++p;
+      else
+        break;
+    }
+    if (row.empty() || !w.contains(row[0])) continue;
+    for (int n = 0; n < 2; ++n)
+      for (int a = 0; a < 3; ++a) {
+        const double v = row[static_cast<size_t>(idx[n][a])] * kDeg;
+        s[n][a] += std::sin(v);
+        c[n][a] += std::cos(v);
+      }
+  }
+  std::array<std::array<double, 3>, 2> m{};
+  for (int n = 0; n < 2; ++n)
+    for (int a = 0; a < 3; ++a) m[n][a] = std::atan2(s[n][a], c[n][a]);
+  return m;
+}
+
+void progress_line(size_t done, size_t total, double elapsed_s, const std::string& what) {
+  const int width = 30;
+  const int filled = total ? static_cast<int>(width * done / total) : width;
+  std::fprintf(stderr, "\rsuite [%.*s%*s] %zu/%zu runs %5.1f s  %-28.28s", filled,
+               "##############################", width - filled, "", done, total, elapsed_s,
+               what.c_str());
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+std::string default_suite_path() {
+  if (fs::exists("experiments/suite/suite.toml")) return "experiments/suite/suite.toml";
+  return std::string(ARMTWIN_SOURCE_DIR) + "/experiments/suite/suite.toml";
+}
+
+SuiteDefinition load_suite_definition(const std::string& path) {
+  const toml::table root = parse_toml_file(path);
+  const fs::path base = fs::path(path).parent_path();
+  SuiteDefinition def;
+  def.path = path;
+  check_keys(root, {"suite", "experiment"}, path, "");
+  if (root.get("suite")) {
+    TableReader s(*root["suite"].as_table(), path, "suite");
+    def.seeds = static_cast<int>(s.integer("seeds", 5));
+    def.short_seeds = static_cast<int>(s.integer("short_seeds", 2));
+    if (def.seeds < 1) s.fail("seeds", "must be at least 1");
+    if (def.short_seeds < 1) s.fail("short_seeds", "must be at least 1");
+    if (s.has("still_time")) {
+      const std::string st = s.string("still_time");
+      if (st != "end") {
+        std::string why;
+        const auto v = parse_quantity(st, Dimension::kTime, &why);
+        if (!v) s.fail("still_time", "\"end\" or a time: " + why);
+        def.still_time_s = *v;
+      }
+    }
+    s.finish();
+  }
+  const toml::array* exps = root["experiment"].as_array();
+  if (!exps || exps->empty()) throw SuiteError(path + ": no [[experiment]]");
+  for (size_t i = 0; i < exps->size(); ++i) {
+    const toml::table* et = (*exps)[i].as_table();
+    const std::string pre = "experiment[" + std::to_string(i) + "]";
+    if (!et) fail_at(path, (*exps)[i], pre, "must be a table");
+    TableReader r(*et, path, pre);
+    Experiment e;
+    e.id = r.string("id");
+    for (const auto& other : def.experiments)
+      if (other.id == e.id) r.fail("id", "duplicate experiment id '" + e.id + "'");
+    e.title = r.string("title", e.id);
+    e.kind = parse_kind(r.choice("kind", {"static", "rig", "elbow", "goniometer", "tracking"}));
+    e.scenario = resolve(r.string("scenario", ""), base);
+    e.set = read_overrides(*et, "set", path, pre + ".");
+    e.short_set = read_overrides(*et, "short", path, pre + ".");
+    check_keys(
+        *et, {"id", "title", "kind", "scenario", "set", "short", "angle", "sign", "paper", "point"},
+        path, pre);
+    if (e.kind == Kind::kGoniometer) {
+      const std::string a = r.choice("angle", {"roll", "pitch", "yaw"});
+      e.angle = a == "roll" ? 0 : a == "pitch" ? 1 : 2;
+      e.sign = r.number("sign", 1.0);
+      if (e.sign != 1.0 && e.sign != -1.0) r.fail("sign", "must be 1 or -1");
+    }
+    if (et->get("paper")) {
+      if (e.kind != Kind::kElbow) r.fail("paper", "only elbow experiments have a [paper] table");
+      check_keys(*et->get("paper")->as_table(),
+                 {"forearm.pitch", "forearm.yaw", "forearm.roll", "upper_arm.pitch",
+                  "upper_arm.yaw", "upper_arm.roll"},
+                 path, pre + ".paper");
+      for (int n = 0; n < 2; ++n)
+        for (int a = 0; a < 3; ++a) {
+          const std::string key = std::string(kNodeKeys[n]) + "." + kAngleKeys[a];
+          const toml::node* arr = et->get("paper")->as_table()->get(key);
+          if (!arr) continue;
+          if (!arr->is_array()) fail_at(path, *arr, pre + ".paper." + key, "must be numbers");
+          for (const auto& x : *arr->as_array()) {
+            if (!x.is_number()) fail_at(path, x, pre + ".paper." + key, "must be numbers");
+            e.paper[n][a].push_back(x.value<double>().value());
+          }
+        }
+    }
+    if (const toml::node* pts = et->get("point")) {
+      if (!pts->is_array_of_tables()) fail_at(path, *pts, pre + ".point", "must be [[...point]]");
+      const auto& arr = *pts->as_array();
+      for (size_t j = 0; j < arr.size(); ++j) {
+        const toml::table& pt = *arr[j].as_table();
+        const std::string ppre = pre + ".point[" + std::to_string(j) + "]";
+        TableReader pr(pt, path, ppre);
+        Point p;
+        p.label = pr.string("label");
+        p.scenario = resolve(pr.string("scenario", ""), base);
+        p.set = read_overrides(pt, "set", path, ppre + ".");
+        check_keys(pt, {"label", "scenario", "set", "forearm", "upper_arm"}, path, ppre);
+        for (int n = 0; n < 2; ++n) {
+          const toml::node* rn = pt.get(kNodeKeys[n]);
+          if (!rn) continue;
+          if (!rn->is_table()) pr.fail(kNodeKeys[n], "must be { set = ..., paper = [...] }");
+          check_keys(*rn->as_table(), {"set", "paper"}, path, ppre + "." + kNodeKeys[n]);
+          std::optional<TableReader> rd;
+          rd.emplace(*rn->as_table(), path, ppre + "." + kNodeKeys[n]);
+          if (e.kind != Kind::kGoniometer)
+            pr.fail(kNodeKeys[n], "only goniometer points read a node's set angle");
+          GonioRead& g = p.read[static_cast<size_t>(n)];
+          g.used = true;
+          g.set_deg = rd->number("set");
+          const toml::node* paper = pt.at_path(std::string(kNodeKeys[n]) + ".paper").node();
+          if (!paper || !paper->is_array() || paper->as_array()->size() != 2)
+            rd->fail("paper", "must be [before, after] in degrees");
+          g.paper_before_deg = (*paper->as_array())[0].value<double>().value_or(NAN);
+          g.paper_after_deg = (*paper->as_array())[1].value<double>().value_or(NAN);
+        }
+        if (p.scenario.empty() && e.scenario.empty())
+          pr.fail("scenario", "needs a scenario (here or in the experiment)");
+        e.points.push_back(std::move(p));
+      }
+    }
+    if (e.points.empty()) {
+      if (e.scenario.empty()) r.fail("scenario", "required");
+      Point p;
+      p.label = e.id;
+      e.points.push_back(p);
+    }
+    if (e.kind == Kind::kElbow)
+      for (int n = 0; n < 2; ++n)
+        for (int a = 0; a < 3; ++a)
+          if (!e.paper[n][a].empty() && e.paper[n][a].size() != e.points.size())
+            r.fail("paper", std::string(kNodeKeys[n]) + "." + kAngleKeys[a] +
+                                " must have one value per point");
+    def.experiments.push_back(std::move(e));
+  }
+  return def;
+}
+
+std::string generate_scenario_text(const SuiteDefinition& def, size_t ei, size_t pi, int seed_index,
+                                   bool short_run) {
+  const Experiment& e = def.experiments.at(ei);
+  const Point& p = e.points.at(pi);
+  const std::string base = p.scenario.empty() ? e.scenario : p.scenario;
+  toml::table t = parse_toml_file(base);
+  const std::string where = def.path + " (experiment '" + e.id + "', point '" + p.label + "')";
+  apply_overrides(t, e.set, where);
+  apply_overrides(t, p.set, where);
+  if (short_run) apply_overrides(t, e.short_set, where);
+  const int64_t base_seed = t.at_path("scenario.seed").value<int64_t>().value_or(1);
+  apply_overrides(
+      t,
+      toml::table{{"scenario.seed", base_seed + seed_index},
+                  {"scenario.name", e.points.size() > 1 ? e.id + "_" + slug(p.label) : e.id}},
+      where);
+  std::ostringstream os;
+  os << "# Generated by `armtwin suite` from " << fs::path(base).filename().string()
+     << ": experiment '" << e.id << "', point '" << p.label << "', seed index " << seed_index
+     << (short_run ? " (short)" : "") << ".\n";
+  os << t << "\n";
+  return os.str();
+}
+
+SuiteResult run_suite(const SuiteOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::string def_path = opt.definition.empty() ? default_suite_path() : opt.definition;
+  SuiteDefinition def = load_suite_definition(def_path);
+  // The experiments chosen, in the definition's order.
+  std::vector<size_t> chosen;
+  for (const auto& want : opt.experiments) {
+    bool found = false;
+    for (size_t i = 0; i < def.experiments.size(); ++i)
+      if (def.experiments[i].id == want) found = true;
+    if (!found) {
+      std::string ids;
+      for (const auto& e : def.experiments) ids += (ids.empty() ? "" : ", ") + e.id;
+      throw SuiteError("no experiment '" + want + "' in " + def_path + " (it has: " + ids + ")");
+    }
+  }
+  for (size_t i = 0; i < def.experiments.size(); ++i) {
+    bool take = opt.experiments.empty();
+    for (const auto& want : opt.experiments) take = take || want == def.experiments[i].id;
+    if (take) chosen.push_back(i);
+  }
+  const int seeds = opt.seeds > 0 ? opt.seeds : (opt.short_run ? def.short_seeds : def.seeds);
+  const std::string python = opt.plots ? check_python(opt.python) : opt.python;
+
+  SuiteResult res;
+  res.out_dir = opt.out_dir;
+  fs::create_directories(opt.out_dir);
+  const std::string revision = opt.revision.empty() ? project_revision() : opt.revision;
+
+  // Every run's scenario file first (so a bad override fails before any physics runs).
+  struct Job {
+    RunRecord rec;
+    std::string scenario_path;
+  };
+  std::vector<Job> jobs;
+  for (size_t ei : chosen) {
+    const Experiment& e = def.experiments[ei];
+    for (size_t pi = 0; pi < e.points.size(); ++pi)
+      for (int s = 0; s < seeds; ++s) {
+        Job j;
+        j.rec.experiment = ei;
+        j.rec.point = pi;
+        j.rec.seed_index = s;
+        j.rec.dir = "runs/" + e.id;
+        if (e.points.size() > 1) j.rec.dir.append("/").append(slug(e.points[pi].label));
+        j.rec.dir.append("/seed_").append(std::to_string(s));
+        const std::string dir = opt.out_dir + "/" + j.rec.dir;
+        fs::create_directories(dir);
+        j.scenario_path = dir + "/scenario.toml";
+        write_text(j.scenario_path, generate_scenario_text(def, ei, pi, s, opt.short_run));
+        // Validate now: errors name the generated file and the key.
+        const Scenario sc = load_scenario(j.scenario_path);
+        (void)load_run_config(sc);
+        j.rec.seed = sc.seed;
+        jobs.push_back(std::move(j));
+      }
+  }
+
+  const int n_threads_for_plots = std::max(
+      1,
+      opt.jobs > 0 ? opt.jobs : std::min(2, static_cast<int>(std::thread::hardware_concurrency())));
+  const bool progress = opt.progress < 0 ? isatty(STDERR_FILENO) != 0 : opt.progress > 0;
+  const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int n_threads = std::max(
+      1, std::min<int>(opt.jobs > 0 ? opt.jobs : std::min(2, hw), static_cast<int>(jobs.size())));
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex mu;
+  std::condition_variable cv;
+  std::string first_error, last_name;
+  auto worker = [&] {
+    while (true) {
+      const size_t i = next.fetch_add(1);
+      if (i >= jobs.size()) return;
+      {
+        std::lock_guard<std::mutex> l(mu);
+        if (!first_error.empty()) return;
+      }
+      Job& j = jobs[i];
+      try {
+        const Scenario sc = load_scenario(j.scenario_path);
+        const RunConfig rc = load_run_config(sc);
+        RunOutputs out;
+        out.dir = opt.out_dir + "/" + j.rec.dir;
+        out.series_every = 10;
+        out.progress = false;
+        out.revision = revision;
+        j.rec.result = run_scenario(sc, rc, out);
+        j.rec.truth_mean_rad = truth_means(out.dir + "/series.csv", rc.window);
+      } catch (const std::exception& ex) {
+        std::lock_guard<std::mutex> l(mu);
+        if (first_error.empty()) first_error = j.rec.dir + ": " + ex.what();
+      }
+      {
+        std::lock_guard<std::mutex> l(mu);
+        last_name = j.rec.dir;
+      }
+      done.fetch_add(1);
+      cv.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < n_threads; ++t) pool.emplace_back(worker);
+  if (progress) {
+    std::unique_lock<std::mutex> l(mu);
+    while (done.load() < jobs.size() && first_error.empty()) {
+      cv.wait_for(l, std::chrono::milliseconds(250));
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+      progress_line(done.load(), jobs.size(), el, last_name);
+    }
+  }
+  for (auto& t : pool) t.join();
+  if (progress) std::fputc('\n', stderr);
+  if (!first_error.empty()) throw SuiteError("run failed: " + first_error);
+  for (auto& j : jobs) res.runs.push_back(std::move(j.rec));
+  res.runs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  // Tables, plots, stills, report.
+  std::vector<ExperimentTables> tabs;
+  for (size_t ei : chosen) tabs.push_back(make_tables(def, ei, res.runs, res.notes));
+  ReportInputs ri;
+  ri.def = &def;
+  ri.chosen = chosen;
+  ri.runs = &res.runs;
+  ri.tables = &tabs;
+  ri.out_dir = opt.out_dir;
+  ri.revision = revision;
+  ri.seeds = seeds;
+  ri.short_run = opt.short_run;
+  ri.python = python;
+  if (opt.plots && python != opt.python)
+    res.notes.push_back("plotted with " + python + " ('" + opt.python +
+                        "' on PATH cannot import matplotlib)");
+  ri.plots = opt.plots;
+  ri.stills = opt.stills;
+  ri.plot_processes = n_threads_for_plots;
+  ri.plots_s = &res.plots_s;
+  ri.stills_s = &res.stills_s;
+  res.summary = write_report(ri, res.notes);
+  res.report_html = opt.out_dir + "/index.html";
+  res.summary_json = opt.out_dir + "/summary.json";
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace armtwin::experiments::suite

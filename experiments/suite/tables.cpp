@@ -1,0 +1,527 @@
+#include "experiments/suite/tables.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <sstream>
+
+namespace armtwin::experiments::suite {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+const char* node_name(int n) {
+  return n == 0 ? "upper arm" : "forearm";
+}
+
+double wrap180(double d) {
+  d = std::fmod(d + 180.0, 360.0);
+  if (d < 0) d += 360.0;
+  return d - 180.0;
+}
+
+// The runs of one point of one experiment, in seed order.
+std::vector<const RunRecord*> point_runs(const std::vector<RunRecord>& runs, size_t e, size_t p) {
+  std::vector<const RunRecord*> out;
+  for (const auto& r : runs)
+    if (r.experiment == e && r.point == p) out.push_back(&r);
+  return out;
+}
+
+template <class F>
+std::vector<double> collect(const std::vector<const RunRecord*>& rs, F f) {
+  std::vector<double> v;
+  for (const auto* r : rs) v.push_back(f(*r));
+  return v;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"') o += '"';
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string fmt(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+LinePlot::Series series_of(const std::string& label, const std::string& style,
+                           const std::vector<Cell>& cells) {
+  LinePlot::Series s;
+  s.label = label;
+  s.style = style;
+  for (const auto& c : cells) {
+    s.y.push_back(c.numeric ? c.mean : NAN);
+    s.yerr.push_back(c.numeric ? c.std : 0.0);
+  }
+  return s;
+}
+
+}  // namespace
+
+Cell Cell::of_text(std::string t) {
+  Cell c;
+  c.text = std::move(t);
+  return c;
+}
+
+Cell Cell::of_value(double v, int digits) {
+  return of_values({v}, digits);
+}
+
+Cell Cell::of_values(const std::vector<double>& v, int digits) {
+  Cell c;
+  c.numeric = true;
+  c.digits = digits;
+  c.values = v;
+  c.n = static_cast<int>(v.size());
+  double s = 0.0;
+  for (double x : v) s += x;
+  c.mean = c.n ? s / c.n : NAN;
+  double ss = 0.0;
+  for (double x : v) ss += (x - c.mean) * (x - c.mean);
+  c.std = c.n > 1 ? std::sqrt(ss / (c.n - 1)) : 0.0;
+  return c;
+}
+
+std::string Cell::str() const {
+  if (!numeric) return text;
+  if (n > 1) return fmt(mean, digits) + " ± " + fmt(std, digits);
+  return fmt(mean, digits);
+}
+
+nlohmann::json Cell::json() const {
+  if (!numeric) return text;
+  return {{"mean", mean}, {"std", std}, {"n", n}, {"values", values}};
+}
+
+std::string Table::markdown() const {
+  std::ostringstream o;
+  o << "### " << title << "\n\n";
+  if (!caption.empty()) o << caption << "\n\n";
+  o << "|";
+  for (const auto& c : columns) o << " " << c << " |";
+  o << "\n|";
+  for (size_t i = 0; i < columns.size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& r : rows) {
+    o << "|";
+    for (const auto& c : r) o << " " << c.str() << " |";
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string Table::csv() const {
+  // Numeric columns get a "<name> std" companion when any of their cells spans several seeds.
+  std::vector<bool> has_std(columns.size(), false);
+  for (const auto& r : rows)
+    for (size_t i = 0; i < r.size() && i < columns.size(); ++i)
+      if (r[i].numeric && r[i].n > 1) has_std[i] = true;
+  std::ostringstream o;
+  for (size_t i = 0; i < columns.size(); ++i) {
+    o << (i ? "," : "") << csv_field(columns[i]);
+    if (has_std[i]) o << "," << csv_field(columns[i] + " std");
+  }
+  o << "\n";
+  for (const auto& r : rows) {
+    for (size_t i = 0; i < columns.size(); ++i) {
+      const Cell& c = i < r.size() ? r[i] : Cell{};
+      if (i) o << ",";
+      if (c.numeric) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.6g", c.mean);
+        o << b;
+      } else {
+        o << csv_field(c.text);
+      }
+      if (has_std[i]) {
+        o << ",";
+        if (c.numeric && c.n > 1) {
+          char b[64];
+          std::snprintf(b, sizeof b, "%.6g", c.std);
+          o << b;
+        }
+      }
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+std::string html_escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '&':
+        o += "&amp;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
+    }
+  }
+  return o;
+}
+
+std::string Table::html() const {
+  std::ostringstream o;
+  o << "<table id=\"" << html_escape(id) << "\">\n<caption><b>" << html_escape(title) << "</b>";
+  if (!caption.empty()) o << "<br><small>" << html_escape(caption) << "</small>";
+  o << "</caption>\n<tr>";
+  for (const auto& c : columns) o << "<th>" << html_escape(c) << "</th>";
+  o << "</tr>\n";
+  for (const auto& r : rows) {
+    o << "<tr>";
+    for (const auto& c : r)
+      o << (c.numeric ? "<td class=\"num\">" : "<td>") << html_escape(c.str()) << "</td>";
+    o << "</tr>\n";
+  }
+  o << "</table>\n";
+  return o.str();
+}
+
+nlohmann::json Table::json() const {
+  nlohmann::json j;
+  j["id"] = id;
+  j["title"] = title;
+  j["caption"] = caption;
+  j["columns"] = columns;
+  j["rows"] = nlohmann::json::array();
+  for (const auto& r : rows) {
+    nlohmann::json row = nlohmann::json::array();
+    for (const auto& c : r) row.push_back(c.json());
+    j["rows"].push_back(row);
+  }
+  return j;
+}
+
+nlohmann::json LinePlot::json() const {
+  nlohmann::json j = {{"type", "lines"},           {"png", png},       {"title", title},
+                      {"xlabel", xlabel},          {"ylabel", ylabel}, {"x", x},
+                      {"xticklabels", xticklabels}};
+  j["series"] = nlohmann::json::array();
+  for (const auto& s : series)
+    j["series"].push_back({{"label", s.label}, {"style", s.style}, {"y", s.y}, {"yerr", s.yerr}});
+  return j;
+}
+
+ExperimentTables make_tables(const SuiteDefinition& def, size_t ei,
+                             const std::vector<RunRecord>& runs, std::vector<std::string>& notes) {
+  const Experiment& e = def.experiments.at(ei);
+  ExperimentTables out;
+  out.experiment = ei;
+  const auto deg = [](double rad) { return rad * kRadToDeg; };
+
+  switch (e.kind) {
+    case Kind::kStatic: {
+      out.description =
+          "Both nodes at rest. Ours: the error of each Euler angle (estimate - truth) over the "
+          "scoring window, after the firmware's calibration; drift is the least-squares slope of "
+          "that error. The paper (Fig. 5): after the EKF every angle stays within 0.5 deg.";
+      const auto rs = point_runs(runs, ei, 0);
+      Table t;
+      t.id = e.id;
+      t.title = "Fig. 5, static test: error of each angle at rest";
+      t.caption = "deg and deg/min; ours = mean ± std over " + std::to_string(rs.size()) +
+                  " seeds of each run's figure";
+      t.columns = {"node",
+                   "angle",
+                   "paper (after)",
+                   "max |err| before",
+                   "max |err| after",
+                   "RMS before",
+                   "RMS after",
+                   "drift before [deg/min]",
+                   "drift after [deg/min]"};
+      for (int n = 0; n < 2; ++n)
+        for (int a = 0; a < 3; ++a) {
+          std::vector<Cell> row = {Cell::of_text(node_name(n)), Cell::of_text(kAngleKeys[a]),
+                                   Cell::of_text("within 0.5")};
+          for (int what = 0; what < 3; ++what)
+            for (int m = 0; m < 2; ++m) {
+              row.push_back(Cell::of_values(collect(rs,
+                                                    [&](const RunRecord& r) {
+                                                      const NodeScore& s = r.result.node[n][m];
+                                                      if (what == 0) return deg(s.rpy[a].max_abs());
+                                                      if (what == 1) return deg(s.rpy[a].rms());
+                                                      return deg(s.drift[a].slope_per_s()) * 60.0;
+                                                    }),
+                                            what == 2 ? 3 : 2));
+            }
+          t.rows.push_back(row);
+        }
+      out.tables.push_back(t);
+      break;
+    }
+    case Kind::kRig: {
+      out.description =
+          "The stepper rig turns the platform with both nodes back and forth through 30 deg about "
+          "one axis of W per point. Ours: the standard deviation (and variance) of the error of "
+          "the exercised angle in the scoring window (the paper's steady window, 10-15 s), and the "
+          "overshoot of each estimate past the true final angle after each commanded move "
+          "(mean and worst over the moves). The paper (Figs. 6-7) gives no numbers: Mahony alone "
+          "overshoots, after the EKF the overshoot is gone and the variance is lower.";
+      Table t;
+      t.id = e.id;
+      t.title = "Figs. 6-7, stepper rig: noise and overshoot of the exercised angle";
+      t.caption = "deg, deg^2; ours = mean ± std over seeds";
+      t.columns = {"rig axis",
+                   "node",
+                   "paper",
+                   "err std before",
+                   "err std after",
+                   "err variance before",
+                   "err variance after",
+                   "overshoot before (mean)",
+                   "overshoot after (mean)",
+                   "overshoot before (worst)",
+                   "overshoot after (worst)",
+                   "true overshoot (worst)",
+                   "moves"};
+      LinePlot pl;
+      pl.png = "plots/" + e.id + "_summary.png";
+      pl.title = "Stepper rig: worst overshoot of the exercised angle";
+      pl.xlabel = "rig axis / node";
+      pl.ylabel = "overshoot [deg]";
+      std::vector<Cell> ob, oa;
+      for (size_t p = 0; p < e.points.size(); ++p) {
+        const auto rs = point_runs(runs, ei, p);
+        if (rs.empty()) continue;
+        const int ax = std::max(0, rs[0]->result.rig_axis);
+        for (int n = 0; n < 2; ++n) {
+          std::vector<Cell> row = {
+              Cell::of_text(e.points[p].label + " (" + kAngleKeys[ax] + ")"),
+              Cell::of_text(node_name(n)),
+              Cell::of_text("overshoot before, none after; lower variance after")};
+          for (int m = 0; m < 2; ++m)
+            row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+              return deg(r.result.node[n][m].rpy[ax].stddev());
+            })));
+          for (int m = 0; m < 2; ++m)
+            row.push_back(Cell::of_values(collect(rs,
+                                                  [&](const RunRecord& r) {
+                                                    const double s =
+                                                        deg(r.result.node[n][m].rpy[ax].stddev());
+                                                    return s * s;
+                                                  }),
+                                          4));
+          for (int m = 0; m < 2; ++m)
+            row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+              double sum = 0.0;
+              for (const auto& mv : r.result.rig_moves) sum += mv.est[n][m].overshoot_rad;
+              return r.result.rig_moves.empty() ? 0.0 : deg(sum) / r.result.rig_moves.size();
+            })));
+          for (int m = 0; m < 2; ++m) {
+            row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+              double w = 0.0;
+              for (const auto& mv : r.result.rig_moves) w = std::max(w, mv.est[n][m].overshoot_rad);
+              return deg(w);
+            })));
+            (m == 0 ? ob : oa).push_back(row.back());
+          }
+          row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+            double w = 0.0;
+            for (const auto& mv : r.result.rig_moves) w = std::max(w, mv.truth_overshoot_rad);
+            return deg(w);
+          })));
+          row.push_back(Cell::of_values(collect(rs,
+                                                [&](const RunRecord& r) {
+                                                  return static_cast<double>(
+                                                      r.result.rig_moves.size());
+                                                }),
+                                        0));
+          t.rows.push_back(row);
+          pl.x.push_back(static_cast<double>(pl.x.size()));
+          pl.xticklabels.push_back(std::string(kAngleKeys[ax]) + "\n" + node_name(n));
+        }
+      }
+      pl.series.push_back(series_of("before (Mahony)", "o--", ob));
+      pl.series.push_back(series_of("after (Mahony-EKF)", "s-", oa));
+      out.tables.push_back(t);
+      out.plots.push_back(pl);
+      break;
+    }
+    case Kind::kElbow: {
+      out.description =
+          "The elbow bends at a constant rate with the upper arm level. Ours: the offset angle is "
+          "taken as the RMS error of each node's Euler angle (estimate - truth) over the run "
+          "(holds included, after calibration). The paper's Table 1 beside ours, after correction "
+          "(Mahony-EKF) and before (Mahony alone).";
+      Table t;
+      t.id = e.id;
+      t.title = "Table 1: offset angle [deg] at each elbow bending rate";
+      t.caption = "ours = RMS error, mean ± std over seeds";
+      t.columns = {"angle"};
+      for (const auto& p : e.points) {
+        t.columns.push_back(p.label + " paper");
+        t.columns.push_back(p.label + " ours after");
+        t.columns.push_back(p.label + " ours before");
+      }
+      const int order[6][2] = {{1, 1}, {0, 1}, {1, 2}, {0, 2}, {1, 0}, {0, 0}};  // [node, angle]
+      for (const auto& na : order) {
+        const int n = na[0], a = na[1];
+        std::vector<Cell> row = {
+            Cell::of_text(std::string(n == 1 ? "forearm " : "upper-arm ") + kAngleKeys[a])};
+        LinePlot pl;
+        std::vector<Cell> paper, after, before;
+        for (size_t p = 0; p < e.points.size(); ++p) {
+          const auto rs = point_runs(runs, ei, p);
+          const auto& pv = e.paper[n][a];
+          paper.push_back(p < pv.size() ? Cell::of_value(pv[p]) : Cell::of_text("-"));
+          after.push_back(Cell::of_values(collect(
+              rs, [&](const RunRecord& r) { return deg(r.result.node[n][1].rpy[a].rms()); })));
+          before.push_back(Cell::of_values(collect(
+              rs, [&](const RunRecord& r) { return deg(r.result.node[n][0].rpy[a].rms()); })));
+          row.push_back(paper.back());
+          row.push_back(after.back());
+          row.push_back(before.back());
+        }
+        t.rows.push_back(row);
+        pl.png =
+            "plots/" + e.id + "_" + (n == 1 ? "forearm_" : "upper_arm_") + kAngleKeys[a] + ".png";
+        pl.title = std::string("Table 1: ") + (n == 1 ? "forearm " : "upper-arm ") + kAngleKeys[a];
+        pl.xlabel = "elbow rate";
+        pl.ylabel = "offset angle [deg]";
+        for (size_t p = 0; p < e.points.size(); ++p) {
+          pl.x.push_back(static_cast<double>(p));
+          pl.xticklabels.push_back(e.points[p].label);
+        }
+        pl.series.push_back(series_of("paper (after)", "k^:", paper));
+        pl.series.push_back(series_of("ours before (Mahony)", "o--", before));
+        pl.series.push_back(series_of("ours after (Mahony-EKF)", "s-", after));
+        out.plots.push_back(pl);
+      }
+      out.tables.push_back(t);
+      break;
+    }
+    case Kind::kGoniometer: {
+      const char* ang = kAngleKeys[e.angle];
+      out.description =
+          std::string("Each point holds the arm still at a set angle. Ours: the mean estimated ") +
+          ang + " in the scoring window (mean true " + ang +
+          " + mean error), in the paper's convention: paper value = " + (e.sign < 0 ? "-" : "") +
+          "(our z-y-x Euler " + ang +
+          " of the node's q_WS), unwrapped to lie within 180 deg of the set angle. 'true' is "
+          "the simulated pose's own angle, which equals the set angle up to the node's mount.";
+      for (int n : {1, 0}) {
+        Table t;
+        t.id = e.id + "_" + kNodeKeys[n];
+        t.title = std::string("Goniometer, ") + ang + ", " + node_name(n) +
+                  ": measured value [deg] before / after correction";
+        t.caption = "ours = mean ± std over seeds";
+        t.columns = {"set angle",  "paper before", "paper after", "ours before",
+                     "ours after", "true (ours)",  "point"};
+        LinePlot pl;
+        pl.png = "plots/" + t.id + ".png";
+        pl.title = std::string("Goniometer ") + ang + ", " + node_name(n) + ": measured - set";
+        pl.xlabel = "set angle [deg]";
+        pl.ylabel = "measured - set [deg]";
+        std::vector<Cell> pb, pa, ob, oa;
+        for (size_t p = 0; p < e.points.size(); ++p) {
+          const GonioRead& g = e.points[p].read[static_cast<size_t>(n)];
+          if (!g.used) continue;
+          const auto rs = point_runs(runs, ei, p);
+          auto paper_conv = [&](double rad) {
+            const double v = e.sign * deg(rad);
+            return g.set_deg + wrap180(v - g.set_deg);
+          };
+          std::vector<Cell> row = {Cell::of_value(g.set_deg, 0), Cell::of_value(g.paper_before_deg),
+                                   Cell::of_value(g.paper_after_deg)};
+          for (int m = 0; m < 2; ++m)
+            row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+              return paper_conv(r.truth_mean_rad[n][e.angle] +
+                                r.result.node[n][m].rpy[e.angle].mean());
+            })));
+          const Cell truth = Cell::of_values(collect(
+              rs, [&](const RunRecord& r) { return paper_conv(r.truth_mean_rad[n][e.angle]); }));
+          row.push_back(truth);
+          row.push_back(Cell::of_text(e.points[p].label));
+          if (std::abs(truth.mean - g.set_deg) > 2.0)
+            notes.push_back(e.id + ", " + node_name(n) + ", point '" + e.points[p].label +
+                            "': the simulated pose gives " + fmt(truth.mean, 2) +
+                            " deg, not the set " + fmt(g.set_deg, 0) +
+                            " deg (check the point's joints and the sign)");
+          t.rows.push_back(row);
+          pl.x.push_back(g.set_deg);
+          auto minus_set = [&](const Cell& c) {
+            Cell d = c;
+            d.mean -= g.set_deg;
+            return d;
+          };
+          pb.push_back(minus_set(row[1]));
+          pa.push_back(minus_set(row[2]));
+          ob.push_back(minus_set(row[3]));
+          oa.push_back(minus_set(row[4]));
+        }
+        if (t.rows.empty()) continue;
+        pl.series.push_back(series_of("paper before", "kv:", pb));
+        pl.series.push_back(series_of("paper after", "k^:", pa));
+        pl.series.push_back(series_of("ours before (Mahony)", "o--", ob));
+        pl.series.push_back(series_of("ours after (Mahony-EKF)", "s-", oa));
+        out.tables.push_back(t);
+        out.plots.push_back(pl);
+      }
+      break;
+    }
+    case Kind::kTracking: {
+      out.description =
+          "Free, smooth random motion of all five joints. The paper (Fig. 8) shows the live 3D arm "
+          "qualitatively, with no numbers. Ours: the total rotation error of each node's q_WS and "
+          "its heading / inclination split, and the elbow-flexion error of the master's joint "
+          "angles (the paper's Euler-angle differences, and from the relative rotation).";
+      const auto rs = point_runs(runs, ei, 0);
+      Table t;
+      t.id = e.id;
+      t.title = "Fig. 8, arm tracking: attitude errors [deg]";
+      t.caption = "RMS over the scoring window; mean ± std over seeds";
+      t.columns = {"quantity", "paper", "before (Mahony)", "after (Mahony-EKF)"};
+      for (int n = 0; n < 2; ++n)
+        for (int q = 0; q < 3; ++q) {
+          const char* qn[3] = {"total", "heading", "inclination"};
+          std::vector<Cell> row = {Cell::of_text(std::string(node_name(n)) + " " + qn[q] + " RMS"),
+                                   Cell::of_text("qualitative")};
+          for (int m = 0; m < 2; ++m)
+            row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+              const NodeScore& s = r.result.node[n][m];
+              return deg(q == 0 ? s.total.rms() : q == 1 ? s.heading.rms() : s.inclination.rms());
+            })));
+          t.rows.push_back(row);
+        }
+      out.tables.push_back(t);
+      Table j;
+      j.id = e.id + "_joints";
+      j.title = "Fig. 8, arm tracking: joint angles from the master [deg]";
+      j.caption = "RMS error against the true joint angle, after correction; mean ± std over seeds";
+      j.columns = {"joint", "paper", "the paper's way (Euler-angle differences)",
+                   "from the relative rotation"};
+      for (int k = 0; k < 2; ++k) {
+        std::vector<Cell> row = {Cell::of_text(k == 0 ? "elbow flexion" : "forearm pronation"),
+                                 Cell::of_text("qualitative")};
+        for (int w = 0; w < 2; ++w)
+          row.push_back(Cell::of_values(
+              collect(rs, [&](const RunRecord& r) { return deg(r.result.joint[w][k].rms()); })));
+        j.rows.push_back(row);
+      }
+      out.tables.push_back(j);
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace armtwin::experiments::suite

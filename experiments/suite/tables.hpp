@@ -1,0 +1,70 @@
+// The suite's tables in the paper's layout: the paper's values beside ours (mean ± standard
+// deviation over the Monte Carlo seeds), as Markdown, CSV, HTML and JSON.
+#pragma once
+
+#include "experiments/suite/suite.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace armtwin::experiments::suite {
+
+// A number over seeds (mean, sample standard deviation, count) or a text.
+struct Cell {
+  bool numeric = false;
+  std::string text;
+  double mean = 0.0, std = 0.0;
+  int n = 0;
+  int digits = 2;
+  std::vector<double> values;  // one per seed
+
+  static Cell of_text(std::string t);
+  static Cell of_value(double v, int digits = 2);  // a single value (the paper's)
+  static Cell of_values(const std::vector<double>& v, int digits = 2);
+  std::string str() const;  // "1.23 ± 0.04", "1.23", or the text
+  nlohmann::json json() const;
+};
+
+struct Table {
+  std::string id;       // file stem: tables/<id>.csv
+  std::string title;    // "Table 1: offset angle ..."
+  std::string caption;  // how ours is measured
+  std::vector<std::string> columns;
+  std::vector<std::vector<Cell>> rows;
+
+  std::string markdown() const;
+  std::string csv() const;  // numeric cells as mean and std columns
+  std::string html() const;
+  nlohmann::json json() const;
+};
+
+// A summary plot drawn by experiments/report/plots.py ("lines" job).
+struct LinePlot {
+  std::string png;  // relative to the output directory
+  std::string title, xlabel, ylabel;
+  std::vector<double> x;
+  std::vector<std::string> xticklabels;
+  struct Series {
+    std::string label, style;  // matplotlib format, e.g. "o-", "s--"
+    std::vector<double> y, yerr;
+  };
+  std::vector<Series> series;
+  nlohmann::json json() const;
+};
+
+struct ExperimentTables {
+  size_t experiment = 0;
+  std::string description;  // how the experiment is run and scored (HTML-safe text)
+  std::vector<Table> tables;
+  std::vector<LinePlot> plots;
+};
+
+// Builds an experiment's tables and summary plots from its runs; warnings go into `notes`.
+ExperimentTables make_tables(const SuiteDefinition& def, size_t experiment,
+                             const std::vector<RunRecord>& runs, std::vector<std::string>& notes);
+
+std::string html_escape(const std::string& s);
+
+}  // namespace armtwin::experiments::suite

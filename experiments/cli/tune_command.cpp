@@ -96,6 +96,7 @@ void register_tune_commands(CLI::App& app,
       std::string stream;
       double seconds = 5.0;
       int jobs = 2;
+      int score_every = 1;
     };
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand(
@@ -107,12 +108,16 @@ void register_tune_commands(CLI::App& app,
         ->check(CLI::ExistingFile);
     sub->add_option("--seconds", o->seconds, "How long to measure")->capture_default_str();
     sub->add_option("-j,--jobs", o->jobs, "Threads")->capture_default_str();
+    sub->add_option("--score-every", o->score_every, "Score every n-th tick (1: all)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     add(sub, [o] {
       const SensorStream s = load_stream(o->stream);
       const std::array<fusion::MahonyEkfParams<float>, 2> p{s.node[0].params, s.node[1].params};
       StreamScoreOptions so;
       so.method[kBefore] = false;
       so.euler = false;
+      so.score_every = o->score_every;
       std::atomic<int64_t> done{0};
       const auto t0 = std::chrono::steady_clock::now();
       const auto until = t0 + std::chrono::duration<double>(o->seconds);

@@ -64,6 +64,7 @@ struct StreamScoreOptions {
   bool method[2] = {true, true};  // kBefore, kAfter
   bool euler = true;              // per-angle errors and drift
   bool quaternion = true;         // total, heading, inclination
+  int score_every = 1;  // score only ticks k with k % score_every == 0 (1: all, as the runner)
 };
 
 using StreamScore = std::array<std::array<NodeScore, 2>, 2>;  // [node][method], as RunResult::node

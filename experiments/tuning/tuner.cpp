@@ -505,6 +505,8 @@ TuneDefinition load_tune_definition(const std::string& path) {
     o.w_heading_rms = r.number("heading_rms", 0.0);
     o.w_inclination_rms = r.number("inclination_rms", 0.0);
     o.w_worst = r.number("worst", 0.0);
+    o.score_every = static_cast<int>(r.integer("score_every", 1));
+    if (o.score_every < 1) r.fail("score_every", "must be at least 1");
     for (const char* k : {"total_rms", "heading_rms", "inclination_rms", "worst"})
       if (r.number(k, 0.0) < 0) r.fail(k, "weights must not be negative");
     const auto nodes = r.strings("nodes", std::vector<std::string>{"upper_arm", "forearm"});
@@ -691,6 +693,7 @@ std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
   so.method[0] = def.objective.method == kBefore;
   so.method[1] = def.objective.method == kAfter;
   so.euler = false;
+  so.score_every = def.objective.score_every;
   const size_t ns = streams.size();
   std::vector<StreamMetrics> m(points.size() * ns);
   parallel_for(m.size(), jobs, [&](size_t k) {

@@ -46,6 +46,7 @@ struct ObjectiveSpec {
   // Weights of the components [1/deg]: mean over nodes of the RMS total, heading and inclination
   // errors, and the worst (largest) total error of any scored tick and node.
   double w_total_rms = 1.0, w_heading_rms = 0.0, w_inclination_rms = 0.0, w_worst = 0.0;
+  int score_every = 1;  // score every n-th tick of the window (faster; 1 = exactly the runner's)
 };
 
 struct StreamMetrics {

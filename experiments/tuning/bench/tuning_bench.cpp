@@ -1,8 +1,8 @@
 // Fusion-only evaluations of a recorded stream: the tuner's inner loop. The figure that matters
 // is evaluations per minute of a 60 s, 1 kHz, two-node stream on 2 cores (target >= 10,000):
-// this benchmark runs one evaluation per iteration per thread; evaluations/minute =
-// threads * 60 / (real time per iteration). The stream is synthetic-free: it is recorded from
-// experiments/scenarios/static.toml (60 s) on first use, cached in the build tree.
+// one evaluation per iteration; on an idle machine evaluations/minute on 2 cores is about
+// 2 * 60 s / (CPU time per iteration). The stream is recorded from experiments/scenarios/
+// static.toml (60 s, both nodes) on first use and cached in the working directory.
 #include "experiments/runner/sensor_stream.hpp"
 #include "experiments/tuning/tuner.hpp"
 
@@ -25,6 +25,8 @@ const SensorStream& stream() {
   return s;
 }
 
+// kEvery: score every n-th tick (1: as the runner; 10: the fusion at 1 kHz, scoring at 100 Hz).
+template <int kEvery>
 void BM_EvaluateAfterTotal(benchmark::State& st) {
   const SensorStream& s = stream();
   const std::array<armtwin::fusion::MahonyEkfParams<float>, 2> p{s.node[0].params,
@@ -32,6 +34,7 @@ void BM_EvaluateAfterTotal(benchmark::State& st) {
   StreamScoreOptions so;
   so.method[kBefore] = false;
   so.euler = false;
+  so.score_every = kEvery;
   for (auto _ : st) {
     auto r = evaluate_stream(s, p, so);
     benchmark::DoNotOptimize(r);
@@ -39,12 +42,18 @@ void BM_EvaluateAfterTotal(benchmark::State& st) {
   st.counters["evals_per_min"] =
       benchmark::Counter(60.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_EvaluateAfterTotal)
+BENCHMARK_TEMPLATE(BM_EvaluateAfterTotal, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Threads(1)
+    ->Threads(2);
+BENCHMARK_TEMPLATE(BM_EvaluateAfterTotal, 10)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Threads(1)
     ->Threads(2);
 
+template <int kEvery>
 void BM_EvaluateBeforeTotal(benchmark::State& st) {
   const SensorStream& s = stream();
   const std::array<armtwin::fusion::MahonyEkfParams<float>, 2> p{s.node[0].params,
@@ -52,6 +61,7 @@ void BM_EvaluateBeforeTotal(benchmark::State& st) {
   StreamScoreOptions so;
   so.method[kAfter] = false;
   so.euler = false;
+  so.score_every = kEvery;
   for (auto _ : st) {
     auto r = evaluate_stream(s, p, so);
     benchmark::DoNotOptimize(r);
@@ -59,7 +69,12 @@ void BM_EvaluateBeforeTotal(benchmark::State& st) {
   st.counters["evals_per_min"] =
       benchmark::Counter(60.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_EvaluateBeforeTotal)
+BENCHMARK_TEMPLATE(BM_EvaluateBeforeTotal, 1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Threads(1)
+    ->Threads(2);
+BENCHMARK_TEMPLATE(BM_EvaluateBeforeTotal, 10)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Threads(1)

@@ -101,18 +101,29 @@ nlohmann::json Cell::json() const {
   return {{"mean", mean}, {"std", std}, {"n", n}, {"values", values}};
 }
 
+namespace {
+std::string md_cell(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    if (c == '|') o += '\\';
+    o += c;
+  }
+  return o;
+}
+}  // namespace
+
 std::string Table::markdown() const {
   std::ostringstream o;
   o << "### " << title << "\n\n";
   if (!caption.empty()) o << caption << "\n\n";
   o << "|";
-  for (const auto& c : columns) o << " " << c << " |";
+  for (const auto& c : columns) o << " " << md_cell(c) << " |";
   o << "\n|";
   for (size_t i = 0; i < columns.size(); ++i) o << "---|";
   o << "\n";
   for (const auto& r : rows) {
     o << "|";
-    for (const auto& c : r) o << " " << c.str() << " |";
+    for (const auto& c : r) o << " " << md_cell(c.str()) << " |";
     o << "\n";
   }
   return o.str();
@@ -180,7 +191,8 @@ std::string html_escape(const std::string& s) {
 
 std::string Table::html() const {
   std::ostringstream o;
-  o << "<table id=\"" << html_escape(id) << "\">\n<caption><b>" << html_escape(title) << "</b>";
+  o << "<table id=\"table-" << html_escape(id) << "\">\n<caption><b>" << html_escape(title)
+    << "</b>";
   if (!caption.empty()) o << "<br><small>" << html_escape(caption) << "</small>";
   o << "</caption>\n<tr>";
   for (const auto& c : columns) o << "<th>" << html_escape(c) << "</th>";

@@ -1,6 +1,7 @@
 #include "experiments/cli/commands.hpp"
 
 #include "experiments/cli/log_command.hpp"
+#include "experiments/cli/render_command.hpp"
 #include "experiments/cli/run_command.hpp"
 #include "experiments/cli/truth_command.hpp"
 #include "experiments/scenario/scenario.hpp"
@@ -48,6 +49,7 @@ std::string default_scenario_dir() {
 void register_commands(CLI::App& app) {
   register_log_commands(app, add);
   register_run_command(app, add);
+  register_render_command(app, add);
   {
     auto opts = std::make_shared<TruthOptions>();
     auto* sub = app.add_subcommand(

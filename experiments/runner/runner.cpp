@@ -1,6 +1,7 @@
 #include "experiments/runner/runner.hpp"
 
 #include "sim/truth/truth_generator.hpp"
+#include "sim/truth/truth_io.hpp"
 
 #include <unistd.h>
 #include <chrono>
@@ -258,6 +259,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   RigMoveTracker moves(rc.settle_band_rad);
 
   std::optional<AtomicFile> series;
+  std::optional<sim::TruthCsvWriter> truth_csv;  // decimated like series.csv
   if (!out.dir.empty()) {
     std::filesystem::create_directories(out.dir);
     series.emplace(out.dir + "/series.csv");
@@ -265,7 +267,14 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
     for (const char* n : {"ua", "fa"})
       for (const char* what : {"true", "before", "after"})
         for (const char* a : kAngleKeys) std::fprintf(series->get(), ",%s_%s_%s_deg", n, what, a);
-    std::fputs(",elbow_true_deg,elbow_paper_deg,elbow_relative_deg\n", series->get());
+    std::fputs(",elbow_true_deg,elbow_paper_deg,elbow_relative_deg", series->get());
+    // The estimates as quaternions too, in the render job's estimate layout (sim/render).
+    for (const char* m : kMethodKeys)
+      for (const char* n : {"ua", "fa"})
+        for (const char* c : {"qw", "qx", "qy", "qz"})
+          std::fprintf(series->get(), ",%s_%s_%s", m, n, c);
+    std::fputs("\n", series->get());
+    truth_csv.emplace(out.dir + "/truth.csv", gen.joint_names());
   }
 
   const int64_t total = gen.total_samples();
@@ -278,6 +287,9 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
     const bool in_window = rc.window.contains(t);
     std::array<std::array<double, 2>, 2> axis_est{};
     std::array<std::array<float, 3>, 2> rpy_before{}, rpy_after{};
+    // [method][node]; NaN until the node runs (Eigen leaves a default quaternion uninitialised).
+    const Eigen::Quaterniond q_nan(std::nan(""), std::nan(""), std::nan(""), std::nan(""));
+    std::array<std::array<Eigen::Quaterniond, 2>, 2> q_out{{{q_nan, q_nan}, {q_nan, q_nan}}};
     bool all_running = true;
     for (int n = 0; n < 2; ++n) {
       const auto& core = system.core(static_cast<sim::Node>(n));
@@ -291,6 +303,8 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
                                                               o.q_mahony_WS[2], o.q_mahony_WS[3]),
                                            from_rpy(o.rpy_ekf)};
       const float* rpy[2] = {o.rpy_mahony, o.rpy_ekf};
+      q_out[0][n] = q_est[0];
+      q_out[1][n] = q_est[1];
       for (int m = 0; m < 2; ++m) {
         for (int a = 0; a < 3; ++a) {
           if (m == 0)
@@ -341,9 +355,16 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
         for (int a = 0; a < 3; ++a)
           std::fprintf(f, ",%.5f", all_running ? rpy_after[n][a] * kRadToDeg : std::nan(""));
       }
-      std::fprintf(f, ",%.5f,%.5f,%.5f\n",
+      std::fprintf(f, ",%.5f,%.5f,%.5f",
                    i_elbow >= 0 ? s.q_joint[i_elbow] * kRadToDeg : std::nan(""),
                    elbow_paper * kRadToDeg, elbow_rel * kRadToDeg);
+      for (int m = 0; m < 2; ++m)
+        for (int n = 0; n < 2; ++n) {
+          const Eigen::Quaterniond& q = q_out[m][n];
+          std::fprintf(f, ",%.7f,%.7f,%.7f,%.7f", q.w(), q.x(), q.y(), q.z());
+        }
+      std::fputc('\n', f);
+      truth_csv->write(s);
     }
     ++k;
     if (out.progress && total > 0) {
@@ -364,6 +385,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
 
   if (!out.dir.empty()) {
     series->commit();
+    truth_csv->commit();
     nlohmann::json j = r.to_json();
     j["revision"] = out.revision.empty() ? project_revision() : out.revision;
     j["scenario_file"] = sc.path;

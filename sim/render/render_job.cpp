@@ -90,14 +90,21 @@ std::vector<EstimateRow> read_estimate_csv(const std::string& path, const std::s
     EstimateRow r;
     const double t = at(t_col);
     r.t_ns = seconds ? std::llround(t * 1e9) : static_cast<int64_t>(std::llround(t));
+    bool no_estimate = false;
     for (int n = 0; n < kNodeCount; ++n) {
       Eigen::Quaterniond q(at(q_col[n][0]), at(q_col[n][1]), at(q_col[n][2]), at(q_col[n][3]));
+      // A run writes NaN while a node is still booting or calibrating: no ghost there.
+      if (q.coeffs().array().isNaN().all()) {
+        no_estimate = true;
+        continue;
+      }
       if (!(q.norm() > 0.5 && q.norm() < 1.5))
         throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " + prefix + node[n] +
                                  "_q* is not a unit quaternion (norm " + std::to_string(q.norm()) +
                                  ")");
       r.q_WS[n] = q.normalized();
     }
+    if (no_estimate) continue;
     if (!rows.empty() && r.t_ns < rows.back().t_ns)
       throw std::runtime_error(path + ":" + std::to_string(line_no) + ": time goes backwards");
     rows.push_back(r);

@@ -1,0 +1,79 @@
+#include "experiments/cli/render_command.hpp"
+
+#include "experiments/scenario/scenario.hpp"
+#include "sim/render/render_job.hpp"
+
+#include <filesystem>
+#include <memory>
+
+namespace armtwin::experiments::cli {
+
+void register_render_command(CLI::App& app,
+                             std::function<void(CLI::App*, std::function<int()>)> add) {
+  struct Opts {
+    std::string input, out, method = "after";
+    int every = 4;
+    bool no_mp4 = false, no_frames = false;
+    double still_s = -1.0;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* sub = app.add_subcommand(
+      "render",
+      "Render a run directory (from `armtwin run`: the true arm, with the firmware's estimate as a "
+      "translucent ghost) or a truth CSV (from `armtwin truth`) offscreen: PNG frames and an MP4.");
+  sub->add_option("input", o->input,
+                  "Run directory (truth.csv, series.csv, scenario.toml) or a truth CSV")
+      ->required()
+      ->check(CLI::ExistingPath);
+  sub->add_option("-o,--out", o->out, "Output directory (default: <run>/render or beside the CSV)");
+  sub->add_option("--method", o->method,
+                  "Estimate drawn as the ghost: after (Mahony-EKF) or before (Mahony)")
+      ->check(CLI::IsMember({"after", "before"}))
+      ->capture_default_str();
+  sub->add_option("--every", o->every,
+                  "One frame every N rows of the truth CSV (a run's is 100 Hz)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_flag("--no-mp4", o->no_mp4, "Write PNG frames only");
+  sub->add_flag("--no-frames", o->no_frames, "Write the MP4 only");
+  sub->add_option("--still", o->still_s, "Instead, write one PNG (still.png) at this time [s]");
+  add(sub, [o] {
+    namespace fs = std::filesystem;
+    sim::render::RenderJob job;
+    job.every_n = o->every;
+    job.mp4 = !o->no_mp4;
+    job.png_frames = !o->no_frames;
+    if (fs::is_directory(o->input)) {
+      const fs::path dir(o->input);
+      job.truth_csv = (dir / "truth.csv").string();
+      job.estimate_csv = (dir / "series.csv").string();
+      job.estimate_prefix = o->method + "_";
+      job.out_dir = o->out.empty() ? (dir / "render").string() : o->out;
+      // The run's own scene: mounts, rig axis, the subject's URDF.
+      const Scenario sc = load_scenario((dir / "scenario.toml").string());
+      job.scene = sc.truth.scene_options;
+      job.rig = sc.truth.rig;
+      job.arm_urdf = sc.truth.arm_urdf_path;
+    } else {
+      job.truth_csv = o->input;
+      job.out_dir =
+          o->out.empty() ? (fs::path(o->input).parent_path() / "render").string() : o->out;
+    }
+    if (o->still_s >= 0) {
+      const std::string png = job.out_dir + "/still.png";
+      fs::create_directories(job.out_dir);
+      sim::render::render_still(job, o->still_s, png);
+      std::printf("wrote %s\n", png.c_str());
+      return 0;
+    }
+    const auto r = sim::render::run_render_job(job);
+    std::printf("rendered %lld frames in %.2f s (%.1f fps)\n", static_cast<long long>(r.frames),
+                r.render_seconds, r.render_seconds > 0 ? r.frames / r.render_seconds : 0.0);
+    if (!r.frames_dir.empty()) std::printf("wrote %s/\n", r.frames_dir.c_str());
+    if (!r.mp4_path.empty())
+      std::printf("wrote %s (%.1f fps video)\n", r.mp4_path.c_str(), r.video_fps);
+    return 0;
+  });
+}
+
+}  // namespace armtwin::experiments::cli

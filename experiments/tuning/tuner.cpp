@@ -796,14 +796,24 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   // Sensitivity: one parameter at a time through the optimum, the others held; journaled too.
   std::vector<std::vector<double>> sens;
   std::vector<size_t> sens_dim;
-  for (size_t d = 0; d < def.params.size(); ++d)
-    for (int k = 0; k < def.sensitivity_points; ++k) {
+  for (size_t d = 0; d < def.params.size(); ++d) {
+    // An interval of the unit cube around the optimum, shifted inside the bounds, plus the
+    // optimum itself.
+    const double span = def.sensitivity_span;
+    const double lo = std::clamp(best.u[d] - span, 0.0, std::max(0.0, 1.0 - 2.0 * span));
+    const double hi = std::min(1.0, lo + 2.0 * span);
+    std::vector<double> us{best.u[d]};
+    for (int k = 0; k < def.sensitivity_points; ++k)
+      us.push_back(lo + (hi - lo) * k / (def.sensitivity_points - 1));
+    std::sort(us.begin(), us.end());
+    us.erase(std::unique(us.begin(), us.end()), us.end());
+    for (double x : us) {
       std::vector<double> u = best.u;
-      const double t = -1.0 + 2.0 * k / (def.sensitivity_points - 1);
-      u[d] = std::clamp(best.u[d] + t * def.sensitivity_span, 0.0, 1.0);
+      u[d] = x;
       sens.push_back(u);
       sens_dim.push_back(d);
     }
+  }
   std::vector<std::vector<double>> todo;
   for (const auto& u : sens)
     if (!journal.find(u)) todo.push_back(u);

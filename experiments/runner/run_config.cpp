@@ -97,6 +97,7 @@ RunConfig load_run_config(const Scenario& sc) {
     const double calib = f->quantity("calibration", Dimension::kTime, fw.calibration_ticks * 1e-3);
     if (calib < 0) f->fail("calibration", "must not be negative");
     fw.calibration_ticks = static_cast<uint32_t>(std::lround(calib * 1e3));
+    fw.level_accel_calibration = f->boolean("level_calibration", fw.level_accel_calibration);
     f->finish();
   }
   sys.node[1].firmware = fw;

@@ -19,7 +19,8 @@ struct RunConfig {
 //   [sensors.upper_arm.icm20602] etc.: one node's chip on top of those;
 //   [fusion]: kp, ki, declination (default: the scenario field's), use_magnetometer,
 //             ekf_q (rad^2/s, three numbers), ekf_r0 (rad^2), r_accel_gain, r_accel_deadzone,
-//             calibration (static period, time);
+//             calibration (static period, time), level_calibration (the node lies level at
+//             power-up: its horizontal specific force is taken as accelerometer offset);
 //   [scoring]: window = ["10 s", "15 s"], settle_band (angle).
 RunConfig load_run_config(const Scenario& sc);
 

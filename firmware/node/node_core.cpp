@@ -60,7 +60,7 @@ void NodeCore::update() {
   }
   for (int i = 0; i < 3; ++i) {
     sample_.omega_S[i] = imu_raw_.omega_S[i] - gyro_bias_[i];
-    sample_.f_S[i] = imu_raw_.f_S[i];
+    sample_.f_S[i] = imu_raw_.f_S[i] - accel_offset_[i];
   }
   using V = fusion::Vec3<Real>;
   fusion_.update(V(sample_.omega_S[0], sample_.omega_S[1], sample_.omega_S[2]),
@@ -94,6 +94,13 @@ void NodeCore::finish_calibration() {
     gyro_bias_[i] = static_cast<Real>(sum_gyro_[i]) / n * gyro_scale;
     f_mean[i] = static_cast<Real>(sum_accel_[i]) / n * accel_scale;
     if (calib_mag_n_ > 0) m_mean[i] = sum_mag_[i] / static_cast<Real>(calib_mag_n_);
+  }
+  if (params_.level_accel_calibration) {
+    // Lying level, the sensor should read (0, 0, g): what it reads across is offset.
+    accel_offset_[0] = f_mean[0];
+    accel_offset_[1] = f_mean[1];
+    f_mean[0] = Real(0);
+    f_mean[1] = Real(0);
   }
   // Level start: the first fusion update with the static means initialises Mahony's attitude
   // from gravity and the field (yaw = 0 without a magnetometer) and the EKF from Mahony.

@@ -20,6 +20,10 @@ struct NodeParams {
   Real dt_s = Real(0.001);            // loop period [s]
   uint32_t tick_us = 1000;            // loop period [us]
   uint32_t calibration_ticks = 1000;  // static zero-drift period after power-up [ticks]
+  // The paper's level power-up taken at its word: the node lies level during calibration, so the
+  // horizontal part of the mean specific force is accelerometer offset and is subtracted from
+  // then on. Wrong if the node is not level at power-up, hence off by default.
+  bool level_accel_calibration = false;
 };
 
 enum class NodePhase : uint8_t {
@@ -100,6 +104,7 @@ class NodeCore {
   uint32_t calib_mag_n_ = 0;
   Real sum_mag_[3] = {};
   Real gyro_bias_[3] = {};
+  Real accel_offset_[3] = {};  // level calibration: x, y offsets [m/s^2]; z stays 0
 };
 
 }  // namespace armtwin::firmware::node

@@ -146,3 +146,27 @@ TEST(RunConfig, GivenUnknownSensorKeyWhenLoadedThenErrorNamesItsLine) {
 
 }  // namespace
 }  // namespace armtwin::experiments
+
+namespace armtwin::experiments {
+namespace {
+
+// GIVEN the default chips (accelerometer turn-on offsets of 25 mg, 1 sigma) on the level arm,
+// WHEN the nodes calibrate level at power-up, THEN the tilt error is the scale, misalignment and
+// noise floor, not the offset's atan(25 mg / 1 g) = 1.4 deg; without it the offset shows.
+TEST(Runner, GivenAccelOffsetsWhenLevelCalibratedThenTiltErrorWithinHalfDegree) {
+  const Scenario off = static_scenario("", 3.0);
+  const Scenario on = static_scenario("[fusion]\nlevel_calibration = true\n", 3.0);
+  const RunResult r_off = run_scenario(off, load_run_config(off), RunOutputs{});
+  const RunResult r_on = run_scenario(on, load_run_config(on), RunOutputs{});
+  double worst_off = 0;
+  for (int n = 0; n < 2; ++n) {
+    for (int m = 0; m < 2; ++m) {
+      EXPECT_LT(r_on.node[n][m].inclination.max_abs() * kRadToDeg, 0.5) << n << m;
+      worst_off = std::max(worst_off, r_off.node[n][m].inclination.max_abs() * kRadToDeg);
+    }
+  }
+  EXPECT_GT(worst_off, 1.0);  // seed 3's offsets tilt at least one node by over a degree
+}
+
+}  // namespace
+}  // namespace armtwin::experiments

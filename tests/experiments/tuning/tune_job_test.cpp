@@ -1,0 +1,141 @@
+// The whole tuning job on a short recorded scenario: shards merged give exactly the unsharded
+// files, a rerun resumes from the journal, and best.toml is a [fusion] table the runner reads.
+#include "experiments/tuning/tuner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace armtwin::experiments::tuning {
+namespace {
+
+std::string dir() {
+  const auto d = std::filesystem::temp_directory_path() / "armtwin_tune_job_test";
+  return d.string();
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  std::filesystem::create_directories(dir());
+  const std::string p = dir() + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TuneDefinition definition() {
+  const std::string sc = write("bend.toml", R"(
+[scenario]
+name = "bend"
+seed = 4
+[truth]
+scene = "arm"
+[motion]
+kind = "elbow_ramp"
+rate = "60 deg/s"
+from = "0 deg"
+to = "45 deg"
+hold_before = "1.4 s"
+hold_after = "0.5 s"
+[scoring]
+window = ["1.3 s", "10 s"]
+)");
+  const std::string def = write("def.toml", R"(
+[tune]
+name = "bend"
+seed = 3
+sensitivity_points = 5
+[objective]
+method = "after"
+total_rms = 1.0
+worst = 0.2
+[search]
+grid = 3
+max_evals = 24
+[[param]]
+key = "kp"
+min = 0.05
+max = 10.0
+log = true
+[[param]]
+key = "ekf_r0.pitch"
+min = 1e-6
+max = 1e-1
+log = true
+[[train]]
+scenario = ")" + sc + R"("
+seeds = [4, 5]
+[[held_out]]
+scenario = ")" + sc + R"("
+seeds = [6]
+)");
+  return load_tune_definition(def);
+}
+
+TEST(TuneJob, GivenTwoShardsWhenMergedThenBestTraceAndScoresEqualTheUnshardedRun) {
+  std::filesystem::remove_all(dir());
+  const TuneDefinition def = definition();
+  ASSERT_EQ(def.train.size(), 2u);
+  TuneOptions o;
+  o.plot = false;
+  o.quiet = true;
+  o.stream_dir = dir() + "/streams";
+  o.out_dir = dir() + "/whole";
+  const TuneReport whole = run_tune(def, o);
+  EXPECT_LE(whole.train_best,
+            whole.train_default);  // the defaults are one admissible point... or better
+  for (int i = 0; i < 2; ++i) {
+    TuneDefinition d = def;
+    d.search.shard_index = i;
+    d.search.shard_count = 2;
+    TuneOptions so = o;
+    so.out_dir = dir() + "/shard" + std::to_string(i);
+    EXPECT_FALSE(run_tune(d, so).result.complete);
+  }
+  TuneOptions mo = o;
+  mo.out_dir = dir() + "/merged";
+  mo.merge_dirs = {dir() + "/shard0", dir() + "/shard1"};
+  const TuneReport merged = run_tune(def, mo);
+  EXPECT_EQ(merged.result.evaluated, whole.result.evaluated - 9);  // the 3 x 3 grid came merged
+  for (const char* f : {"best.toml", "trace.csv", "scores.csv", "sensitivity.csv", "journal.tsv"})
+    EXPECT_EQ(slurp(dir() + "/merged/" + f), slurp(dir() + "/whole/" + f)) << f;
+
+  // A rerun replays the journal: nothing new is evaluated, the same best comes out.
+  const TuneReport again = run_tune(def, o);
+  EXPECT_EQ(again.result.evaluated, 0);
+  EXPECT_EQ(again.best_values, whole.best_values);
+
+  // best.toml is a [fusion] table: applied to a run it sets the tuned values (float-rounded).
+  RunConfig rc;
+  apply_fusion_file(dir() + "/whole/best.toml", rc);
+  for (int n = 0; n < 2; ++n) {
+    EXPECT_FLOAT_EQ(rc.system.node[n].firmware.fusion.mahony.kp,
+                    static_cast<float>(whole.best_values[0]));
+    EXPECT_FLOAT_EQ(rc.system.node[n].firmware.fusion.ekf.r0_rad2[1],
+                    static_cast<float>(whole.best_values[1]));
+  }
+}
+
+TEST(TuneJob, GivenABadDefinitionWhenLoadedThenTheErrorNamesFileLineAndKey) {
+  const std::string p = write("bad.toml",
+                              "[[param]]\nkey = \"kq\"\nmin = 0\nmax = 1\n"
+                              "[[train]]\nscenario = \"x.toml\"\n");
+  try {
+    (void)load_tune_definition(p);
+    FAIL() << "accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.file(), p);
+    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.key(), "param[0].key");
+  }
+}
+
+}  // namespace
+}  // namespace armtwin::experiments::tuning

@@ -60,8 +60,8 @@ def wrap180(d):
 
 
 def robust_ylim(ax, t, ys, window):
-    """Limits from the scored window (else everything after the first second of estimates), so a
-    start-up transient does not flatten the rest of the plot."""
+    """Limits from everything after the first second of estimates, so the start-up transient
+    does not flatten the rest of the plot (the window is only shaded)."""
     vals = []
     t0 = None
     for y in ys:
@@ -74,9 +74,7 @@ def robust_ylim(ax, t, ys, window):
         for ti, v in zip(t, y):
             if math.isnan(v):
                 continue
-            if window and not (window[0] <= ti < window[1]):
-                continue
-            if not window and t0 is not None and ti < t0 + 1.0:
+            if t0 is not None and ti < t0 + 1.0:
                 continue
             vals.append(v)
     if not vals:

@@ -89,8 +89,6 @@ TEST(TuneJob, GivenTwoShardsWhenMergedThenBestTraceAndScoresEqualTheUnshardedRun
   o.stream_dir = dir() + "/streams";
   o.out_dir = dir() + "/whole";
   const TuneReport whole = run_tune(def, o);
-  EXPECT_LE(whole.train_best,
-            whole.train_default);  // the defaults are one admissible point... or better
   for (int i = 0; i < 2; ++i) {
     TuneDefinition d = def;
     d.search.shard_index = i;

@@ -648,9 +648,23 @@ SensorStream record_scenario_stream(const std::string& scenario_path, std::optio
 
 namespace {
 
+// <stem>[_seed<n>]_<FNV-1a of the scenario text>.stream: an edited scenario records anew.
 std::string stream_file_name(const StreamRef& r) {
-  const std::string stem = std::filesystem::path(r.scenario_path).stem().string();
-  return stem + (r.seed_given ? "_seed" + std::to_string(r.seed) : "") + ".stream";
+  std::ifstream in(r.scenario_path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char hash[20];
+  std::snprintf(hash, sizeof hash, "%08llx", static_cast<unsigned long long>(h & 0xffffffffull));
+  std::string name = std::filesystem::path(r.scenario_path).stem().string();
+  if (r.seed_given) {
+    name += "_seed";
+    name += std::to_string(r.seed);
+  }
+  name += '_';
+  name += hash;
+  name += ".stream";
+  return name;
 }
 
 std::vector<SensorStream> streams_for(const std::vector<StreamRef>& refs, const std::string& dir,
@@ -899,7 +913,9 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
     std::printf("  train:    %.6g (defaults %.6g)\n", rep.train_best, rep.train_default);
     if (!held.empty())
       std::printf("  held-out: %.6g (defaults %.6g)%s\n", rep.held_out_best, rep.held_out_default,
-                  rep.held_out_best > rep.train_best * 1.5 ? "  <- much worse: over-fitting?" : "");
+                  rep.held_out_best > rep.held_out_default
+                      ? "  <- worse than the defaults on held-out data: over-fitting"
+                      : "");
     std::printf("wrote %s, trace.csv, sensitivity.csv/.png, scores.csv, journal.tsv in %s\n",
                 rep.best_file.c_str(), out.c_str());
   }

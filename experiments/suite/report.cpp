@@ -117,7 +117,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
   for (size_t k = 0; k < tabs.size(); ++k) {
     const auto& et = tabs[k];
     const Experiment& e = def.experiments[et.experiment];
-    all_md += "## " + e.title + "\n\n" + et.description + "\n\n";
+    all_md += "## " + e.title + "\n\n" + et.description + "\n\n**" + et.headline + "**\n\n";
     for (const auto& t : et.tables) {
       write_text(out + "/tables/" + t.id + ".md", t.markdown());
       write_text(out + "/tables/" + t.id + ".csv", t.csv());
@@ -220,7 +220,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
        "summary.json</a> (keys: docs/suite.md, run metrics: docs/metrics.md).</p>\n<ul>\n";
   for (size_t k = 0; k < tabs.size(); ++k) {
     const Experiment& e = def.experiments[tabs[k].experiment];
-    h << "<li><a href=\"#" << html_escape(e.id) << "\">" << html_escape(e.title) << "</a></li>\n";
+    h << "<li><a href=\"#" << html_escape(e.id) << "\">" << html_escape(e.title)
+      << "</a>: " << html_escape(tabs[k].headline) << "</li>\n";
   }
   if (!notes.empty()) h << "<li><a href=\"#notes\">Notes and gaps</a></li>\n";
   h << "</ul>\n";
@@ -264,6 +265,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     ej["id"] = e.id;
     ej["title"] = e.title;
     ej["description"] = et.description;
+    ej["headline"] = et.headline;
     ej["tables"] = nlohmann::json::array();
     for (const auto& t : et.tables) ej["tables"].push_back(t.json());
     ej["plots"] = in.plots ? exp_plots[k] : std::vector<std::string>{};

@@ -63,6 +63,66 @@ LinePlot::Series series_of(const std::string& label, const std::string& style,
   return s;
 }
 
+double mean_of(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? NAN : s / static_cast<double>(v.size());
+}
+
+// The experiment's result in one line, from the cells of its tables (means over seeds).
+std::string make_headline(const Experiment& e, const ExperimentTables& et) {
+  if (et.tables.empty()) return "";
+  const Table& t = et.tables[0];
+  auto col = [&](size_t c) {
+    std::vector<double> v;
+    for (const auto& r : t.rows)
+      if (c < r.size() && r[c].numeric) v.push_back(r[c].mean);
+    return v;
+  };
+  switch (e.kind) {
+    case Kind::kStatic: {
+      double wb = 0.0, wa = 0.0;
+      for (double x : col(3)) wb = std::max(wb, x);
+      for (double x : col(4)) wa = std::max(wa, x);
+      return "paper: after the EKF every angle within 0.5 deg; ours: largest |error| " +
+             fmt(wb, 2) + " deg before, " + fmt(wa, 2) + " deg after";
+    }
+    case Kind::kRig:
+      return "paper: overshoot before, none after, lower variance after; ours (mean over axes "
+             "and nodes): worst overshoot " +
+             fmt(mean_of(col(9)), 2) + " -> " + fmt(mean_of(col(10)), 2) + " deg, error std " +
+             fmt(mean_of(col(3)), 3) + " -> " + fmt(mean_of(col(4)), 3) + " deg (before -> after)";
+    case Kind::kElbow: {
+      std::vector<double> paper, after;
+      for (const auto& r : t.rows)
+        for (size_t c = 1; c + 1 < r.size(); c += 3) {
+          if (r[c].numeric) paper.push_back(r[c].mean);
+          if (r[c + 1].numeric) after.push_back(r[c + 1].mean);
+        }
+      return "mean offset angle over all rates and angles: paper " + fmt(mean_of(paper), 2) +
+             " deg, ours after " + fmt(mean_of(after), 2) + " deg";
+    }
+    case Kind::kGoniometer: {
+      std::vector<double> d[4];  // |value - set|: paper before, after, ours before, after
+      for (const auto& tb : et.tables)
+        for (const auto& r : tb.rows)
+          for (int k = 0; k < 4; ++k)
+            if (r[static_cast<size_t>(k + 1)].numeric)
+              d[k].push_back(std::abs(r[static_cast<size_t>(k + 1)].mean - r[0].mean));
+      return "mean |measured - set|: paper " + fmt(mean_of(d[0]), 2) + " -> " +
+             fmt(mean_of(d[1]), 2) + " deg, ours " + fmt(mean_of(d[2]), 2) + " -> " +
+             fmt(mean_of(d[3]), 2) + " deg (before -> after)";
+    }
+    case Kind::kTracking: {
+      const auto a = col(3);
+      if (a.size() < 6) return "";
+      return "paper: qualitative; ours: total attitude error RMS after, upper arm " + fmt(a[0], 2) +
+             " deg, forearm " + fmt(a[3], 2) + " deg";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 Cell Cell::of_text(std::string t) {
@@ -533,6 +593,7 @@ ExperimentTables make_tables(const SuiteDefinition& def, size_t ei,
       break;
     }
   }
+  out.headline = make_headline(e, out);
   return out;
 }
 

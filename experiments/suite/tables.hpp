@@ -59,6 +59,7 @@ struct ExperimentTables {
   std::string description;  // how the experiment is run and scored (HTML-safe text)
   std::vector<Table> tables;
   std::vector<LinePlot> plots;
+  std::string headline;  // one line: the paper's claim against ours (from the tables)
 };
 
 // Builds an experiment's tables and summary plots from its runs; warnings go into `notes`.

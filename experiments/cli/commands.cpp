@@ -3,9 +3,12 @@
 #include "experiments/cli/log_command.hpp"
 #include "experiments/cli/render_command.hpp"
 #include "experiments/cli/run_command.hpp"
+#include "experiments/cli/suite_command.hpp"
 #include "experiments/cli/truth_command.hpp"
+#include "experiments/cli/tune_command.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "models/scene.hpp"
+#include "sim/io/text_io.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -25,31 +28,14 @@ void add(CLI::App* sub, std::function<int()> run) {
   actions()[sub] = std::move(run);
 }
 
-// Writes text to path through a temporary file and a rename.
-void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::filesystem::path p(path);
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
-
-std::string default_scenario_dir() {
-  if (std::filesystem::exists("experiments/scenarios")) return "experiments/scenarios";
-  return std::string(ARMTWIN_SOURCE_DIR) + "/experiments/scenarios";
-}
-
 }  // namespace
 
 void register_commands(CLI::App& app) {
   register_log_commands(app, add);
   register_run_command(app, add);
   register_render_command(app, add);
+  register_suite_command(app, add);
+  register_tune_commands(app, add);
   {
     auto opts = std::make_shared<TruthOptions>();
     auto* sub = app.add_subcommand(
@@ -114,21 +100,30 @@ void register_commands(CLI::App& app) {
       if (o->output.empty()) {
         std::fwrite(xml.data(), 1, xml.size(), stdout);
       } else {
-        write_file_atomically(o->output, xml);
+        sim::io::write_file_atomically(o->output, xml);
         std::printf("wrote %s\n", o->output.c_str());
       }
       return 0;
     });
   }
   {
-    auto o = std::make_shared<MainOptions>();
-    o->scenario_dir = default_scenario_dir();
+    struct MainOpts {
+      std::string out = "out";
+      bool quick = false;
+    };
+    auto o = std::make_shared<MainOpts>();
     auto* sub = app.add_subcommand(
-        "main", "The main job: run every default scenario (experiments/scenarios) and summarise.");
-    sub->add_option("--scenarios", o->scenario_dir, "Directory of scenario files")
-        ->capture_default_str();
-    sub->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
-    add(sub, [o] { return run_main(*o); });
+        "main",
+        "The main job: the paper's experiment suite in its default configuration (as `armtwin "
+        "suite`), report in <out>/suite/index.html.");
+    sub->add_option("--out", o->out, "Output directory")->capture_default_str();
+    sub->add_flag("--short", o->quick, "The suite's short configuration (about 20 s)");
+    add(sub, [o] {
+      suite::SuiteOptions so;
+      so.out_dir = o->out + "/suite";
+      so.short_run = o->quick;
+      return run_suite_and_print(so);
+    });
   }
 }
 

@@ -1,6 +1,7 @@
 #include "experiments/cli/log_command.hpp"
 
 #include "experiments/recordings/log_run.hpp"
+#include "sim/io/text_io.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -38,18 +39,6 @@ nlohmann::json to_json(const LogScore& s) {
           {"duration_s", s.duration_s},
           {"before_correction_mahony", to_json(s.before)},
           {"after_correction_mahony_ekf", to_json(s.after)}};
-}
-
-void write_json(const std::string& path, const nlohmann::json& j) {
-  const std::filesystem::path p(path);
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.dump(2) << '\n';
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
 }
 
 // The BROAD README's figures for the same three trials (RMS total / heading / inclination, deg).
@@ -111,7 +100,7 @@ void register_log_commands(CLI::App& app,
         std::printf("  before correction (Mahony)     %s\n", fmt(s.before).c_str());
         std::printf("  after correction (Mahony-EKF)  %s\n", fmt(s.after).c_str());
       }
-      if (!o->json.empty()) write_json(o->json, to_json(s));
+      if (!o->json.empty()) sim::io::write_file_atomically(o->json, to_json(s).dump(2) + "\n");
       return 0;
     });
   }
@@ -143,7 +132,7 @@ void register_log_commands(CLI::App& app,
                          {"reference_mahony_kp0.74_ki0.0012", to_json(ref.mahony_074)},
                          {"reference_vqf", to_json(ref.vqf)}};
       }
-      if (!json->empty()) write_json(*json, all);
+      if (!json->empty()) sim::io::write_file_atomically(*json, all.dump(2) + "\n");
       return 0;
     });
   }

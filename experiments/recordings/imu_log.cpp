@@ -1,6 +1,7 @@
 #include "experiments/recordings/imu_log.hpp"
 
 #include "experiments/scenario/toml_reader.hpp"
+#include "sim/io/text_io.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -8,31 +9,6 @@
 
 namespace armtwin::experiments {
 namespace {
-
-bool read_line(std::FILE* f, std::string& line) {
-  line.clear();
-  int c;
-  while ((c = std::fgetc(f)) != EOF) {
-    if (c == '\n') return true;
-    if (c != '\r') line.push_back(static_cast<char>(c));
-  }
-  return !line.empty();
-}
-
-void split(std::string_view line, std::vector<std::string_view>& cells) {
-  cells.clear();
-  size_t start = 0;
-  for (;;) {
-    const size_t comma = line.find(',', start);
-    auto cell = line.substr(
-        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
-    while (!cell.empty() && cell.front() == ' ') cell.remove_prefix(1);
-    while (!cell.empty() && cell.back() == ' ') cell.remove_suffix(1);
-    cells.push_back(cell);
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-}
 
 // Quaternion taking NED vectors to ENU: a half turn about (x + y)/sqrt 2.
 const Eigen::Quaterniond kQ_EnuNed(0.0, std::sqrt(0.5), std::sqrt(0.5), 0.0);
@@ -96,10 +72,10 @@ ImuLogReader::ImuLogReader(const std::string& path, const ImuLogFormat& format)
     : path_(path), format_(format) {
   file_ = std::fopen(path.c_str(), "rb");
   if (!file_) throw std::runtime_error(path + ": cannot open the log");
-  if (!read_line(file_, line_))
+  if (!sim::io::read_line(file_, line_))
     throw std::runtime_error(path + ":1: empty file, expected a header row");
   line_no_ = 1;
-  split(line_, cells_);
+  sim::io::split_csv(line_, cells_);
   for (auto c : cells_) header_.emplace_back(c);
   auto find = [&](const std::string& name) {
     for (size_t i = 0; i < header_.size(); ++i)
@@ -126,10 +102,10 @@ void ImuLogReader::fail(const std::string& column, const std::string& why) const
 
 bool ImuLogReader::next(ImuLogSample& out) {
   do {
-    if (!read_line(file_, line_)) return false;
+    if (!sim::io::read_line(file_, line_)) return false;
     ++line_no_;
   } while (line_.empty());
-  split(line_, cells_);
+  sim::io::split_csv(line_, cells_);
   if (cells_.size() != header_.size()) {
     fail(header_.back(), "row has " + std::to_string(cells_.size()) + " cells, the header " +
                              std::to_string(header_.size()));

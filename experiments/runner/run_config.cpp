@@ -9,16 +9,6 @@ namespace {
 
 constexpr const char* kNodeKeys[2] = {"upper_arm", "forearm"};
 
-// The chip loaders have their own error type; rethrow as ours so every message has one shape.
-template <typename F>
-auto chip_params(F&& load) {
-  try {
-    return load();
-  } catch (const sim::sensors::ParamError& e) {
-    throw ScenarioError(e.file(), e.line(), 0, e.key(), e.what());
-  }
-}
-
 }  // namespace
 
 double field_declination_rad(const Eigen::Vector3d& m_W_uT) {
@@ -36,13 +26,11 @@ RunConfig load_run_config(const Scenario& sc) {
     sim::sensors::Ak8975Params mag;
     if (const auto* t = sc.source["sensors"]["icm20602"].as_table()) {
       (void)sensors->sub("icm20602");
-      imu = chip_params(
-          [&] { return sim::sensors::load_icm20602_params(*t, sc.path, imu, "sensors.icm20602"); });
+      imu = sim::sensors::load_icm20602_params(*t, sc.path, imu, "sensors.icm20602");
     }
     if (const auto* t = sc.source["sensors"]["ak8975"].as_table()) {
       (void)sensors->sub("ak8975");
-      mag = chip_params(
-          [&] { return sim::sensors::load_ak8975_params(*t, sc.path, mag, "sensors.ak8975"); });
+      mag = sim::sensors::load_ak8975_params(*t, sc.path, mag, "sensors.ak8975");
     }
     for (int n = 0; n < 2; ++n) {
       sys.node[n].imu = imu;
@@ -52,14 +40,12 @@ RunConfig load_run_config(const Scenario& sc) {
       const std::string prefix = std::string("sensors.") + kNodeKeys[n];
       if (const auto* t = sc.source["sensors"][kNodeKeys[n]]["icm20602"].as_table()) {
         (void)node->sub("icm20602");
-        sys.node[n].imu = chip_params([&] {
-          return sim::sensors::load_icm20602_params(*t, sc.path, imu, prefix + ".icm20602");
-        });
+        sys.node[n].imu =
+            sim::sensors::load_icm20602_params(*t, sc.path, imu, prefix + ".icm20602");
       }
       if (const auto* t = sc.source["sensors"][kNodeKeys[n]]["ak8975"].as_table()) {
         (void)node->sub("ak8975");
-        sys.node[n].mag = chip_params(
-            [&] { return sim::sensors::load_ak8975_params(*t, sc.path, mag, prefix + ".ak8975"); });
+        sys.node[n].mag = sim::sensors::load_ak8975_params(*t, sc.path, mag, prefix + ".ak8975");
       }
       sys.node[n].mag_attached = node->boolean("mag_attached", true);
       node->finish();

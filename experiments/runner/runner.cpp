@@ -1,5 +1,6 @@
 #include "experiments/runner/runner.hpp"
 
+#include "sim/io/text_io.hpp"
 #include "sim/truth/truth_generator.hpp"
 #include "sim/truth/truth_io.hpp"
 
@@ -29,38 +30,6 @@ nlohmann::json stats_deg(const RunningStats& s) {
           {"max_deg", s.max_abs() * kRadToDeg},
           {"std_deg", s.stddev() * kRadToDeg},
           {"samples", s.count()}};
-}
-
-// Writes through a temporary file and a rename.
-class AtomicFile {
- public:
-  explicit AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
-    f_ = std::fopen(tmp_.c_str(), "wb");
-    if (!f_) throw std::runtime_error("cannot write " + tmp_);
-  }
-  ~AtomicFile() {
-    if (f_) {
-      std::fclose(f_);
-      std::remove(tmp_.c_str());
-    }
-  }
-  std::FILE* get() { return f_; }
-  void commit() {
-    const bool ok = std::fclose(f_) == 0;
-    f_ = nullptr;
-    if (!ok) throw std::runtime_error("cannot write " + tmp_);
-    std::filesystem::rename(tmp_, path_);
-  }
-
- private:
-  std::string path_, tmp_;
-  std::FILE* f_ = nullptr;
-};
-
-void write_text(const std::string& path, const std::string& text) {
-  AtomicFile f(path);
-  std::fwrite(text.data(), 1, text.size(), f.get());
-  f.commit();
 }
 
 // Follows the rig's commanded angle and scores each estimate's response to every move. A move
@@ -258,7 +227,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   if (rig) r.rig_axis = static_cast<int>(sc.truth.rig.axis);
   RigMoveTracker moves(rc.settle_band_rad);
 
-  std::optional<AtomicFile> series;
+  std::optional<sim::io::AtomicFile> series;
   std::optional<sim::TruthCsvWriter> truth_csv;  // decimated like series.csv
   if (!out.dir.empty()) {
     std::filesystem::create_directories(out.dir);
@@ -295,7 +264,9 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
       const auto& core = system.core(static_cast<sim::Node>(n));
       const auto& o = core.output();
       const auto& truth = s.node[static_cast<size_t>(n)];
-      if (core.phase() != firmware::node::NodePhase::kRunning) {
+      // The tick calibration ends on runs no fusion update (its outputs are still the defaults):
+      // a node counts from its first update on.
+      if (core.phase() != firmware::node::NodePhase::kRunning || !o.updated) {
         all_running = false;
         continue;
       }
@@ -389,10 +360,10 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
     nlohmann::json j = r.to_json();
     j["revision"] = out.revision.empty() ? project_revision() : out.revision;
     j["scenario_file"] = sc.path;
-    write_text(out.dir + "/metrics.json", j.dump(2) + "\n");
+    sim::io::write_file_atomically(out.dir + "/metrics.json", j.dump(2) + "\n");
     std::ifstream src(sc.path, std::ios::binary);
     std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
-    write_text(out.dir + "/scenario.toml", text);
+    sim::io::write_file_atomically(out.dir + "/scenario.toml", text);
   }
   return r;
 }

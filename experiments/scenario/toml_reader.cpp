@@ -5,15 +5,6 @@
 namespace armtwin::experiments {
 namespace {
 
-std::string format_error(const std::string& file, int line, int column, const std::string& key,
-                         const std::string& why) {
-  std::ostringstream os;
-  os << file << ':' << line << ':' << column << ": ";
-  if (!key.empty()) os << "key '" << key << "': ";
-  os << why;
-  return os.str();
-}
-
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
     case toml::node_type::table:
@@ -34,13 +25,6 @@ const char* type_name(const toml::node& n) {
 }
 
 }  // namespace
-
-ScenarioError::ScenarioError(const std::string& file, int line, int column, const std::string& key,
-                             const std::string& why)
-    : std::runtime_error(format_error(file, line, column, key, why)),
-      file_(file),
-      line_(line),
-      key_(key) {}
 
 TableReader::TableReader(const toml::table& table, std::string file, std::string prefix)
     : table_(&table),

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "experiments/scenario/quantity.hpp"
+#include "sim/io/config_error.hpp"
 
 #include <toml++/toml.h>
 
@@ -18,19 +19,7 @@
 namespace armtwin::experiments {
 
 // A bad scenario: what() reads "FILE:LINE:COL: key 'a.b': why".
-class ScenarioError : public std::runtime_error {
- public:
-  ScenarioError(const std::string& file, int line, int column, const std::string& key,
-                const std::string& why);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string key_;
-};
+using ScenarioError = sim::io::ConfigError;
 
 // A view of one table of a parsed file. Reading a key marks it used; finish() rejects the rest.
 class TableReader {

@@ -7,7 +7,7 @@ add_library(armtwin_sim_render arm_view.cpp image.cpp osmesa_context.cpp render_
                                scene_renderer.cpp video_writer.cpp)
 add_library(armtwin::sim_render ALIAS armtwin_sim_render)
 target_include_directories(armtwin_sim_render SYSTEM PRIVATE ${ARMTWIN_OSMESA_INCLUDE})
-target_link_libraries(armtwin_sim_render PUBLIC armtwin::models armtwin::sim_truth armtwin::root
+target_link_libraries(armtwin_sim_render PUBLIC armtwin::models armtwin::sim_truth armtwin::sim_io armtwin::root
                                                 Eigen3::Eigen
                                          PRIVATE ${ARMTWIN_OSMESA_LIBRARY} PNG::PNG)
 

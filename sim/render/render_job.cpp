@@ -1,5 +1,7 @@
 #include "sim/render/render_job.hpp"
 
+#include "sim/io/text_io.hpp"
+
 #include "sim/render/video_writer.hpp"
 #include "sim/truth/truth_io.hpp"
 
@@ -18,29 +20,6 @@
 namespace armtwin::sim::render {
 namespace {
 
-std::vector<std::string> split_csv(const std::string& s) {
-  std::vector<std::string> out;
-  size_t b = 0;
-  for (;;) {
-    const size_t e = s.find(',', b);
-    out.push_back(s.substr(b, e == std::string::npos ? std::string::npos : e - b));
-    if (e == std::string::npos) return out;
-    b = e + 1;
-  }
-}
-
-bool get_line(std::FILE* f, std::string& line) {
-  line.clear();
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, f)) {
-    line.append(buf);
-    if (line.back() == '\n') break;
-  }
-  if (line.empty()) return false;
-  while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
-  return true;
-}
-
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
 };
@@ -51,8 +30,8 @@ std::vector<EstimateRow> read_estimate_csv(const std::string& path, const std::s
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
   std::string line;
-  if (!get_line(f.get(), line)) throw std::runtime_error(path + ":1: empty file, no header");
-  const auto header = split_csv(line);
+  if (!io::read_line(f.get(), line)) throw std::runtime_error(path + ":1: empty file, no header");
+  const auto header = io::split_csv(line);
   const auto find = [&](const std::string& name) {
     const auto it = std::find(header.begin(), header.end(), name);
     return it == header.end() ? -1 : static_cast<int>(it - header.begin());
@@ -72,9 +51,9 @@ std::vector<EstimateRow> read_estimate_csv(const std::string& path, const std::s
     }
   std::vector<EstimateRow> rows;
   std::vector<double> v(header.size());
-  for (int64_t line_no = 2; get_line(f.get(), line); ++line_no) {
+  for (int64_t line_no = 2; io::read_line(f.get(), line); ++line_no) {
     if (line.empty()) continue;
-    const auto cells = split_csv(line);
+    const auto cells = io::split_csv(line);
     const auto at = [&](int col) {
       if (col >= static_cast<int>(cells.size()))
         throw std::runtime_error(path + ":" + std::to_string(line_no) + ": only " +

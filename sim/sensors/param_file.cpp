@@ -489,14 +489,6 @@ toml::table parse_file(const std::string& path) {
 
 }  // namespace
 
-ParamError::ParamError(const std::string& file, int line, int column, const std::string& key,
-                       const std::string& why)
-    : std::runtime_error(file + ":" + std::to_string(line) + ":" + std::to_string(column) +
-                         ": key '" + key + "': " + why),
-      file_(file),
-      line_(line),
-      key_(key) {}
-
 Icm20602Params load_icm20602_params(const toml::table& table, const std::string& file,
                                     const Icm20602Params& base, const std::string& key_prefix) {
   Icm20602Params p = base;

@@ -8,6 +8,7 @@
 // different names, wrong units and out-of-range values are errors naming file, line and key.
 #pragma once
 
+#include "sim/io/config_error.hpp"
 #include "sim/sensors/ak8975.hpp"
 #include "sim/sensors/icm20602.hpp"
 
@@ -18,20 +19,8 @@
 
 namespace armtwin::sim::sensors {
 
-// what() reads "FILE:LINE:COL: key 'a.b': why" (the same shape as the scenario loader's errors).
-class ParamError : public std::runtime_error {
- public:
-  ParamError(const std::string& file, int line, int column, const std::string& key,
-             const std::string& why);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  const std::string& key() const { return key_; }
-
- private:
-  std::string file_;
-  int line_;
-  std::string key_;
-};
+// what() reads "FILE:LINE:COL: key 'a.b': why" (the same type as the scenario loader's errors).
+using ParamError = io::ConfigError;
 
 // `table` holds the keys of one chip (the lead's scenario loader hands a sub-table);
 // `file_for_errors` names it in messages; `key_prefix` is prepended to key names in messages

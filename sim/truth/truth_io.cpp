@@ -1,5 +1,7 @@
 #include "sim/truth/truth_io.hpp"
 
+#include "sim/io/text_io.hpp"
+
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -37,32 +39,6 @@ void set_node(NodeTruth& n, const double* v) {
   for (int i = 0; i < 6; ++i)
     for (int a = 0; a < 3; ++a) (*vecs[i])(a) = v[4 + 3 * i + a];
   for (int a = 0; a < 3; ++a) n.rpy(a) = v[22 + a];
-}
-
-bool read_line(std::FILE* f, std::string& line) {
-  // fgets in chunks: much faster than a character loop on long files.
-  line.clear();
-  char buf[4096];
-  while (std::fgets(buf, sizeof buf, f)) {
-    line.append(buf);
-    if (!line.empty() && line.back() == '\n') {
-      line.pop_back();
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      return true;
-    }
-  }
-  return !line.empty();
-}
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  size_t b = 0;
-  for (;;) {
-    const size_t e = s.find(',', b);
-    out.push_back(s.substr(b, e == std::string::npos ? std::string::npos : e - b));
-    if (e == std::string::npos) return out;
-    b = e + 1;
-  }
 }
 
 }  // namespace
@@ -139,9 +115,9 @@ void TruthCsvWriter::commit() {
 TruthCsvReader::TruthCsvReader(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "rb");
   if (!file_) throw std::runtime_error(path + ": cannot open (" + std::strerror(errno) + ")");
-  if (!read_line(file_, line_)) throw std::runtime_error(path + ":1: empty file, no header");
+  if (!io::read_line(file_, line_)) throw std::runtime_error(path + ":1: empty file, no header");
   line_no_ = 1;
-  const auto cols = split(line_);
+  const auto cols = io::split_csv(line_);
   const int extra = static_cast<int>(cols.size()) - kFixedCols;
   if (extra < 0 || extra % 2 != 0 || extra / 2 > kMaxJoints)
     throw std::runtime_error(path + ":1: not a truth CSV header (" + std::to_string(cols.size()) +
@@ -163,7 +139,7 @@ TruthCsvReader::~TruthCsvReader() {
 }
 
 bool TruthCsvReader::next(TruthSample& out) {
-  if (!read_line(file_, line_)) return false;
+  if (!io::read_line(file_, line_)) return false;
   ++line_no_;
   const int nj = static_cast<int>(joint_names_.size());
   const int ncols = kFixedCols + 2 * nj;

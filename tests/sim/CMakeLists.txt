@@ -1,4 +1,4 @@
-foreach(part truth sensors bus render)
+foreach(part io truth sensors bus render)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -1,0 +1,4 @@
+# sim/io: file helpers shared by every stage (atomic writes, CSV lines, the config error type).
+add_library(armtwin_sim_io text_io.cpp config_error.cpp)
+add_library(armtwin::sim_io ALIAS armtwin_sim_io)
+target_link_libraries(armtwin_sim_io PUBLIC armtwin::root)

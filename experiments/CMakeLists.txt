@@ -3,7 +3,7 @@ add_library(armtwin_experiments_scenario
   scenario/quantity.cpp
   scenario/toml_reader.cpp)
 add_library(armtwin::experiments_scenario ALIAS armtwin_experiments_scenario)
-target_link_libraries(armtwin_experiments_scenario PUBLIC armtwin::root tomlplusplus::tomlplusplus Eigen3::Eigen)
+target_link_libraries(armtwin_experiments_scenario PUBLIC armtwin::root armtwin::sim_io tomlplusplus::tomlplusplus Eigen3::Eigen)
 
 add_library(armtwin_experiments_scoring scoring/metrics.cpp)
 add_library(armtwin::experiments_scoring ALIAS armtwin_experiments_scoring)
@@ -17,13 +17,13 @@ target_link_libraries(armtwin_experiments PUBLIC armtwin::experiments_scenario a
 # The runner: truth -> virtual chips -> firmware (host build) -> scores.
 add_library(armtwin_experiments_runner runner/run_config.cpp runner/runner.cpp)
 add_library(armtwin::experiments_runner ALIAS armtwin_experiments_runner)
-target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::firmware_host
+target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::firmware_host armtwin::sim_io
                                                         armtwin::sim_sensors nlohmann_json::nlohmann_json)
 
 # The user's entry point, at the top of the build tree: build/armtwin.
 add_executable(armtwin cli/armtwin.cpp cli/commands.cpp cli/truth_command.cpp cli/log_command.cpp cli/run_command.cpp
-                       cli/render_command.cpp)
-target_link_libraries(armtwin PRIVATE armtwin::experiments armtwin::experiments_runner armtwin::sim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+                       cli/render_command.cpp cli/suite_command.cpp cli/tune_command.cpp)
+target_link_libraries(armtwin PRIVATE armtwin::experiments armtwin::experiments_runner armtwin::experiments_suite armtwin::experiments_gates armtwin::sim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(armtwin PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 # The BROAD trials ship compressed (experiments/data/README.md); unpack them into the build tree.

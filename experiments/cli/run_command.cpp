@@ -1,5 +1,7 @@
 #include "experiments/cli/run_command.hpp"
 
+#include "experiments/tuning/tuner.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -47,7 +49,7 @@ void print_run_table(const RunResult& r) {
 
 void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::function<int()>)> add) {
   struct Opts {
-    std::string scenario, out;
+    std::string scenario, out, fusion;
     int every = 10;
   };
   auto o = std::make_shared<Opts>();
@@ -63,9 +65,14 @@ void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::func
   sub->add_option("--series-every", o->every, "Keep every n-th 1 kHz tick in series.csv")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  sub->add_option(
+         "--fusion", o->fusion,
+         "A [fusion] TOML file (e.g. armtwin tune's best.toml) applied over the scenario's")
+      ->check(CLI::ExistingFile);
   add(sub, [o] {
     const Scenario sc = load_scenario(o->scenario);
-    const RunConfig rc = load_run_config(sc);
+    RunConfig rc = load_run_config(sc);
+    if (!o->fusion.empty()) tuning::apply_fusion_file(o->fusion, rc);
     RunOutputs out;
     out.dir = o->out.empty() ? "out/" + sc.name : o->out;
     out.series_every = o->every;

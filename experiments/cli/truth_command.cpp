@@ -83,25 +83,4 @@ int run_truth(const TruthOptions& o) {
   return 0;
 }
 
-int run_main(const MainOptions& o) {
-  std::vector<std::string> files;
-  if (!std::filesystem::is_directory(o.scenario_dir))
-    throw std::runtime_error("no scenario directory " + o.scenario_dir);
-  for (const auto& e : std::filesystem::directory_iterator(o.scenario_dir))
-    if (e.path().extension() == ".toml") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw std::runtime_error("no .toml scenarios in " + o.scenario_dir);
-  // Validate everything first, so a bad file fails before any physics runs.
-  std::vector<Scenario> scenarios;
-  for (const auto& f : files) scenarios.push_back(load_scenario(f));
-  std::printf("armtwin main: %zu scenarios from %s -> %s/\n", scenarios.size(),
-              o.scenario_dir.c_str(), o.out_dir.c_str());
-  print_summary_header();
-  for (const auto& sc : scenarios) {
-    print_summary(generate_truth(sc, o.out_dir + "/" + sc.name + "/truth.csv"));
-    std::fflush(stdout);
-  }
-  return 0;
-}
-
 }  // namespace armtwin::experiments::cli

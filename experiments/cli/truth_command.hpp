@@ -1,4 +1,4 @@
-// `armtwin truth` and `armtwin main`: scenario -> physics -> truth CSV, with a printed summary.
+// `armtwin truth`: scenario -> physics -> truth CSV, with a printed summary.
 #pragma once
 
 #include "experiments/scenario/scenario.hpp"
@@ -12,11 +12,6 @@ struct TruthOptions {
   std::string scenario;
   std::string output;  // empty: out/<name>/truth.csv
   bool quiet = false;
-};
-
-struct MainOptions {
-  std::string scenario_dir;
-  std::string out_dir = "out";
 };
 
 // What a truth run saw, for the summary table.
@@ -35,6 +30,5 @@ void print_summary_header();
 void print_summary(const TruthSummary& s);
 
 int run_truth(const TruthOptions& o);
-int run_main(const MainOptions& o);
 
 }  // namespace armtwin::experiments::cli

@@ -190,6 +190,8 @@ void evaluate_node(const SensorStream& s, const StreamNode& nd,
       o.q_mahony[2] = q.y;
       o.q_mahony[3] = q.z;
     }
+    // As the runner: a node is scored from its first fusion update on.
+    if (!(tk.flags & StreamTick::kUpdated)) continue;
     if (opt.score_every > 1 && k % static_cast<size_t>(opt.score_every) != 0) continue;
     const double t = s.t_s[k];
     if (!s.window.contains(t)) continue;

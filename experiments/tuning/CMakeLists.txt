@@ -11,7 +11,3 @@ if(ARMTWIN_BUILD_BENCHMARKS)
   target_link_libraries(tuning_bench PRIVATE armtwin::experiments_tuning benchmark::benchmark)
 endif()
 
-# The tuning and gates commands alone (`armtwin` carries them too).
-add_executable(armtwin-tune tune_main.cpp ../cli/tune_command.cpp)
-target_link_libraries(armtwin-tune PRIVATE armtwin::experiments_gates CLI11::CLI11)
-set_target_properties(armtwin-tune PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

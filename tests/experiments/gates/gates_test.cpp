@@ -16,8 +16,11 @@ namespace {
 
 using ::testing::HasSubstr;
 
+// One directory per test: ctest runs the tests of this file in parallel processes.
 std::string dir() {
-  const auto d = std::filesystem::temp_directory_path() / "armtwin_gates_test";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto d = std::filesystem::temp_directory_path() / "armtwin_gates_test" /
+                 (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::create_directories(d);
   return d.string();
 }

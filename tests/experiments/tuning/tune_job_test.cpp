@@ -11,8 +11,11 @@
 namespace armtwin::experiments::tuning {
 namespace {
 
+// One directory per test: ctest runs the tests of this file in parallel processes.
 std::string dir() {
-  const auto d = std::filesystem::temp_directory_path() / "armtwin_tune_job_test";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto d = std::filesystem::temp_directory_path() / "armtwin_tune_job_test" /
+                 (std::string(info->test_suite_name()) + "." + info->name());
   return d.string();
 }
 

@@ -46,8 +46,11 @@ SearchConfig config() {
   return c;
 }
 
+// One directory per test: ctest runs the tests of this file in parallel processes.
 std::string temp_path(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "armtwin_tuning_test";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const auto dir = std::filesystem::temp_directory_path() / "armtwin_tuning_test" /
+                   (std::string(info->test_suite_name()) + "." + info->name());
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   std::filesystem::remove(p);

@@ -112,7 +112,7 @@ struct ArmEmitter {
       if (j.type == JointType::kRevolute)
         x << " range=\"" << num(j.lower_rad) << " " << num(j.upper_rad) << "\"";
       // Limits are enforced by motion validation, not by constraint forces in the physics.
-      x << " limited=\"false\"/>\n";
+      x << " armature=\"" << num(opt.arm_joint_armature_kgm2) << "\" limited=\"false\"/>\n";
     }
     // Visual capsule along the segment to its distal joint.
     for (const JointSpec* c : children(link)) {

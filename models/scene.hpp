@@ -35,6 +35,10 @@ struct SceneOptions {
   double gravity_m_s2 = 9.80665;  // along -z of W
   Eigen::Vector3d magnetic_W_uT{-2.58, 33.95, -37.01};  // opt.magnetic (for the mag sensors) [uT]
   bool with_sensors = true;                             // emit the MuJoCo cross-check sensors
+  // Armature on every arm joint [kg m^2]. At 90 deg abduction the flexion and rotation axes of
+  // the shoulder line up and the joint-space mass matrix turns singular; this small rotor-like
+  // inertia (0.2 % of the upper arm's ~0.05 kg m^2 about the shoulder) keeps it invertible.
+  double arm_joint_armature_kgm2 = 1e-4;
 };
 
 enum class RigAxis { kX = 0, kY = 1, kZ = 2 };  // axis of W the platform turns about

@@ -300,8 +300,11 @@ TEST(TruthGenerator, GivenSmoothRandomWithLeadInWhenGeneratedThenStillFirstThenM
       EXPECT_LE(std::abs(s.qd_joint[j]), sr.max_rate_rad_s + 1.875 * amp / sr.fade_in_s + 1e-3);
       if (t > 3.5) moved = std::max(moved, std::abs(s.qd_joint[j]));
     }
-    for (const auto& n : s.node)
-      if (t < 1.5) EXPECT_LT(n.omega_S.norm(), 1e-6) << "t " << t;
+    for (const auto& n : s.node) {
+      if (t < 1.5) {
+        EXPECT_LT(n.omega_S.norm(), 1e-6) << "t " << t;
+      }
+    }
   }
   EXPECT_GT(moved, 10 * kDeg);
 }

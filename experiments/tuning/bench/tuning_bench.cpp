@@ -25,14 +25,15 @@ const SensorStream& stream() {
   return s;
 }
 
+// kMethod: the estimate scored (kAfter: Mahony-EKF, which runs the EKF; kBefore: Mahony alone).
 // kEvery: score every n-th tick (1: as the runner; 10: the fusion at 1 kHz, scoring at 100 Hz).
-template <int kEvery>
-void BM_EvaluateAfterTotal(benchmark::State& st) {
+template <int kMethod, int kEvery>
+void BM_EvaluateTotal(benchmark::State& st) {
   const SensorStream& s = stream();
   const std::array<armtwin::fusion::MahonyEkfParams<float>, 2> p{s.node[0].params,
                                                                  s.node[1].params};
   StreamScoreOptions so;
-  so.method[kBefore] = false;
+  so.method[kMethod == kAfter ? kBefore : kAfter] = false;
   so.euler = false;
   so.score_every = kEvery;
   for (auto _ : st) {
@@ -42,43 +43,16 @@ void BM_EvaluateAfterTotal(benchmark::State& st) {
   st.counters["evals_per_min"] =
       benchmark::Counter(60.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK_TEMPLATE(BM_EvaluateAfterTotal, 1)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Threads(1)
-    ->Threads(2);
-BENCHMARK_TEMPLATE(BM_EvaluateAfterTotal, 10)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Threads(1)
-    ->Threads(2);
-
-template <int kEvery>
-void BM_EvaluateBeforeTotal(benchmark::State& st) {
-  const SensorStream& s = stream();
-  const std::array<armtwin::fusion::MahonyEkfParams<float>, 2> p{s.node[0].params,
-                                                                 s.node[1].params};
-  StreamScoreOptions so;
-  so.method[kAfter] = false;
-  so.euler = false;
-  so.score_every = kEvery;
-  for (auto _ : st) {
-    auto r = evaluate_stream(s, p, so);
-    benchmark::DoNotOptimize(r);
-  }
-  st.counters["evals_per_min"] =
-      benchmark::Counter(60.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
-}
-BENCHMARK_TEMPLATE(BM_EvaluateBeforeTotal, 1)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Threads(1)
-    ->Threads(2);
-BENCHMARK_TEMPLATE(BM_EvaluateBeforeTotal, 10)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Threads(1)
-    ->Threads(2);
+#define ARMTWIN_EVAL_BENCH(method, every)             \
+  BENCHMARK_TEMPLATE(BM_EvaluateTotal, method, every) \
+      ->Unit(benchmark::kMillisecond)                 \
+      ->UseRealTime()                                 \
+      ->Threads(1)                                    \
+      ->Threads(2)
+ARMTWIN_EVAL_BENCH(kAfter, 1);
+ARMTWIN_EVAL_BENCH(kAfter, 10);
+ARMTWIN_EVAL_BENCH(kBefore, 1);
+ARMTWIN_EVAL_BENCH(kBefore, 10);
 
 }  // namespace
 

@@ -33,7 +33,7 @@ if(ARMTWIN_FIRMWARE_HAS_NODE AND TARGET armtwin::sim_bus)
   add_library(armtwin::firmware_host ALIAS armtwin_firmware_host)
   target_link_libraries(armtwin_firmware_host PUBLIC armtwin::firmware armtwin::sim_bus)
   add_executable(armtwin_fw_tool tools/fw_tool.cpp)
-  target_link_libraries(armtwin_fw_tool PRIVATE armtwin::firmware_host)
+  target_link_libraries(armtwin_fw_tool PRIVATE armtwin::firmware_host armtwin::sim_io)
 endif()
 
 if(ARMTWIN_BUILD_TARGET)

@@ -1,5 +1,7 @@
 #include "experiments/runner/sensor_stream.hpp"
 
+#include "sim/io/text_io.hpp"
+
 #include "firmware/ports/host/simulated_system.hpp"
 #include "sim/truth/truth_generator.hpp"
 
@@ -281,10 +283,8 @@ SensorStream record_stream(const Scenario& sc, const RunConfig& rc) {
 }
 
 void save_stream(const SensorStream& s, const std::string& path) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write " + tmp);
-  Writer w(f);
+  sim::io::AtomicFile file(path);  // removes the temporary file if anything below throws
+  Writer w(file.get());
   w.raw(kMagic, sizeof kMagic);
   w.put(kVersion);
   w.put<uint32_t>(static_cast<uint32_t>(s.scenario.size()));
@@ -313,12 +313,8 @@ void save_stream(const SensorStream& s, const std::string& path) {
       w.raw(tr.rpy_rad, sizeof tr.rpy_rad);
     }
   }
-  const bool ok = w.ok() && std::fclose(f) == 0;
-  if (!ok) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
+  if (!w.ok()) throw std::runtime_error("cannot write " + path + ".tmp");
+  file.commit();
 }
 
 SensorStream load_stream(const std::string& path) {

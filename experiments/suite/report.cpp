@@ -1,5 +1,7 @@
 #include "experiments/suite/report.hpp"
 
+#include "sim/io/text_io.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,19 +14,6 @@
 namespace armtwin::experiments::suite {
 namespace fs = std::filesystem;
 namespace {
-
-void write_text(const std::string& path, const std::string& text) {
-  const fs::path p(path);
-  if (p.has_parent_path()) fs::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    o << text;
-    o.close();
-    if (!o) throw SuiteError("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
-}
 
 std::string shell_quote(const std::string& s) {
   std::string o = "'";
@@ -119,8 +108,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     const Experiment& e = def.experiments[et.experiment];
     all_md += "## " + e.title + "\n\n" + et.description + "\n\n**" + et.headline + "**\n\n";
     for (const auto& t : et.tables) {
-      write_text(out + "/tables/" + t.id + ".md", t.markdown());
-      write_text(out + "/tables/" + t.id + ".csv", t.csv());
+      sim::io::write_file_atomically(out + "/tables/" + t.id + ".md", t.markdown());
+      sim::io::write_file_atomically(out + "/tables/" + t.id + ".csv", t.csv());
       all_md += t.markdown() + "\n";
     }
     for (const auto& p : et.plots) {
@@ -149,11 +138,12 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       exp_series_plots[k].push_back(stem + "_errors.png");
     }
   }
-  write_text(out + "/tables/tables.md", all_md);
+  sim::io::write_file_atomically(out + "/tables/tables.md", all_md);
 
   const auto t_plots = std::chrono::steady_clock::now();
   if (in.plots) {
-    write_text(out + "/plots/jobs.json", nlohmann::json{{"jobs", jobs}}.dump(1) + "\n");
+    sim::io::write_file_atomically(out + "/plots/jobs.json",
+                                   nlohmann::json{{"jobs", jobs}}.dump(1) + "\n");
     // matplotlib is the slow part: split the jobs over a few processes, dealt round-robin.
     const int procs = std::max(1, std::min<int>(in.plot_processes, static_cast<int>(jobs.size())));
     std::vector<std::string> cmds(procs), logs(procs);
@@ -162,7 +152,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       nlohmann::json part = nlohmann::json::array();
       for (size_t i = static_cast<size_t>(p); i < jobs.size(); i += procs) part.push_back(jobs[i]);
       const std::string file = out + "/plots/jobs_" + std::to_string(p) + ".json";
-      write_text(file, nlohmann::json{{"jobs", part}}.dump(1) + "\n");
+      sim::io::write_file_atomically(file, nlohmann::json{{"jobs", part}}.dump(1) + "\n");
       logs[p] = out + "/plots/plots_" + std::to_string(p) + ".log";
       cmds[p] = shell_quote(in.python) + " " + shell_quote(plots_script_path()) + " " +
                 shell_quote(file) + " " + shell_quote(out) + " >" + shell_quote(logs[p]) + " 2>&1";
@@ -287,8 +277,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
   }
   h << "</body></html>\n";
   summary["notes"] = notes;
-  write_text(out + "/summary.json", summary.dump(2) + "\n");
-  write_text(out + "/index.html", h.str());
+  sim::io::write_file_atomically(out + "/summary.json", summary.dump(2) + "\n");
+  sim::io::write_file_atomically(out + "/index.html", h.str());
   return summary;
 }
 

@@ -1,5 +1,7 @@
 #include "experiments/suite/suite.hpp"
 
+#include "sim/io/text_io.hpp"
+
 #include "experiments/scenario/toml_reader.hpp"
 #include "experiments/suite/report.hpp"
 #include "experiments/suite/tables.hpp"
@@ -107,17 +109,6 @@ Kind parse_kind(const std::string& s) {
   if (s == "elbow") return Kind::kElbow;
   if (s == "goniometer") return Kind::kGoniometer;
   return Kind::kTracking;
-}
-
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-    o << text;
-    o.close();
-    if (!o) throw SuiteError("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
 }
 
 // Circular means of the true Euler angles over the scoring window, from the run's series.csv.
@@ -377,7 +368,8 @@ SuiteResult run_suite(const SuiteOptions& opt) {
         const std::string dir = opt.out_dir + "/" + j.rec.dir;
         fs::create_directories(dir);
         j.scenario_path = dir + "/scenario.toml";
-        write_text(j.scenario_path, generate_scenario_text(def, ei, pi, s, opt.short_run));
+        sim::io::write_file_atomically(j.scenario_path,
+                                       generate_scenario_text(def, ei, pi, s, opt.short_run));
         // Validate now: errors name the generated file and the key.
         const Scenario sc = load_scenario(j.scenario_path);
         (void)load_run_config(sc);

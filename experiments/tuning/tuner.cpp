@@ -1,5 +1,7 @@
 #include "experiments/tuning/tuner.hpp"
 
+#include "sim/io/text_io.hpp"
+
 #include "experiments/scenario/scenario.hpp"
 
 #include <algorithm>
@@ -22,19 +24,6 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kBad = 1e9;  // objective of a non-finite result
-
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::filesystem::path p(path);
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 std::string hex(double v) {
   char buf[40];
@@ -258,7 +247,7 @@ void Journal::save() const {
     }
     text += "\n";
   }
-  write_atomically(path_, text);
+  sim::io::write_file_atomically(path_, text);
 }
 
 void Journal::merge(const Journal& other) {
@@ -791,7 +780,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
     return evaluate_points(def, train, ptrs, opt.jobs);
   };
   const auto write_trace = [&](const SearchResult& r) {
-    write_atomically(out + "/trace.csv", trace_csv(def, r.trace));
+    sim::io::write_file_atomically(out + "/trace.csv", trace_csv(def, r.trace));
   };
   TuneReport rep;
   rep.result = search(static_cast<int>(def.params.size()), f, def.search, &journal, write_trace);
@@ -851,7 +840,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
     }
     csv += std::string(",") + (sens[i][d] == best.u[d] ? "1" : "0") + "\n";
   }
-  write_atomically(out + "/sensitivity.csv", csv);
+  sim::io::write_file_atomically(out + "/sensitivity.csv", csv);
   if (opt.plot) {
     // The system interpreter carries python3-matplotlib; a PATH one (pyenv) may not.
     const std::string py =
@@ -892,7 +881,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
     }
   }
   rep.best_file = out + "/best.toml";
-  write_atomically(rep.best_file, toml);
+  sim::io::write_file_atomically(rep.best_file, toml);
 
   std::string held_csv = "set,scenario,seed,objective_default,objective_best\n";
   auto rows = [&](const char* set, const std::vector<SensorStream>& ss) {
@@ -904,7 +893,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   };
   rows("train", train);
   rows("held_out", held);
-  write_atomically(out + "/scores.csv", held_csv);
+  sim::io::write_file_atomically(out + "/scores.csv", held_csv);
   if (!opt.quiet) {
     std::printf("tune %s: %zu points (%d evaluated now), best objective %.6g\n", def.name.c_str(),
                 rep.result.trace.size(), rep.result.evaluated, rep.train_best);

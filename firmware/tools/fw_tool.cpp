@@ -8,6 +8,7 @@
 //   armtwin_fw_tool compare <a.bin> <b.bin>
 //       compares two replay outputs; on a difference prints the first differing tick and field.
 #include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -16,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+#include "sim/io/text_io.hpp"
 
 #include "firmware/ports/host/simulated_system.hpp"
 #include "firmware/ports/host/synthetic_truth.hpp"
@@ -32,17 +34,9 @@ std::vector<uint8_t> read_file(const std::string& path) {
   return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
 }
 
-void write_file(const std::string& path, const std::vector<uint8_t>& data) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(tmp + ": cannot create");
-    f.write(reinterpret_cast<const char*>(data.data()), static_cast<std::streamsize>(data.size()));
-    if (!f) throw std::runtime_error(tmp + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(path + ": cannot rename from " + tmp);
-  }
+void write_bytes(const std::string& path, const std::vector<uint8_t>& data) {
+  armtwin::sim::io::write_file_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
 }
 
 struct VecSource final : fw::record::ByteSource {
@@ -76,11 +70,11 @@ int record(const std::string& dir, double seconds) {
   const auto n = static_cast<int64_t>(std::llround(seconds * 1000.0));
   for (int64_t k = 0; k < n; ++k) sys.step(fw::host::synthetic_sample(up, fore, k));
   const std::vector<uint8_t> rec = sys.record(armtwin::sim::Node::kForearm);
-  write_file(dir + "/replay_in.atrc", rec);
+  write_bytes(dir + "/replay_in.atrc", rec);
   VecSource src(rec);
   VecSink out;
   const auto err = fw::record::run_replay(src, out, nullptr, fw::node::NodeParams{}, nullptr);
-  write_file(dir + "/host_out.bin", out.v);
+  write_bytes(dir + "/host_out.bin", out.v);
   std::printf("record: %lld ticks, %zu record bytes, %zu output bytes, replay %s\n",
               static_cast<long long>(n), rec.size(), out.v.size(),
               err == fw::record::ReplayError::kOk ? "ok" : "FAILED");

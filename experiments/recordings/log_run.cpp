@@ -1,11 +1,13 @@
 #include "experiments/recordings/log_run.hpp"
 
 #include "experiments/scoring/metrics.hpp"
+#include "sim/io/text_io.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 namespace armtwin::experiments {
@@ -61,14 +63,12 @@ LogScore run_log(const std::string& path, const ImuLogFormat& format, const LogF
   }
   fusion::MahonyEkf<T> filter(params, static_cast<T>(dt_nominal));
 
+  // Through a temporary file: a bad row further down leaves no half-written series behind.
+  std::optional<sim::io::AtomicFile> series_file;
   std::FILE* series = nullptr;
-  std::string series_tmp;
   if (!series_csv.empty()) {
-    const std::filesystem::path p(series_csv);
-    if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
-    series_tmp = series_csv + ".tmp";
-    series = std::fopen(series_tmp.c_str(), "wb");
-    if (!series) throw std::runtime_error("cannot write " + series_tmp);
+    series_file.emplace(series_csv);
+    series = series_file->get();
     std::fputs(
         "t_s,scored,ref_qw,ref_qx,ref_qy,ref_qz,before_qw,before_qx,before_qy,before_qz,"
         "after_qw,after_qx,after_qy,after_qz\n",
@@ -109,11 +109,7 @@ LogScore run_log(const std::string& path, const ImuLogFormat& format, const LogF
                    q_before.z(), q_after.w(), q_after.x(), q_after.y(), q_after.z());
     }
   }
-  if (series) {
-    const bool ok = std::fclose(series) == 0;
-    if (!ok) throw std::runtime_error("cannot write " + series_tmp);
-    std::filesystem::rename(series_tmp, series_csv);
-  }
+  if (series_file) series_file->commit();
   score.duration_s = t_prev - t_first;
   score.before = before.rms();
   score.after = after.rms();

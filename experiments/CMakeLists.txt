@@ -36,3 +36,4 @@ set_target_properties(armtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY
 add_subdirectory(tuning)
 add_subdirectory(gates)
 add_subdirectory(suite)
+add_subdirectory(twin)

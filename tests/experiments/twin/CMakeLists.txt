@@ -1,0 +1,11 @@
+armtwin_add_test(NAME twin_test
+  SOURCES ingest_test.cpp live_feed_test.cpp
+  LIBS armtwin::experiments_twin
+  LABELS experiments twin)
+
+# The live web view in headless Chromium, and the fuzz target.
+foreach(part web fuzz)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

@@ -129,30 +129,111 @@ class EulerEkf {
   }
 
   // Eq 21 and P- = Phi P Phi^T + Q. Caller guarantees the state is not near gimbal lock.
+  // Written out on the structure of W and Phi (zeros and ones skipped: 12 products for Phi P Phi^T
+  // instead of 54). Every sum keeps the order of Eigen's fixed-size 3-term product,
+  // a0 + (a1 + a2), so the results are those of `phi * P * phi.transpose()` and `w * (omega * dt)`
+  // bit for bit (up to the sign of an exact zero); tests/fusion/euler_ekf_test.cpp checks it.
   void predict(const Vec3<T>& omega_S, T dt_s) {
-    Mat3<T> w;
-    Mat3<T> phi;
-    predictionMatrices(state_.x_rad, omega_S, dt_s, w, phi);
-    state_.x_rad += w * (omega_S * dt_s);
+    T sr, cr, sp, cp;
+    pm::sinCos(state_.x_rad.x(), sr, cr);
+    pm::sinCos(state_.x_rad.y(), sp, cp);
+    const T sec = T(1) / cp;
+    const T tp = sp * sec;
+    const T wy = omega_S.y();
+    const T wz = omega_S.z();
+    // x- = x + W(x) * omega * dt, W = [[1, sr tp, cr tp], [0, cr, -sr], [0, sr sec, cr sec]].
+    const T ux = omega_S.x() * dt_s;
+    const T uy = wy * dt_s;
+    const T uz = wz * dt_s;
+    state_.x_rad.x() += ux + ((sr * tp) * uy + (cr * tp) * uz);
+    state_.x_rad.y() += cr * uy + (-sr) * uz;
+    state_.x_rad.z() += (sr * sec) * uy + (cr * sec) * uz;
+    // Phi (eq 23) = [[f00, f01, 0], [f10, 1, 0], [f20, f21, 1]], as predictionMatrices.
+    const T a = sr * wy + cr * wz;
+    const T b = cr * wy - sr * wz;
+    const T f00 = T(1) + b * tp * dt_s;
+    const T f01 = a * dt_s * sec * sec;
+    const T f10 = -a * dt_s;
+    const T f20 = b * dt_s * sec;
+    const T f21 = a * sp * dt_s * sec * sec;
+    Mat3<T>& p = state_.P_rad2;
+    // M = Phi P, row by row.
+    T m[3][3];
+    for (int j = 0; j < 3; ++j) {
+      m[0][j] = f00 * p(0, j) + f01 * p(1, j);
+      m[1][j] = f10 * p(0, j) + p(1, j);
+      m[2][j] = f20 * p(0, j) + (f21 * p(1, j) + p(2, j));
+    }
+    // P- = M Phi^T + Q.
     const Vec3<T> q_step =
         dt_s == coeffs_.dt_s ? coeffs_.q_step_rad2 : Vec3<T>(params_.q_rad2_s * dt_s);
-    Mat3<T> p = phi * state_.P_rad2 * phi.transpose();
-    p.diagonal() += q_step;
-    state_.P_rad2 = p;
+    for (int i = 0; i < 3; ++i) {
+      p(i, 0) = m[i][0] * f00 + m[i][1] * f01;
+      p(i, 1) = m[i][0] * f10 + m[i][1];
+      p(i, 2) = m[i][0] * f20 + (m[i][1] * f21 + m[i][2]);
+    }
+    p(0, 0) += q_step.x();
+    p(1, 1) += q_step.y();
+    p(2, 2) += q_step.z();
     normaliseAngles(state_.x_rad, state_.P_rad2);
   }
 
   // Eqs 17-19 with H = I and R = diag(r_rad2); roll and yaw innovations wrapped to +-pi.
+  // K = P- (P- + R)^-1 by the adjugate (Eigen's 3x3 inverse, written out in its own order),
+  // x = x- + K y, P = (I - K) P-, symmetrised; sums in Eigen's order as in predict().
   void correct(const Vec3<T>& z_rad, const Vec3<T>& r_rad2) {
     Vec3<T> y = z_rad - state_.x_rad;
     y.x() = pm::wrapPi(y.x());
     y.z() = pm::wrapPi(y.z());
-    Mat3<T> s = state_.P_rad2;
-    s.diagonal() += r_rad2;
-    const Mat3<T> k = state_.P_rad2 * s.inverse();
-    state_.x_rad += k * y;
-    Mat3<T> p = (Mat3<T>::Identity() - k) * state_.P_rad2;
-    state_.P_rad2 = T(0.5) * (p + p.transpose());  // keep P symmetric against rounding
+    const Mat3<T>& p = state_.P_rad2;
+    // S = P- + R.
+    const T s00 = p(0, 0) + r_rad2.x(), s01 = p(0, 1), s02 = p(0, 2);
+    const T s10 = p(1, 0), s11 = p(1, 1) + r_rad2.y(), s12 = p(1, 2);
+    const T s20 = p(2, 0), s21 = p(2, 1), s22 = p(2, 2) + r_rad2.z();
+    // Cofactors c_ij; S^-1(i, j) = c_ji / det.
+    const T c00 = s11 * s22 - s12 * s21;
+    const T c10 = s21 * s02 - s22 * s01;
+    const T c20 = s01 * s12 - s02 * s11;
+    const T inv_det = T(1) / (c00 * s00 + (c10 * s10 + c20 * s20));
+    T si[3][3];
+    si[0][0] = c00 * inv_det;
+    si[0][1] = c10 * inv_det;
+    si[0][2] = c20 * inv_det;
+    si[1][0] = (s12 * s20 - s10 * s22) * inv_det;
+    si[1][1] = (s22 * s00 - s20 * s02) * inv_det;
+    si[1][2] = (s02 * s10 - s00 * s12) * inv_det;
+    si[2][0] = (s10 * s21 - s11 * s20) * inv_det;
+    si[2][1] = (s20 * s01 - s21 * s00) * inv_det;
+    si[2][2] = (s00 * s11 - s01 * s10) * inv_det;
+    // K = P- S^-1 and x = x- + K y.
+    T k[3][3];
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        k[i][j] = p(i, 0) * si[0][j] + (p(i, 1) * si[1][j] + p(i, 2) * si[2][j]);
+      }
+    }
+    for (int i = 0; i < 3; ++i) {
+      state_.x_rad[i] += k[i][0] * y.x() + (k[i][1] * y.y() + k[i][2] * y.z());
+    }
+    // A = I - K; P = A P-, then (P + P^T) / 2.
+    T am[3][3];
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        am[i][j] = (i == j ? T(1) : T(0)) - k[i][j];
+      }
+    }
+    T pn[3][3];
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        pn[i][j] = am[i][0] * p(0, j) + (am[i][1] * p(1, j) + am[i][2] * p(2, j));
+      }
+    }
+    Mat3<T>& po = state_.P_rad2;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) {
+        po(i, j) = T(0.5) * (pn[i][j] + pn[j][i]);
+      }
+    }
     normaliseAngles(state_.x_rad, state_.P_rad2);
   }
 

@@ -53,6 +53,8 @@ struct MahonyCoefficients {
   T mag_max2 = T(0);
   T sin_decl = T(0);
   T cos_decl = T(1);
+  T integral_bound = T(0);  // integral_limit_rad_s / ki (ki > 0): the bound on each axis of the
+                            // integral itself [unit error * s]
 };
 
 template <typename T>
@@ -74,6 +76,7 @@ class Mahony {
     coeffs_.mag_min2 = params.mag_min_uT * params.mag_min_uT;
     coeffs_.mag_max2 = params.mag_max_uT * params.mag_max_uT;
     pm::sinCos(params.declination_rad, coeffs_.sin_decl, coeffs_.cos_decl);
+    coeffs_.integral_bound = params.ki > T(0) ? params.integral_limit_rad_s / params.ki : T(0);
   }
 
   void reset() { state_ = State{}; }
@@ -144,18 +147,19 @@ class Mahony {
     }
     if (mag_ok) {
       // Measured direction to W; keep its horizontal magnitude and vertical component, place the
-      // horizontal part on magnetic north, rotate back to S and compare.
+      // horizontal part on magnetic north, rotate back to S and compare. The two products are
+      // written out in the order of Eigen's 3x3 * vector, a0 + (a1 + a2).
       const Vec3<T> m_meas = m_S * (T(1) / pm::sqrt(m_S.squaredNorm()));
-      const Vec3<T> h_W = r_WS * m_meas;
+      const Vec3<T> h_W = mulRow(r_WS, m_meas);
       const T b_h = pm::sqrt(h_W.x() * h_W.x() + h_W.y() * h_W.y());
       const Vec3<T> b_W(b_h * coeffs_.sin_decl, b_h * coeffs_.cos_decl, h_W.z());
-      const Vec3<T> m_pred = r_WS.transpose() * b_W;
+      const Vec3<T> m_pred = mulCol(r_WS, b_W);
       e += cross(m_meas, m_pred);
     }
     if (params_.ki > T(0) && (accel_ok || mag_ok)) {
       state_.integral_e += e * dt_s;
       // Anti-windup: bound the integral's contribution ki * integral per axis.
-      const T lim = params_.integral_limit_rad_s / params_.ki;
+      const T lim = coeffs_.integral_bound;
       for (int i = 0; i < 3; ++i) {
         if (state_.integral_e[i] > lim) {
           state_.integral_e[i] = lim;
@@ -185,6 +189,17 @@ class Mahony {
   bool accelValid(const Vec3<T>& f_S) const {
     const T n2 = f_S.squaredNorm();
     return n2 >= coeffs_.accel_min2 && n2 <= coeffs_.accel_max2 && n2 > T(0);
+  }
+  // r * v and r^T * v.
+  static Vec3<T> mulRow(const Mat3<T>& r, const Vec3<T>& v) {
+    return Vec3<T>(r(0, 0) * v.x() + (r(0, 1) * v.y() + r(0, 2) * v.z()),
+                   r(1, 0) * v.x() + (r(1, 1) * v.y() + r(1, 2) * v.z()),
+                   r(2, 0) * v.x() + (r(2, 1) * v.y() + r(2, 2) * v.z()));
+  }
+  static Vec3<T> mulCol(const Mat3<T>& r, const Vec3<T>& v) {
+    return Vec3<T>(r(0, 0) * v.x() + (r(1, 0) * v.y() + r(2, 0) * v.z()),
+                   r(0, 1) * v.x() + (r(1, 1) * v.y() + r(2, 1) * v.z()),
+                   r(0, 2) * v.x() + (r(1, 2) * v.y() + r(2, 2) * v.z()));
   }
   bool magValid(const Vec3<T>& m_S) const {
     const T n2 = m_S.squaredNorm();

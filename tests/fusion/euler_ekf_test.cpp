@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+#include <random>
+
 #include "tests/fusion/fusion_test_util.hpp"
 
 namespace armtwin::fusion::test {
@@ -174,6 +177,85 @@ TYPED_TEST(EulerEkfTest, GivenPitchNear90WhenUpdatedThenTakesMeasurementWithoutN
              Vec3<T>(T(0), T(0), T(kG)), T(0.001));
   EXPECT_TRUE(ekf.x_rad().allFinite());
   EXPECT_TRUE(ekf.getState().P_rad2.allFinite());
+}
+
+}  // namespace
+}  // namespace armtwin::fusion::test
+
+namespace armtwin::fusion::test {
+namespace {
+
+// The textbook step in Eigen matrix expressions (the form predict() and correct() replaced):
+// x- = x + W w dt, P- = Phi P Phi^T + Q; K = P-(P- + R)^-1, x = x- + K y, P = sym((I - K) P-).
+template <typename T>
+void textbookStep(Vec3<T>& x, Mat3<T>& p, const Vec3<T>& w, const Vec3<T>& z, const Vec3<T>& r,
+                  const Vec3<T>& q_step, T dt) {
+  Mat3<T> wm, phi;
+  predictionMatrices(x, w, dt, wm, phi);
+  x += wm * (w * dt);
+  Mat3<T> pm_ = phi * p * phi.transpose();
+  pm_.diagonal() += q_step;
+  p = pm_;
+  EulerEkf<T>::normaliseAngles(x, p);
+  Vec3<T> y = z - x;
+  y.x() = pm::wrapPi(y.x());
+  y.z() = pm::wrapPi(y.z());
+  Mat3<T> s = p;
+  s.diagonal() += r;
+  const Mat3<T> k = p * s.inverse();
+  x += k * y;
+  const Mat3<T> pn = (Mat3<T>::Identity() - k) * p;
+  p = T(0.5) * (pn + pn.transpose());
+  EulerEkf<T>::normaliseAngles(x, p);
+}
+
+TYPED_TEST(EulerEkfTest, GivenRandomStatesWhenStepThenEqualsTheTextbookMatrixExpressions) {
+  using T = TypeParam;
+  // GIVEN random states with a full (correlated) P, rates, measurements and R
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    EulerEkfParams<T> params;
+    params.q_rad2_s = Vec3<T>(T(1e-5 * (1.5 + u(rng))), T(2e-5), T(1e-3 * (1.1 + u(rng))));
+    EulerEkf<T> ekf(params, T(0.001));
+    EulerEkfState<T> st;
+    st.x_rad = Vec3<T>(T(3.0 * u(rng)), T(1.4 * u(rng)), T(3.0 * u(rng)));
+    Eigen::Matrix3d a;
+    for (int i = 0; i < 9; ++i) a(i) = 0.01 * u(rng);
+    st.P_rad2 = (a * a.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).cast<T>();
+    st.initialised = true;
+    ekf.setState(st);
+    const Vec3<T> w(T(3.0 * u(rng)), T(3.0 * u(rng)), T(3.0 * u(rng)));
+    const Vec3<T> z(T(3.1 * u(rng)), T(1.5 * u(rng)), T(3.1 * u(rng)));
+    const Vec3<T> r(T(1e-4 * (1.2 + u(rng))), T(1e-4), T(1e-2 * (1.2 + u(rng))));
+    // WHEN our written-out step runs, and the Eigen expressions on a copy
+    ekf.predict(w, T(0.001));
+    ekf.correct(z, r);
+    Vec3<T> x = st.x_rad;
+    Mat3<T> p = st.P_rad2;
+    textbookStep(x, p, w, z, r, ekf.coefficients().q_step_rad2, T(0.001));
+    // THEN they agree: bit for bit in float (the firmware's type; no 3-vector is vectorised, so
+    // Eigen sums a0 + (a1 + a2) as we do); in double, where Eigen's SSE2 paths may sum in
+    // another order, to rounding
+    for (int i = 0; i < 3; ++i) {
+      if constexpr (std::is_same_v<T, float>) {
+        ASSERT_EQ(ekf.x_rad()[i], x[i]) << "trial " << trial;
+      } else {
+        ASSERT_NEAR(ekf.x_rad()[i], x[i], 1e-13) << "trial " << trial;
+      }
+      for (int j = 0; j < 3; ++j) {
+        const T got = ekf.getState().P_rad2(i, j);
+        if constexpr (std::is_same_v<T, float>) {
+          ASSERT_EQ(got, p(i, j)) << "trial " << trial << " P" << i << j;
+        } else {
+          ASSERT_NEAR(got, p(i, j), 1e-12 * std::abs(p(i, j)) + 1e-20) << "trial " << trial;
+        }
+      }
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2000);
 }
 
 }  // namespace

@@ -13,9 +13,10 @@
 #include <numbers>
 
 namespace armtwin::experiments {
-namespace {
 
+namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+}  // namespace
 
 Eigen::Quaterniond from_rpy(const float rpy[3]) {
   using Eigen::AngleAxisd;
@@ -31,6 +32,8 @@ nlohmann::json stats_deg(const RunningStats& s) {
           {"std_deg", s.stddev() * kRadToDeg},
           {"samples", s.count()}};
 }
+
+namespace {
 
 // Follows the rig's commanded angle and scores each estimate's response to every move. A move
 // is a run of command changes; it is over once the command has held for kHoldS (a stepper's first

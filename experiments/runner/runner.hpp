@@ -64,6 +64,11 @@ struct RunOutputs {
 
 RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs& out);
 
+// The paper's z-y-x Euler angles (roll, pitch, yaw) [rad] as q_WS.
+Eigen::Quaterniond from_rpy(const float rpy[3]);
+// A stream's statistics in degrees: mean_deg, rms_deg, max_deg, std_deg, samples (docs/metrics.md).
+nlohmann::json stats_deg(const RunningStats& s);
+
 // The project revision (git describe of the source tree), or "unknown".
 std::string project_revision();
 

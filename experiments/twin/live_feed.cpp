@@ -32,6 +32,10 @@ LivePoint to_live_point(const TwinSample& s, int64_t t0_device_us) {
   p.elbow_flexion_deg = static_cast<float>(-f.joint_relative[1] * kRadToDeg);
   p.carrying_deg = static_cast<float>(f.joint_relative[2] * kRadToDeg);
   p.elbow_flexion_paper_deg = static_cast<float>(-f.joint_paper[1] * kRadToDeg);
+  for (int i = 0; i < 4; ++i) {
+    p.q_WU[i] = f.q_WU[i];
+    p.q_WF[i] = f.q_WF[i];
+  }
   rpy_deg(f.q_WU, p.ua_rpy_deg);
   rpy_deg(f.q_WF, p.fa_rpy_deg);
   p.flags = f.flags;

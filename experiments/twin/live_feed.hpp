@@ -24,6 +24,7 @@ struct LivePoint {
   float elbow_flexion_deg = 0, pronation_deg = 0, carrying_deg = 0;
   float elbow_flexion_paper_deg = 0;   // the paper's Euler-difference elbow angle [deg]
   float ua_rpy_deg[3] = {}, fa_rpy_deg[3] = {};  // z-y-x of q_WU / q_WF after the EKF [deg]
+  float q_WU[4] = {1, 0, 0, 0}, q_WF[4] = {1, 0, 0, 0};  // the node attitudes as received, w-x-y-z
   uint8_t flags = 0;
 };
 

@@ -1,5 +1,6 @@
 #include "sim/render/image.hpp"
 
+#include "sim/io/text_io.hpp"
 #include "sim/render/osmesa_context.hpp"
 
 #include <png.h>
@@ -34,51 +35,56 @@ void on_png_warning(png_structp, png_const_charp) {}
 
 }  // namespace
 
-void write_png(const std::string& path, const Image& image) {
+namespace {
+void append_bytes(png_structp png, png_bytep data, png_size_t n) {
+  auto* out = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(png));
+  out->insert(out->end(), data, data + n);
+}
+void flush_nothing(png_structp) {}
+}  // namespace
+
+std::vector<uint8_t> encode_png(const Image& image, const std::string& name_for_errors) {
   if (image.width <= 0 || image.height <= 0 ||
       image.rgb.size() != static_cast<size_t>(image.width) * image.height * 3)
-    throw RenderError(path + ": image size does not match its pixel buffer");
-  const std::string tmp = path + ".tmp";
-  {
-    FilePtr f(std::fopen(tmp.c_str(), "wb"));
-    if (!f) throw RenderError(tmp + ": cannot open for writing: " + std::strerror(errno));
-    PngErr err;
-    png_structp png =
-        png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, on_png_error, on_png_warning);
-    png_infop info = png ? png_create_info_struct(png) : nullptr;
-    if (!png || !info) {
-      png_destroy_write_struct(&png, nullptr);
-      std::remove(tmp.c_str());
-      throw RenderError(path + ": libpng could not allocate its state");
-    }
-    std::vector<png_bytep> rows(image.height);
-    for (int y = 0; y < image.height; ++y) rows[y] = const_cast<png_bytep>(image.at(0, y));
-    volatile bool ok = false;  // volatile: read after a longjmp
-    if (setjmp(png_jmpbuf(png)) == 0) {
-      png_init_io(png, f.get());
-      // Fast compression: frame sequences are written at video rates.
-      png_set_compression_level(png, 3);
-      png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-                   PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-      png_write_info(png, info);
-      png_write_image(png, rows.data());
-      png_write_end(png, nullptr);
-      ok = true;
-    }
-    png_destroy_write_struct(&png, &info);
-    const bool closed = std::fclose(f.release()) == 0;
-    if (!ok || !closed) {
-      std::remove(tmp.c_str());
-      throw RenderError(path + ": PNG write failed: " + (ok ? "close failed" : err.message));
-    }
+    throw RenderError(name_for_errors + ": image size does not match its pixel buffer");
+  PngErr err;
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, on_png_error, on_png_warning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) {
+    png_destroy_write_struct(&png, nullptr);
+    throw RenderError(name_for_errors + ": libpng could not allocate its state");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw RenderError(path + ": rename from " + tmp + " failed: " + ec.message());
+  std::vector<uint8_t> out;
+  std::vector<png_bytep> rows(image.height);
+  for (int y = 0; y < image.height; ++y) rows[y] = const_cast<png_bytep>(image.at(0, y));
+  volatile bool ok = false;  // volatile: read after a longjmp
+  if (setjmp(png_jmpbuf(png)) == 0) {
+    png_set_write_fn(png, &out, append_bytes, flush_nothing);
+    // Fast compression: frame sequences and the live view are written at video rates.
+    png_set_compression_level(png, 3);
+    png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    png_write_image(png, rows.data());
+    png_write_end(png, nullptr);
+    ok = true;
+  }
+  png_destroy_write_struct(&png, &info);
+  if (!ok) throw RenderError(name_for_errors + ": PNG encoding failed: " + err.message);
+  return out;
+}
+
+void write_png(const std::string& path, const Image& image) {
+  const std::vector<uint8_t> bytes = encode_png(image, path);
+  try {
+    io::write_file_atomically(
+        path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  } catch (const std::runtime_error& e) {
+    throw RenderError(e.what());
   }
 }
+
 
 Image read_png(const std::string& path) {
   FilePtr f(std::fopen(path.c_str(), "rb"));

@@ -14,6 +14,8 @@ struct Image {
   const uint8_t* at(int x, int y) const { return &rgb[3 * (static_cast<size_t>(y) * width + x)]; }
 };
 
+// The image as PNG file bytes (fast compression); throws RenderError naming name_for_errors.
+std::vector<uint8_t> encode_png(const Image& image, const std::string& name_for_errors = "image");
 // Writes `path` through "<path>.tmp" and a rename, so a reader never sees half a file.
 // Throws RenderError naming the path.
 void write_png(const std::string& path, const Image& image);

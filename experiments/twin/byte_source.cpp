@@ -1,0 +1,304 @@
+#include "experiments/twin/byte_source.hpp"
+
+#include "experiments/twin/raw_log.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+namespace armtwin::experiments::twin {
+
+namespace {
+
+int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string errno_text() {
+  return std::strerror(errno);
+}
+
+sockaddr_in to_sockaddr(const Endpoint& e) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(e.port));
+  const std::string host = e.host == "localhost" ? "127.0.0.1" : e.host;
+  if (inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1)
+    throw std::invalid_argument("not an IPv4 address: \"" + e.host + "\"");
+  return a;
+}
+
+int bound_port(int fd) {
+  sockaddr_in a{};
+  socklen_t len = sizeof a;
+  if (getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len) != 0) return 0;
+  return ntohs(a.sin_port);
+}
+
+// Waits for fd to be readable; false on timeout.
+bool wait_readable(int fd, int timeout_ms) {
+  pollfd p{fd, POLLIN, 0};
+  for (;;) {
+    const int r = ::poll(&p, 1, timeout_ms);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw std::runtime_error("poll: " + errno_text());
+    return r > 0;
+  }
+}
+
+speed_t baud_constant(uint32_t baud) {
+  switch (baud) {
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    case 500000: return B500000;
+    case 921600: return B921600;
+    case 1000000: return B1000000;
+    case 2000000: return B2000000;
+    default:
+      throw std::invalid_argument("serial baud rate " + std::to_string(baud) +
+                                  " is not one termios offers (9600 ... 2000000)");
+  }
+}
+
+}  // namespace
+
+SessionClock::SessionClock() : start_ns_(steady_ns()) {}
+int64_t SessionClock::now_ns() const {
+  return steady_ns() - start_ns_;
+}
+
+Endpoint parse_endpoint(const std::string& text) {
+  Endpoint e;
+  std::string port = text;
+  const auto colon = text.rfind(':');
+  if (colon != std::string::npos) {
+    e.host = text.substr(0, colon);
+    port = text.substr(colon + 1);
+    if (e.host.empty()) throw std::invalid_argument("endpoint \"" + text + "\": empty host");
+  }
+  char* end = nullptr;
+  errno = 0;
+  const long p = std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || errno != 0 || p < 0 || p > 65535)
+    throw std::invalid_argument("endpoint \"" + text + "\": port must be 0..65535, got \"" +
+                                port + "\"");
+  e.port = static_cast<int>(p);
+  try {
+    (void)to_sockaddr(e);  // the host must parse
+  } catch (const std::invalid_argument& err) {
+    throw std::invalid_argument("endpoint \"" + text + "\": " + err.what());
+  }
+  return e;
+}
+
+// ---- UDP ----
+UdpSource::UdpSource(const Endpoint& bind_to) : host_(bind_to.host) {
+  const sockaddr_in a = to_sockaddr(bind_to);
+  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) throw std::runtime_error("udp socket: " + errno_text());
+  // Room for a few seconds of frames while the receiver is busy writing.
+  const int rcvbuf = 4 << 20;
+  ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    const std::string why = errno_text();
+    ::close(fd_);
+    throw std::runtime_error("udp://" + bind_to.host + ":" + std::to_string(bind_to.port) +
+                             ": cannot bind: " + why);
+  }
+  port_ = bound_port(fd_);
+}
+
+UdpSource::~UdpSource() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+ReadStatus UdpSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) {
+  if (!wait_readable(fd_, timeout_ms)) return ReadStatus::kTimeout;
+  out.resize(65536);
+  const ssize_t n = ::recv(fd_, out.data(), out.size(), 0);
+  rx_ns = clock_.now_ns();
+  if (n < 0) {
+    if (errno == EINTR || errno == EAGAIN) return ReadStatus::kTimeout;
+    throw std::runtime_error(describe() + ": recv: " + errno_text());
+  }
+  out.resize(static_cast<std::size_t>(n));
+  return n > 0 ? ReadStatus::kData : ReadStatus::kTimeout;
+}
+
+std::string UdpSource::describe() const {
+  return "udp://" + host_ + ":" + std::to_string(port_);
+}
+
+// ---- TCP ----
+TcpSource::TcpSource(const Endpoint& listen_on, bool once) : host_(listen_on.host), once_(once) {
+  const sockaddr_in a = to_sockaddr(listen_on);
+  listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (listen_fd_ < 0) throw std::runtime_error("tcp socket: " + errno_text());
+  const int yes = 1;
+  ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 ||
+      ::listen(listen_fd_, 1) != 0) {
+    const std::string why = errno_text();
+    ::close(listen_fd_);
+    throw std::runtime_error("tcp://" + listen_on.host + ":" + std::to_string(listen_on.port) +
+                             ": cannot listen: " + why);
+  }
+  port_ = bound_port(listen_fd_);
+}
+
+TcpSource::~TcpSource() {
+  if (client_fd_ >= 0) ::close(client_fd_);
+  if (listen_fd_ >= 0) ::close(listen_fd_);
+}
+
+ReadStatus TcpSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) {
+  if (client_fd_ < 0) {
+    if (once_ && connections_ > 0) return ReadStatus::kEnd;
+    if (!wait_readable(listen_fd_, timeout_ms)) return ReadStatus::kTimeout;
+    client_fd_ = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
+    if (client_fd_ < 0) return ReadStatus::kTimeout;
+    ++connections_;
+    return ReadStatus::kTimeout;  // data comes on the next call
+  }
+  if (!wait_readable(client_fd_, timeout_ms)) return ReadStatus::kTimeout;
+  out.resize(65536);
+  const ssize_t n = ::recv(client_fd_, out.data(), out.size(), 0);
+  rx_ns = clock_.now_ns();
+  if (n <= 0) {
+    if (n < 0 && (errno == EINTR || errno == EAGAIN)) return ReadStatus::kTimeout;
+    ::close(client_fd_);  // peer gone (or reset): wait for the next one
+    client_fd_ = -1;
+    return once_ ? ReadStatus::kEnd : ReadStatus::kTimeout;
+  }
+  out.resize(static_cast<std::size_t>(n));
+  return ReadStatus::kData;
+}
+
+std::string TcpSource::describe() const {
+  return "tcp://" + host_ + ":" + std::to_string(port_);
+}
+
+// ---- serial ----
+void set_tty_raw(int fd, uint32_t baud, const std::string& name) {
+  const speed_t speed = baud_constant(baud);
+  termios t{};
+  if (::tcgetattr(fd, &t) != 0)
+    throw std::runtime_error(name + ": not a serial device: " + errno_text());
+  ::cfmakeraw(&t);
+  t.c_cflag |= CLOCAL | CREAD;
+  ::cfsetispeed(&t, speed);
+  ::cfsetospeed(&t, speed);
+  if (::tcsetattr(fd, TCSANOW, &t) != 0)
+    throw std::runtime_error(name + ": cannot set " + std::to_string(baud) + " baud raw: " +
+                             errno_text());
+}
+
+SerialSource::SerialSource(const std::string& device, uint32_t baud)
+    : device_(device), baud_(baud) {
+  (void)baud_constant(baud);  // a bad rate is an error before the device is touched
+  fd_ = ::open(device.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd_ < 0) throw std::runtime_error(device + ": cannot open: " + errno_text());
+  try {
+    set_tty_raw(fd_, baud, device);
+  } catch (...) {
+    ::close(fd_);
+    fd_ = -1;
+    throw;
+  }
+}
+
+SerialSource::~SerialSource() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+ReadStatus SerialSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) {
+  pollfd p{fd_, POLLIN, 0};
+  const int r = ::poll(&p, 1, timeout_ms);
+  if (r == 0 || (r < 0 && errno == EINTR)) return ReadStatus::kTimeout;
+  if (r < 0) throw std::runtime_error(device_ + ": poll: " + errno_text());
+  out.resize(4096);
+  const ssize_t n = ::read(fd_, out.data(), out.size());
+  rx_ns = clock_.now_ns();
+  if (n > 0) {
+    out.resize(static_cast<std::size_t>(n));
+    return ReadStatus::kData;
+  }
+  if (n < 0 && errno == EAGAIN) return ReadStatus::kTimeout;
+  return ReadStatus::kEnd;  // 0 or EIO: the other end hung up
+}
+
+std::string SerialSource::describe() const {
+  return "serial:" + device_ + "@" + std::to_string(baud_);
+}
+
+// ---- file ----
+struct FileSource::Raw {
+  explicit Raw(const std::string& path) : reader(path) {}
+  RawLogReader reader;
+  RawChunk chunk;
+};
+
+FileSource::FileSource(const std::string& path, double speed, uint32_t plain_baud)
+    : path_(path), speed_(speed), plain_baud_(plain_baud) {
+  if (RawLogReader::is_raw_log(path)) {
+    raw_ = std::make_unique<Raw>(path);
+  } else {
+    plain_ = std::fopen(path.c_str(), "rb");
+    if (!plain_) throw std::runtime_error(path + ": cannot open: " + errno_text());
+  }
+}
+
+FileSource::~FileSource() {
+  if (plain_) std::fclose(plain_);
+}
+
+bool FileSource::truncated() const {
+  return raw_ && raw_->reader.truncated();
+}
+
+ReadStatus FileSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) {
+  if (raw_) {
+    if (!raw_->reader.next(raw_->chunk)) return ReadStatus::kEnd;
+    out.swap(raw_->chunk.bytes);
+    rx_ns = raw_->chunk.rx_ns;
+  } else {
+    out.resize(4096);
+    const std::size_t n = std::fread(out.data(), 1, out.size(), plain_);
+    if (n == 0) return ReadStatus::kEnd;
+    out.resize(n);
+    plain_offset_ += n;
+    rx_ns = static_cast<int64_t>(plain_offset_ * 10 * 1'000'000'000ull / plain_baud_);
+  }
+  if (speed_ > 0) {
+    // Pace to the recorded time; a long pause is cut into timeout-sized waits.
+    const auto due = static_cast<int64_t>(static_cast<double>(rx_ns) / speed_);
+    const int64_t wait = due - clock_.now_ns();
+    if (wait > 0)
+      std::this_thread::sleep_for(std::chrono::nanoseconds(
+          std::min<int64_t>(wait, int64_t{std::max(timeout_ms, 1)} * 1'000'000 * 100)));
+  }
+  return ReadStatus::kData;
+}
+
+std::string FileSource::describe() const {
+  return "file:" + path_;
+}
+
+}  // namespace armtwin::experiments::twin

@@ -1,0 +1,119 @@
+// Where the master node's bytes come from: a UDP port (the ESP-01S sends one datagram per host
+// frame), a TCP port, a serial device, or a file (a raw log of an earlier session, replayed with
+// its own receive times, or any plain capture of the byte stream). Network sources listen on
+// 127.0.0.1 unless another address is asked for.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace armtwin::experiments::twin {
+
+enum class ReadStatus { kData, kTimeout, kEnd };
+
+// Monotonic time since the session's start [ns]: the rx_ns every live source stamps.
+class SessionClock {
+ public:
+  SessionClock();
+  int64_t now_ns() const;
+
+ private:
+  int64_t start_ns_;
+};
+
+class ByteSource {
+ public:
+  virtual ~ByteSource() = default;
+  // Waits at most timeout_ms for bytes. kData: `out` holds them (replaced), `rx_ns` their receive
+  // time. kEnd: the source has ended (file read, TCP peer gone with once = true, serial hung up).
+  virtual ReadStatus read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) = 0;
+  virtual std::string describe() const = 0;  // "udp://127.0.0.1:9750", "file:rec/raw.atwr" ...
+};
+
+struct Endpoint {
+  std::string host = "127.0.0.1";
+  int port = 0;  // 0: any free port (see port() of the source)
+};
+// "9750" or "HOST:9750" (HOST a dotted IPv4 address or "localhost"); throws std::invalid_argument
+// naming the text.
+Endpoint parse_endpoint(const std::string& text);
+
+class UdpSource final : public ByteSource {
+ public:
+  explicit UdpSource(const Endpoint& bind_to);  // throws std::runtime_error naming host:port
+  ~UdpSource() override;
+  ReadStatus read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) override;
+  std::string describe() const override;
+  int port() const { return port_; }
+
+ private:
+  int fd_ = -1;
+  std::string host_;
+  int port_ = 0;
+  SessionClock clock_;
+};
+
+// Serves one client at a time; when it disconnects, the next may connect (once = false) or the
+// source ends (once = true).
+class TcpSource final : public ByteSource {
+ public:
+  TcpSource(const Endpoint& listen_on, bool once);
+  ~TcpSource() override;
+  ReadStatus read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) override;
+  std::string describe() const override;
+  int port() const { return port_; }
+  int connections() const { return connections_; }
+
+ private:
+  int listen_fd_ = -1, client_fd_ = -1;
+  std::string host_;
+  int port_ = 0;
+  bool once_;
+  int connections_ = 0;
+  SessionClock clock_;
+};
+
+// Sets an open tty raw 8N1 at `baud` (9600 ... 2000000); throws std::runtime_error naming `name`.
+void set_tty_raw(int fd, uint32_t baud, const std::string& name);
+
+// A tty (USB-serial adapter, or a pty in the tests), raw 8N1 at `baud`.
+class SerialSource final : public ByteSource {
+ public:
+  SerialSource(const std::string& device, uint32_t baud);
+  ~SerialSource() override;
+  ReadStatus read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) override;
+  std::string describe() const override;
+
+ private:
+  int fd_ = -1;
+  std::string device_;
+  uint32_t baud_;
+  SessionClock clock_;
+};
+
+// A raw log replays its chunks with their recorded receive times; any other file is read as a
+// plain byte stream, stamped as if it arrived at `plain_baud` (10 bits per byte). speed > 0 paces
+// the replay at that multiple of real time; 0 reads as fast as possible.
+class FileSource final : public ByteSource {
+ public:
+  FileSource(const std::string& path, double speed, uint32_t plain_baud);
+  ~FileSource() override;
+  ReadStatus read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) override;
+  std::string describe() const override;
+  bool is_raw_log() const { return raw_ != nullptr; }
+  bool truncated() const;  // a raw log cut short (a killed session's .part)
+
+ private:
+  struct Raw;
+  std::string path_;
+  double speed_;
+  uint32_t plain_baud_;
+  std::unique_ptr<Raw> raw_;
+  std::FILE* plain_ = nullptr;
+  uint64_t plain_offset_ = 0;
+  SessionClock clock_;
+};
+
+}  // namespace armtwin::experiments::twin

@@ -1,0 +1,99 @@
+#include "experiments/twin/score.hpp"
+
+#include "experiments/runner/runner.hpp"
+#include "experiments/twin/recording.hpp"
+#include "sim/io/text_io.hpp"
+#include "sim/truth/truth_io.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace armtwin::experiments::twin {
+
+nlohmann::json score_recording(const std::string& dir_text, const std::string& truth_csv,
+                               const TwinScoreOptions& opt) {
+  namespace fs = std::filesystem;
+  const fs::path dir(dir_text);
+  const auto frames = read_frames_csv((dir / kFramesFile).string());
+  sim::TruthCsvReader truth(truth_csv);
+  const auto& names = truth.joint_names();
+  auto index_of = [&](const char* j) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == j) return static_cast<int>(i);
+    return -1;
+  };
+  const int i_elbow = index_of("elbow_flexion"), i_pron = index_of("forearm_pronation");
+
+  std::array<std::array<RunningStats, 3>, 4> att;  // [node * 2 + method][total, heading, incl]
+  std::array<std::array<RunningStats, 2>, 2> joint;  // [way][elbow, pronation]
+  int64_t scored = 0, unmatched = 0;
+  double worst_dt = 0.0;
+  sim::TruthSample cur, next;
+  bool have_cur = truth.next(cur), have_next = have_cur && truth.next(next);
+  for (const RecordedFrame& f : frames) {
+    if (!opt.window.contains(f.t_s)) continue;
+    const int64_t t_ns = std::llround(f.t_s * 1e9);
+    // Walk the truth forward to the sample nearest the frame (both in time order).
+    while (have_next && std::llabs(next.t_ns - t_ns) <= std::llabs(cur.t_ns - t_ns)) {
+      cur = next;
+      have_next = truth.next(next);
+    }
+    if (!have_cur) break;
+    const double dt = std::fabs(static_cast<double>(cur.t_ns - t_ns)) * 1e-9;
+    if (dt > opt.max_time_mismatch_s) {
+      ++unmatched;
+      continue;
+    }
+    worst_dt = std::max(worst_dt, dt);
+    ++scored;
+    for (int n = 0; n < 2; ++n) {
+      const Eigen::Quaterniond* q[2] = {&f.q_before_WS[n], &f.q_after_WS[n]};
+      for (int m = 0; m < 2; ++m) {
+        const AttitudeError e = attitude_error(*q[m], cur.node[n].q_WS);
+        auto& s = att[n * 2 + m];
+        s[0].add(e.total_rad);
+        s[1].add(e.heading_rad);
+        s[2].add(e.inclination_rad);
+      }
+    }
+    if (i_elbow >= 0 && i_pron >= 0) {
+      joint[0][0].add(wrap_pi(f.elbow_flexion_paper_rad - cur.q_joint[i_elbow]));
+      joint[0][1].add(wrap_pi(f.pronation_paper_rad - cur.q_joint[i_pron]));
+      joint[1][0].add(wrap_pi(f.elbow_flexion_rad - cur.q_joint[i_elbow]));
+      joint[1][1].add(wrap_pi(f.pronation_rad - cur.q_joint[i_pron]));
+    }
+  }
+  if (scored == 0)
+    throw std::runtime_error(truth_csv + ": no truth sample within " +
+                             std::to_string(opt.max_time_mismatch_s * 1e3) + " ms of any frame in " +
+                             (dir / kFramesFile).string() + " (a truth of another run?)");
+  nlohmann::json j;
+  j["recording"] = dir.string();
+  j["truth"] = truth_csv;
+  j["scored_frames"] = scored;
+  j["unmatched_frames"] = unmatched;
+  j["worst_time_mismatch_ms"] = worst_dt * 1e3;
+  for (int n = 0; n < 2; ++n)
+    for (int m = 0; m < 2; ++m) {
+      auto& o = j["nodes"][kNodeKeys[n]][kMethodKeys[m]];
+      o["total"] = stats_deg(att[n * 2 + m][0]);
+      o["heading"] = stats_deg(att[n * 2 + m][1]);
+      o["inclination"] = stats_deg(att[n * 2 + m][2]);
+    }
+  if (i_elbow >= 0 && i_pron >= 0) {
+    const char* ways[2] = {"paper", "relative"};
+    const char* joints[2] = {"elbow_flexion", "forearm_pronation"};
+    for (int w = 0; w < 2; ++w)
+      for (int k = 0; k < 2; ++k) j["joints"][ways[w]][joints[k]] = stats_deg(joint[w][k]);
+  }
+  if (fs::exists(dir / kStatsFile)) {
+    std::ifstream in(dir / kStatsFile);
+    j["link"] = nlohmann::json::parse(in, nullptr, false);
+  }
+  sim::io::write_file_atomically((dir / "metrics.json").string(), j.dump(2) + "\n");
+  return j;
+}
+
+}  // namespace armtwin::experiments::twin

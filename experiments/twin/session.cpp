@@ -1,0 +1,122 @@
+#include "experiments/twin/session.hpp"
+
+#include "experiments/scenario/scenario.hpp"
+#include "experiments/twin/arm_mirror.hpp"
+#include "sim/io/text_io.hpp"
+#include "sim/truth/truth_io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+namespace armtwin::experiments::twin {
+
+namespace fs = std::filesystem;
+
+Session::Session(const SessionParams& params, LiveFeed* feed)
+    : params_(params), feed_(feed), ingest_([this](const TwinSample& s) { accept(s); }, params.ingest) {
+  if (!params_.out_dir.empty()) {
+    fs::create_directories(params_.out_dir);
+    raw_.emplace((fs::path(params_.out_dir) / kRawLogFile).string());
+    frames_.emplace((fs::path(params_.out_dir) / kFramesFile).string());
+  }
+  if (feed_) feed_->set_source(params_.source);
+}
+
+Session::~Session() = default;  // the raw log keeps what it has (RawLogWriter's destructor)
+
+void Session::on_bytes(const uint8_t* data, std::size_t n, int64_t rx_ns) {
+  last_rx_ns_ = rx_ns;
+  if (raw_) raw_->append(data, n, rx_ns);  // first: whatever happens next, the bytes are kept
+  ingest_.push(data, n, rx_ns);
+  // The counters go to the viewer ten times a second, not per frame.
+  if (feed_ && rx_ns - last_counters_ns_ >= 100'000'000) {
+    feed_->set_counters(ingest_.counters());
+    last_counters_ns_ = rx_ns;
+  }
+}
+
+void Session::accept(const TwinSample& s) {
+  if (frames_) frames_->write(s);
+  if (feed_) feed_->publish(s);
+  if (on_sample_) on_sample_(s);
+}
+
+std::string stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
+                       double duration_s) {
+  nlohmann::json j;
+  j["source"] = source;
+  j["duration_s"] = duration_s;
+  j["bytes"] = c.bytes;
+  j["raw_log_bytes"] = raw_bytes;
+  j["frames"] = {{"accepted", c.accepted},
+                 {"decoded", c.link.frames},
+                 {"lost", c.link.lost},
+                 {"out_of_order", c.link.out_of_order},
+                 {"rejected", c.rejected},
+                 {"other_types", c.other_types}};
+  j["errors"] = {{"crc", c.link.crc_errors},
+                 {"bad_header", c.link.bad_header},
+                 {"truncated", c.link.truncated},
+                 {"garbage_bytes", c.link.garbage_bytes}};
+  j["timing"] = {{"gaps", c.gaps},
+                 {"longest_gap_ms", static_cast<double>(c.longest_gap_us) * 1e-3},
+                 {"time_backwards", c.time_backwards}};
+  return j.dump(2) + "\n";
+}
+
+IngestCounters Session::finish() {
+  if (finished_) return ingest_.counters();
+  finished_ = true;
+  ingest_.finish();
+  const IngestCounters c = ingest_.counters();
+  if (feed_) {
+    feed_->set_counters(c);
+    feed_->set_running(false);
+  }
+  if (params_.out_dir.empty()) return c;
+  const fs::path dir(params_.out_dir);
+  raw_->close();
+  frames_->commit();
+  sim::io::write_file_atomically((dir / kStatsFile).string(),
+                                 stats_json(c, params_.source, raw_->bytes(),
+                                            static_cast<double>(last_rx_ns_) * 1e-9));
+  if (!params_.scenario_path.empty() &&
+      fs::absolute(params_.scenario_path) != fs::absolute(dir / kScenarioFile)) {
+    std::ifstream src(params_.scenario_path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+    sim::io::write_file_atomically((dir / kScenarioFile).string(), text);
+  }
+  write_mirror_csv(params_.out_dir, params_.mirror_every);
+  return c;
+}
+
+int64_t write_mirror_csv(const std::string& dir_text, int every_n_frames) {
+  const fs::path dir(dir_text);
+  models::SceneOptions scene;
+  std::string urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+  if (fs::exists(dir / kScenarioFile)) {
+    const Scenario sc = load_scenario((dir / kScenarioFile).string());
+    if (sc.truth.scene == sim::SceneKind::kRig) return 0;  // a rig has no arm to mirror
+    scene = sc.truth.scene_options;
+    if (!sc.truth.arm_urdf_path.empty()) urdf = sc.truth.arm_urdf_path;
+  }
+  const models::ArmModel arm = models::load_arm_urdf(urdf);
+  ArmMirror mirror(arm, scene);
+  std::vector<std::string> joints(models::kArmJointNames.begin(), models::kArmJointNames.end());
+  sim::TruthCsvWriter out((dir / kMirrorFile).string(), joints);
+  const auto frames = read_frames_csv((dir / kFramesFile).string());
+  int64_t rows = 0;
+  for (std::size_t i = 0; i < frames.size(); i += static_cast<std::size_t>(std::max(every_n_frames, 1))) {
+    const RecordedFrame& f = frames[i];
+    const MirrorSolution s = mirror.solve(f.q_after_WS[0], f.q_after_WS[1]);
+    out.write(mirror.pose_sample(s, rows, static_cast<int64_t>(std::llround(f.t_s * 1e9))));
+    ++rows;
+  }
+  out.commit();
+  return rows;
+}
+
+}  // namespace armtwin::experiments::twin

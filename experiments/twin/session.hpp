@@ -1,0 +1,65 @@
+// One twin session: every chunk of bytes a source delivers goes, in this order, into the raw log
+// (so nothing received is ever lost), the ingest (decode, check, count), frames.csv and the live
+// feed. All of it runs on the receiver's thread and none of it waits on a viewer. finish() closes
+// the recording: stats.json, the scenario, and mirror.csv (the MuJoCo arm fitted to the frames).
+#pragma once
+
+#include "experiments/twin/ingest.hpp"
+#include "experiments/twin/live_feed.hpp"
+#include "experiments/twin/raw_log.hpp"
+#include "experiments/twin/recording.hpp"
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace armtwin::experiments::twin {
+
+struct SessionParams {
+  std::string out_dir;        // the recording directory; empty: record nothing
+  std::string scenario_path;  // arm model and node mounts, copied to scenario.toml; empty: none
+  std::string source;         // description for stats.json ("udp://127.0.0.1:9750" ...)
+  IngestParams ingest;
+  int mirror_every = 5;       // mirror.csv keeps every n-th frame (5: 100 Hz of a 500 Hz stream)
+};
+
+class Session {
+ public:
+  Session(const SessionParams& params, LiveFeed* feed);  // feed may be null
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  void on_bytes(const uint8_t* data, std::size_t n, int64_t rx_ns);
+  // Called for every accepted frame (tests, the CLI's progress line); set before the first bytes.
+  void on_sample(std::function<void(const TwinSample&)> cb) { on_sample_ = std::move(cb); }
+
+  // Ends the stream and writes the recording's remaining files. Safe to call once.
+  IngestCounters finish();
+  IngestCounters counters() const { return ingest_.counters(); }
+  const std::string& out_dir() const { return params_.out_dir; }
+
+ private:
+  void accept(const TwinSample& s);
+
+  SessionParams params_;
+  LiveFeed* feed_;
+  Ingest ingest_;
+  std::optional<RawLogWriter> raw_;
+  std::optional<FramesCsvWriter> frames_;
+  std::function<void(const TwinSample&)> on_sample_;
+  int64_t last_rx_ns_ = 0;
+  int64_t last_counters_ns_ = 0;
+  bool finished_ = false;
+};
+
+// The stats.json of a session's counters (keys: docs/twin.md).
+std::string stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
+                       double duration_s);
+
+// Fits the MuJoCo arm of <dir>/scenario.toml (the default arm when absent) to <dir>/frames.csv
+// and writes <dir>/mirror.csv; returns the number of rows. Throws naming the file on bad input.
+int64_t write_mirror_csv(const std::string& dir, int every_n_frames);
+
+}  // namespace armtwin::experiments::twin

@@ -336,9 +336,11 @@ inline std::string check_ingest(const uint8_t* data, std::size_t size) {
         if (ingest_ptr->counters().accepted != got.size() + 1)
           fail("accepted counter does not match the samples delivered");
         if (!got.empty()) {
+          // One 32-bit step read as signed: -2^31 (a stamp exactly half the clock away counts as
+          // backwards) up to 2^31 - 1.
           const int64_t step = x.t_device_us - got.back().t_device_us;
-          if (step <= -(int64_t{1} << 31) || step >= (int64_t{1} << 31))
-            fail("unwrapped device time jumps by 2^31 us or more");
+          if (step < -(int64_t{1} << 31) || step >= (int64_t{1} << 31))
+            fail("unwrapped device time steps outside [-2^31, 2^31) us");
         }
         got.push_back(x);
       },

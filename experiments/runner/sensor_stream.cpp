@@ -137,90 +137,139 @@ struct Output {
   float q_mahony[4] = {1, 0, 0, 0};
 };
 
-template <bool kWithEkf>
-void evaluate_node(const SensorStream& s, const StreamNode& nd,
-                   const fusion::MahonyEkfParams<float>& params, const StreamScoreOptions& opt,
+using V = fusion::Vec3<float>;
+
+// How a node is replayed: Mahony alone (the "before" objective; the EKF is not even run), the
+// whole Mahony-EKF, or the EKF alone on a MahonyCache's Mahony outputs.
+enum class Replay { kMahonyOnly, kFull, kCachedMahony };
+
+// Adds one scored tick of one node, with the runner's error definitions.
+void score_tick(const Output& o, const StreamTruth& tr, double t, const bool m_on[2],
+                const StreamScoreOptions& opt, std::array<NodeScore, 2>& score) {
+  for (int meth = 0; meth < 2; ++meth) {
+    if (!m_on[meth]) continue;
+    NodeScore& ns = score[meth];
+    if (opt.euler) {
+      for (int a = 0; a < 3; ++a) {
+        const double e = wrap_pi(static_cast<double>(o.rpy[meth][a]) - tr.rpy_rad[a]);
+        ns.rpy[a].add(e);
+        ns.drift[a].add(t, e);
+      }
+    }
+    if (opt.quaternion) {
+      const Eigen::Quaterniond q_est =
+          meth == kBefore
+              ? Eigen::Quaterniond(o.q_mahony[0], o.q_mahony[1], o.q_mahony[2], o.q_mahony[3])
+              : from_rpy(o.rpy[kAfter]);
+      const AttitudeError ae = attitude_error(
+          q_est, Eigen::Quaterniond(tr.q_WS[0], tr.q_WS[1], tr.q_WS[2], tr.q_WS[3]));
+      ns.total.add(ae.total_rad);
+      ns.heading.add(ae.heading_rad);
+      ns.inclination.add(ae.inclination_rad);
+    }
+  }
+}
+
+template <Replay kMode>
+void evaluate_node(const SensorStream& s, int node, const fusion::MahonyEkfParams<float>& params,
+                   const StreamScoreOptions& opt, const MahonyCache* cache,
                    std::array<NodeScore, 2>& score) {
+  const StreamNode& nd = s.node[static_cast<size_t>(node)];
   if (nd.start_tick < 0) return;
-  using V = fusion::Vec3<float>;
-  fusion::MahonyEkf<float> mekf;
-  fusion::Mahony<float> mahony;
+  fusion::MahonyEkf<float> mekf;  // kFull
+  fusion::Mahony<float> mahony;   // kMahonyOnly
+  fusion::EulerEkf<float> ekf;    // kCachedMahony
+  const MahonyCache::Tick* cached = cache ? cache->ticks(node).data() : nullptr;
   V z_rad = V::Zero();  // Mahony's Euler angles (MahonyEkf keeps the same)
   Output o;
   const size_t n = s.ticks();
-  const bool m_on[2] = {opt.method[kBefore], kWithEkf && opt.method[kAfter]};
+  const bool m_on[2] = {opt.method[kBefore], kMode != Replay::kMahonyOnly && opt.method[kAfter]};
   for (size_t k = static_cast<size_t>(nd.start_tick); k < n; ++k) {
     const StreamTick& tk = nd.ticks[k];
     if (!(tk.flags & StreamTick::kRunning)) continue;
     if (static_cast<int64_t>(k) == nd.start_tick) {
-      if constexpr (kWithEkf) {
+      if constexpr (kMode == Replay::kFull) {
         mekf.setup(params, nd.dt_s);
         mekf.setState(nd.start_state);
-      } else {
+      } else if constexpr (kMode == Replay::kMahonyOnly) {
         mahony.setup(params.mahony, nd.dt_s);
         mahony.setState(nd.start_state.mahony);
         z_rad = fusion::toVector(fusion::toEuler(mahony.quat_WS()));
+      } else {
+        ekf.setup(params.ekf, nd.dt_s);
+        ekf.setState(nd.start_state.ekf);
+        const V x = ekf.x_rad();
+        for (int a = 0; a < 3; ++a) o.rpy[kAfter][a] = x[a];
       }
     }
     if (tk.flags & StreamTick::kUpdated) {
-      const V omega(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]);
-      const V f(tk.f_S[0], tk.f_S[1], tk.f_S[2]);
-      const V m(tk.m_S[0], tk.m_S[1], tk.m_S[2]);
-      const bool fresh = (tk.flags & StreamTick::kMagFresh) != 0;
-      fusion::Quat<float> q;
-      fusion::EulerAngles<float> before;
-      if constexpr (kWithEkf) {
-        mekf.update(omega, f, m, nd.dt_s, fresh);
-        before = mekf.eulerBefore();
-        const auto after = mekf.eulerAfter();
-        o.rpy[kAfter][0] = after.roll_rad;
-        o.rpy[kAfter][1] = after.pitch_rad;
-        o.rpy[kAfter][2] = after.yaw_rad;
-        q = mekf.quatBefore_WS();
+      if constexpr (kMode == Replay::kCachedMahony) {
+        // MahonyEkf::update with Mahony's part read from the cache.
+        const MahonyCache::Tick& c = cached[k];
+        if (m_on[kAfter] && c.ekf_runs) {
+          ekf.update(V(c.omega_ekf[0], c.omega_ekf[1], c.omega_ekf[2]),
+                     V(c.z_rad[0], c.z_rad[1], c.z_rad[2]), V(tk.f_S[0], tk.f_S[1], tk.f_S[2]),
+                     nd.dt_s);
+          const V& x = ekf.x_rad();
+          for (int a = 0; a < 3; ++a) o.rpy[kAfter][a] = x[a];
+        }
+        for (int a = 0; a < 3; ++a) o.rpy[kBefore][a] = c.z_rad[a];
+        for (int a = 0; a < 4; ++a) o.q_mahony[a] = c.q_WS[a];
       } else {
-        mahony.update(omega, f, m, nd.dt_s, fresh);
-        if (mahony.getState().initialised)
-          z_rad = fusion::toVector(fusion::toEuler(mahony.quat_WS()));
-        before = fusion::toEulerAngles(z_rad);
-        q = mahony.quat_WS();
+        const V omega(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]);
+        const V f(tk.f_S[0], tk.f_S[1], tk.f_S[2]);
+        const V m(tk.m_S[0], tk.m_S[1], tk.m_S[2]);
+        const bool fresh = (tk.flags & StreamTick::kMagFresh) != 0;
+        fusion::Quat<float> q;
+        fusion::EulerAngles<float> before;
+        if constexpr (kMode == Replay::kFull) {
+          mekf.update(omega, f, m, nd.dt_s, fresh);
+          before = mekf.eulerBefore();
+          const auto after = mekf.eulerAfter();
+          o.rpy[kAfter][0] = after.roll_rad;
+          o.rpy[kAfter][1] = after.pitch_rad;
+          o.rpy[kAfter][2] = after.yaw_rad;
+          q = mekf.quatBefore_WS();
+        } else {
+          mahony.update(omega, f, m, nd.dt_s, fresh);
+          if (mahony.getState().initialised)
+            z_rad = fusion::toVector(fusion::toEuler(mahony.quat_WS()));
+          before = fusion::toEulerAngles(z_rad);
+          q = mahony.quat_WS();
+        }
+        o.rpy[kBefore][0] = before.roll_rad;
+        o.rpy[kBefore][1] = before.pitch_rad;
+        o.rpy[kBefore][2] = before.yaw_rad;
+        o.q_mahony[0] = q.w;
+        o.q_mahony[1] = q.x;
+        o.q_mahony[2] = q.y;
+        o.q_mahony[3] = q.z;
       }
-      o.rpy[kBefore][0] = before.roll_rad;
-      o.rpy[kBefore][1] = before.pitch_rad;
-      o.rpy[kBefore][2] = before.yaw_rad;
-      o.q_mahony[0] = q.w;
-      o.q_mahony[1] = q.x;
-      o.q_mahony[2] = q.y;
-      o.q_mahony[3] = q.z;
     }
     // As the runner: a node is scored from its first fusion update on.
     if (!(tk.flags & StreamTick::kUpdated)) continue;
     if (opt.score_every > 1 && k % static_cast<size_t>(opt.score_every) != 0) continue;
     const double t = s.t_s[k];
     if (!s.window.contains(t)) continue;
-    const StreamTruth& tr = nd.truth[k];
-    for (int meth = 0; meth < 2; ++meth) {
-      if (!m_on[meth]) continue;
-      NodeScore& ns = score[meth];
-      if (opt.euler) {
-        for (int a = 0; a < 3; ++a) {
-          const double e = wrap_pi(static_cast<double>(o.rpy[meth][a]) - tr.rpy_rad[a]);
-          ns.rpy[a].add(e);
-          ns.drift[a].add(t, e);
-        }
-      }
-      if (opt.quaternion) {
-        const Eigen::Quaterniond q_est =
-            meth == kBefore
-                ? Eigen::Quaterniond(o.q_mahony[0], o.q_mahony[1], o.q_mahony[2], o.q_mahony[3])
-                : from_rpy(o.rpy[kAfter]);
-        const AttitudeError ae = attitude_error(
-            q_est, Eigen::Quaterniond(tr.q_WS[0], tr.q_WS[1], tr.q_WS[2], tr.q_WS[3]));
-        ns.total.add(ae.total_rad);
-        ns.heading.add(ae.heading_rad);
-        ns.inclination.add(ae.inclination_rad);
-      }
-    }
+    score_tick(o, nd.truth[k], t, m_on, opt, score);
   }
+}
+
+bool same_bits(float a, float b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// The Mahony part of the parameters (everything a MahonyCache depends on), compared bit for bit.
+bool same_mahony(const fusion::MahonyEkfParams<float>& a, const fusion::MahonyEkfParams<float>& b) {
+  const auto& x = a.mahony;
+  const auto& y = b.mahony;
+  return same_bits(x.kp, y.kp) && same_bits(x.ki, y.ki) &&
+         same_bits(x.integral_limit_rad_s, y.integral_limit_rad_s) &&
+         x.use_magnetometer == y.use_magnetometer && same_bits(x.accel_min_mps2, y.accel_min_mps2) &&
+         same_bits(x.accel_max_mps2, y.accel_max_mps2) && same_bits(x.mag_min_uT, y.mag_min_uT) &&
+         same_bits(x.mag_max_uT, y.mag_max_uT) && same_bits(x.mag_max_age_s, y.mag_max_age_s) &&
+         same_bits(x.declination_rad, y.declination_rad) &&
+         a.ekf_uses_bias_corrected_gyro == b.ekf_uses_bias_corrected_gyro;
 }
 
 }  // namespace
@@ -371,15 +420,69 @@ SensorStream load_stream(const std::string& path) {
   return s;
 }
 
+MahonyCache::MahonyCache(const SensorStream& s,
+                         const std::array<fusion::MahonyEkfParams<float>, 2>& params)
+    : stream_(&s), params_(params) {
+  for (size_t n = 0; n < 2; ++n) {
+    const StreamNode& nd = s.node[n];
+    if (nd.start_tick < 0) continue;
+    std::vector<Tick>& out = ticks_[n];
+    out.resize(s.ticks());
+    const fusion::MahonyEkfParams<float>& p = params[n];
+    // What MahonyEkf::setup/setState/update do on Mahony's side, in the same order.
+    fusion::Mahony<float> mahony(p.mahony, nd.dt_s);
+    mahony.setState(nd.start_state.mahony);
+    V z_rad = fusion::toVector(fusion::toEuler(mahony.quat_WS()));
+    for (size_t k = static_cast<size_t>(nd.start_tick); k < s.ticks(); ++k) {
+      const StreamTick& tk = nd.ticks[k];
+      if ((tk.flags & StreamTick::kRunning) == 0 || (tk.flags & StreamTick::kUpdated) == 0)
+        continue;
+      const V omega(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]);
+      mahony.update(omega, V(tk.f_S[0], tk.f_S[1], tk.f_S[2]), V(tk.m_S[0], tk.m_S[1], tk.m_S[2]),
+                    nd.dt_s, (tk.flags & StreamTick::kMagFresh) != 0);
+      Tick& c = out[k];
+      c.ekf_runs = mahony.getState().initialised ? 1 : 0;
+      V omega_ekf = omega;
+      if (c.ekf_runs) {
+        z_rad = fusion::toVector(fusion::toEuler(mahony.quat_WS()));
+        if (p.ekf_uses_bias_corrected_gyro)
+          omega_ekf = omega + p.mahony.ki * mahony.getState().integral_e;
+      }
+      const fusion::Quat<float>& q = mahony.quat_WS();
+      for (int a = 0; a < 3; ++a) {
+        c.z_rad[a] = z_rad[a];
+        c.omega_ekf[a] = omega_ekf[a];
+      }
+      c.q_WS[0] = q.w;
+      c.q_WS[1] = q.x;
+      c.q_WS[2] = q.y;
+      c.q_WS[3] = q.z;
+    }
+  }
+}
+
+bool MahonyCache::matches(const std::array<fusion::MahonyEkfParams<float>, 2>& params) const {
+  for (size_t n = 0; n < 2; ++n)
+    if (stream_->node[n].start_tick >= 0 && !same_mahony(params[n], params_[n])) return false;
+  return true;
+}
+
 StreamScore evaluate_stream(const SensorStream& s,
                             const std::array<fusion::MahonyEkfParams<float>, 2>& params,
-                            const StreamScoreOptions& opt) {
+                            const StreamScoreOptions& opt, const MahonyCache* cache) {
+  if (cache && &cache->stream() != &s)
+    throw std::invalid_argument("evaluate_stream: the Mahony cache is of another stream");
+  if (cache && !cache->matches(params))
+    throw std::invalid_argument(
+        "evaluate_stream: the Mahony cache was made with other Mahony parameters");
   StreamScore score;
   for (int n = 0; n < 2; ++n) {
-    if (opt.method[kAfter])
-      evaluate_node<true>(s, s.node[n], params[n], opt, score[n]);
+    if (cache)
+      evaluate_node<Replay::kCachedMahony>(s, n, params[n], opt, cache, score[n]);
+    else if (opt.method[kAfter])
+      evaluate_node<Replay::kFull>(s, n, params[n], opt, nullptr, score[n]);
     else
-      evaluate_node<false>(s, s.node[n], params[n], opt, score[n]);
+      evaluate_node<Replay::kMahonyOnly>(s, n, params[n], opt, nullptr, score[n]);
   }
   return score;
 }

@@ -69,11 +69,47 @@ struct StreamScoreOptions {
 
 using StreamScore = std::array<std::array<NodeScore, 2>, 2>;  // [node][method], as RunResult::node
 
+// Mahony's half of a replay, computed once. Mahony's outputs depend on none of the EKF's
+// parameters (q, r0, r_accel_gain, r_accel_deadzone, p0, gimbal band), so while only those vary
+// every full evaluation recomputes the same Mahony run. The cache holds, per node and tick, what
+// MahonyEkf::update feeds its EKF (Mahony's Euler angles z and the gyro sample the EKF predicts
+// with) and Mahony's own outputs; evaluate_stream with it runs only the EKF and gives the scores
+// of the full replay bit for bit (tests/experiments/tuning/sensor_stream_test.cpp).
+class MahonyCache {
+ public:
+  // Runs Mahony over `s` per node with params[n].mahony (and params[n].ekf_uses_bias_corrected_gyro
+  // for the EKF's gyro input); the EKF parameters in `params` are not used. Keeps a reference to
+  // `s`, which must outlive the cache. About 40 bytes per node and tick.
+  MahonyCache(const SensorStream& s, const std::array<fusion::MahonyEkfParams<float>, 2>& params);
+
+  // True if `params` have exactly (bit for bit) the Mahony part this cache was made with.
+  bool matches(const std::array<fusion::MahonyEkfParams<float>, 2>& params) const;
+  const SensorStream& stream() const { return *stream_; }
+
+  // One node's tick after its fusion update (only ticks with StreamTick::kUpdated are filled).
+  struct Tick {
+    float z_rad[3] = {};      // MahonyEkf::eulerBefore(): Mahony's Euler angles, the EKF's z
+    float omega_ekf[3] = {};  // the gyro sample the EKF predicts with [rad/s]
+    float q_WS[4] = {1, 0, 0, 0};  // Mahony's quaternion (w x y z)
+    uint8_t ekf_runs = 0;          // 1: Mahony was initialised, so the EKF ran this tick
+  };
+  const std::vector<Tick>& ticks(int node) const { return ticks_[static_cast<size_t>(node)]; }
+
+ private:
+  const SensorStream* stream_;
+  std::array<fusion::MahonyEkfParams<float>, 2> params_;
+  std::array<std::vector<Tick>, 2> ticks_;
+};
+
 // Replays the stream through the fusion with `params` per node (as NodeCore::update runs it) and
 // scores it exactly as run_scenario does: the same ticks, window and error definitions, so with
 // the recorded params it equals run_scenario's RunResult::node bit for bit.
+// With a MahonyCache of this stream whose Mahony parameters are those of `params`, only the EKF
+// runs (the same scores); a cache of another stream or other Mahony parameters throws
+// std::invalid_argument.
 StreamScore evaluate_stream(const SensorStream& s,
                             const std::array<fusion::MahonyEkfParams<float>, 2>& params,
-                            const StreamScoreOptions& opt = {});
+                            const StreamScoreOptions& opt = {},
+                            const MahonyCache* cache = nullptr);
 
 }  // namespace armtwin::experiments

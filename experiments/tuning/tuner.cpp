@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <random>
@@ -115,6 +116,15 @@ double get_param(const fusion::MahonyEkfParams<float>& p, const std::string& key
   if (base == "r_accel_deadzone") return p.ekf.r_accel_deadzone;
   const auto& x = base == "ekf_q" ? p.ekf.q_rad2_s : p.ekf.r0_rad2;
   return x[std::max(axis, 0)];
+}
+
+bool tunes_only_ekf(const TuneDefinition& def) {
+  for (const auto& p : def.params) {
+    std::string base;
+    int axis;
+    if (!split_key(p.key, base, axis) || base == "kp" || base == "ki") return false;
+  }
+  return true;
 }
 
 double to_value(const ParamSpec& s, double u) {
@@ -687,22 +697,44 @@ NodeParams2 params_at(const SensorStream& s, const TuneDefinition& def,
   return p;
 }
 
-// Per point: the objective (mean over streams) and the mean metrics as extras.
-std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
-                                        const std::vector<SensorStream>& streams,
-                                        const std::vector<const std::vector<double>*>& points,
-                                        int jobs) {
+// What the objective needs scored: its method, the quaternion errors, its stride.
+StreamScoreOptions score_options(const TuneDefinition& def) {
   StreamScoreOptions so;
   so.method[0] = def.objective.method == kBefore;
   so.method[1] = def.objective.method == kAfter;
   so.euler = false;
   so.score_every = def.objective.score_every;
+  return so;
+}
+
+// Mahony caches of the streams (all null when the definition tunes a Mahony parameter or the
+// option is off), built in parallel.
+using Caches = std::vector<std::unique_ptr<MahonyCache>>;
+Caches caches_for(const TuneDefinition& def, const std::vector<SensorStream>& streams, bool on,
+                  int jobs) {
+  Caches out(streams.size());
+  if (!on || !tunes_only_ekf(def)) return out;
+  parallel_for(streams.size(), jobs, [&](size_t i) {
+    out[i] = std::make_unique<MahonyCache>(streams[i], params_at(streams[i], def, nullptr));
+  });
+  return out;
+}
+
+// Per point: the objective (mean over streams) and the mean metrics as extras.
+std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
+                                        const std::vector<SensorStream>& streams,
+                                        const Caches& caches,
+                                        const std::vector<const std::vector<double>*>& points,
+                                        int jobs) {
+  const StreamScoreOptions so = score_options(def);
   const size_t ns = streams.size();
   std::vector<StreamMetrics> m(points.size() * ns);
   parallel_for(m.size(), jobs, [&](size_t k) {
     const size_t p = k / ns, s = k % ns;
-    m[k] = stream_metrics(evaluate_stream(streams[s], params_at(streams[s], def, points[p]), so),
-                          def.objective);
+    const MahonyCache* cache = s < caches.size() ? caches[s].get() : nullptr;
+    m[k] = stream_metrics(
+        evaluate_stream(streams[s], params_at(streams[s], def, points[p]), so, cache),
+        def.objective);
   });
   std::vector<Evaluation> out(points.size());
   for (size_t p = 0; p < points.size(); ++p) {
@@ -762,6 +794,8 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   std::filesystem::create_directories(out);
   const auto train = streams_for(def.train, stream_dir, opt.jobs, opt.quiet);
   const auto held = streams_for(def.held_out, stream_dir, opt.jobs, opt.quiet);
+  const Caches train_caches = caches_for(def, train, opt.cache_mahony, opt.jobs);
+  const Caches held_caches = caches_for(def, held, opt.cache_mahony, opt.jobs);
 
   Journal journal(out + "/journal.tsv");
   journal.load();
@@ -777,7 +811,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   const BatchObjective f = [&](const std::vector<std::vector<double>>& pts) {
     std::vector<const std::vector<double>*> ptrs;
     for (const auto& p : pts) ptrs.push_back(&p);
-    return evaluate_points(def, train, ptrs, opt.jobs);
+    return evaluate_points(def, train, train_caches, ptrs, opt.jobs);
   };
   const auto write_trace = [&](const SearchResult& r) {
     sim::io::write_file_atomically(out + "/trace.csv", trace_csv(def, r.trace));
@@ -853,14 +887,15 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   }
 
   // Train and held-out scores, with the streams' own parameters and with the best.
-  auto score = [&](const std::vector<SensorStream>& ss, const std::vector<double>* u) {
+  auto score = [&](const std::vector<SensorStream>& ss, const Caches& cs,
+                   const std::vector<double>* u) {
     if (ss.empty()) return std::nan("");
-    return evaluate_points(def, ss, {u}, opt.jobs)[0].objective;
+    return evaluate_points(def, ss, cs, {u}, opt.jobs)[0].objective;
   };
-  rep.train_default = score(train, nullptr);
+  rep.train_default = score(train, train_caches, nullptr);
   rep.train_best = best.objective;
-  rep.held_out_default = score(held, nullptr);
-  rep.held_out_best = score(held, &best.u);
+  rep.held_out_default = score(held, held_caches, nullptr);
+  rep.held_out_best = score(held, held_caches, &best.u);
 
   std::string toml = "# armtwin tune " + def.path + ": best of " +
                      std::to_string(rep.result.trace.size()) + " evaluated points\n";
@@ -884,15 +919,23 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   sim::io::write_file_atomically(rep.best_file, toml);
 
   std::string held_csv = "set,scenario,seed,objective_default,objective_best\n";
-  auto rows = [&](const char* set, const std::vector<SensorStream>& ss) {
-    for (const auto& s : ss) {
-      const std::vector<SensorStream> one{s};
+  auto rows = [&](const char* set, const std::vector<SensorStream>& ss, const Caches& cs) {
+    for (size_t i = 0; i < ss.size(); ++i) {
+      // One stream at a time, with its own cache (made for the stream in `ss`, not for a copy).
+      const SensorStream& s = ss[i];
+      auto one_score = [&](const std::vector<double>* u) {
+        const double v = combine(stream_metrics(evaluate_stream(s, params_at(s, def, u),
+                                                                score_options(def), cs[i].get()),
+                                                def.objective),
+                                 def.objective);
+        return std::isfinite(v) ? v : kBad;
+      };
       held_csv += std::string(set) + "," + s.scenario + "," + std::to_string(s.seed) + "," +
-                  fmt(score(one, nullptr)) + "," + fmt(score(one, &best.u)) + "\n";
+                  fmt(one_score(nullptr)) + "," + fmt(one_score(&best.u)) + "\n";
     }
   };
-  rows("train", train);
-  rows("held_out", held);
+  rows("train", train, train_caches);
+  rows("held_out", held, held_caches);
   sim::io::write_file_atomically(out + "/scores.csv", held_csv);
   if (!opt.quiet) {
     std::printf("tune %s: %zu points (%d evaluated now), best objective %.6g\n", def.name.c_str(),

@@ -149,7 +149,14 @@ struct TuneOptions {
   std::vector<std::string> merge_dirs;  // journals of shard runs to merge before searching
   bool plot = true;                     // sensitivity.png via python3-matplotlib
   bool quiet = false;
+  // When no Mahony parameter (kp, ki) is tuned, run Mahony once per stream (MahonyCache) and only
+  // the EKF per evaluation: the same scores bit for bit, about half the work per evaluation.
+  bool cache_mahony = true;
 };
+
+// True if none of the definition's parameters changes Mahony (only EKF keys are tuned), so a
+// MahonyCache per stream serves every point.
+bool tunes_only_ekf(const TuneDefinition& def);
 
 struct TuneReport {
   SearchResult result;

@@ -25,34 +25,60 @@ const SensorStream& stream() {
   return s;
 }
 
+const std::array<armtwin::fusion::MahonyEkfParams<float>, 2>& recorded_params() {
+  static const std::array<armtwin::fusion::MahonyEkfParams<float>, 2> p{stream().node[0].params,
+                                                                       stream().node[1].params};
+  return p;
+}
+
+// The Mahony run a tuner makes once per stream when only EKF parameters are tuned.
+const MahonyCache& mahony_cache() {
+  static const MahonyCache c(stream(), recorded_params());
+  return c;
+}
+
 // kMethod: the estimate scored (kAfter: Mahony-EKF, which runs the EKF; kBefore: Mahony alone).
 // kEvery: score every n-th tick (1: as the runner; 10: the fusion at 1 kHz, scoring at 100 Hz).
-template <int kMethod, int kEvery>
+// kCached: with a MahonyCache (only EKF parameters tuned: the EKF alone runs per evaluation; the
+// cache is built once per stream, outside the timing, see BM_BuildMahonyCache).
+template <int kMethod, int kEvery, bool kCached>
 void BM_EvaluateTotal(benchmark::State& st) {
   const SensorStream& s = stream();
-  const std::array<armtwin::fusion::MahonyEkfParams<float>, 2> p{s.node[0].params,
-                                                                 s.node[1].params};
+  const auto& p = recorded_params();
+  const MahonyCache* cache = kCached ? &mahony_cache() : nullptr;
   StreamScoreOptions so;
   so.method[kMethod == kAfter ? kBefore : kAfter] = false;
   so.euler = false;
   so.score_every = kEvery;
   for (auto _ : st) {
-    auto r = evaluate_stream(s, p, so);
+    auto r = evaluate_stream(s, p, so, cache);
     benchmark::DoNotOptimize(r);
   }
   st.counters["evals_per_min"] =
       benchmark::Counter(60.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-#define ARMTWIN_EVAL_BENCH(method, every)             \
-  BENCHMARK_TEMPLATE(BM_EvaluateTotal, method, every) \
-      ->Unit(benchmark::kMillisecond)                 \
-      ->UseRealTime()                                 \
-      ->Threads(1)                                    \
+#define ARMTWIN_EVAL_BENCH(method, every, cached)             \
+  BENCHMARK_TEMPLATE(BM_EvaluateTotal, method, every, cached) \
+      ->Unit(benchmark::kMillisecond)                         \
+      ->UseRealTime()                                         \
+      ->Threads(1)                                            \
       ->Threads(2)
-ARMTWIN_EVAL_BENCH(kAfter, 1);
-ARMTWIN_EVAL_BENCH(kAfter, 10);
-ARMTWIN_EVAL_BENCH(kBefore, 1);
-ARMTWIN_EVAL_BENCH(kBefore, 10);
+ARMTWIN_EVAL_BENCH(kAfter, 1, false);
+ARMTWIN_EVAL_BENCH(kAfter, 10, false);
+ARMTWIN_EVAL_BENCH(kBefore, 1, false);
+ARMTWIN_EVAL_BENCH(kBefore, 10, false);
+ARMTWIN_EVAL_BENCH(kAfter, 1, true);
+ARMTWIN_EVAL_BENCH(kAfter, 10, true);
+
+// Building the cache: one Mahony pass over both nodes of the stream.
+void BM_BuildMahonyCache(benchmark::State& st) {
+  const SensorStream& s = stream();
+  for (auto _ : st) {
+    MahonyCache c(s, recorded_params());
+    benchmark::DoNotOptimize(c);
+  }
+}
+BENCHMARK(BM_BuildMahonyCache)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <vector>
 
 namespace armtwin::experiments {
 namespace {
@@ -131,6 +133,82 @@ TEST_F(StreamVsRunner, GivenASavedStreamWhenLoadedThenItReplaysIdentically) {
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos);
   }
   std::filesystem::remove(path);
+}
+
+// EKF parameter sets that differ from the recorded ones in every EKF field the tuner can set.
+std::vector<std::array<fusion::MahonyEkfParams<float>, 2>> ekf_variants(
+    std::array<fusion::MahonyEkfParams<float>, 2> base) {
+  std::vector<std::array<fusion::MahonyEkfParams<float>, 2>> out{base};
+  for (int v = 0; v < 3; ++v) {
+    auto p = base;
+    for (int n = 0; n < 2; ++n) {
+      p[n].ekf.q_rad2_s = fusion::Vec3<float>(1e-4f * (v + 1), 3e-5f, 2e-3f / (v + 1));
+      p[n].ekf.r0_rad2 = fusion::Vec3<float>(1e-3f, 5e-5f * (v + 1), 4e-4f);
+      p[n].ekf.r_accel_gain = 20.0f + 300.0f * v;
+      p[n].ekf.r_accel_deadzone = 0.005f * v;
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+TEST_F(StreamVsRunner, GivenOnlyEkfParamsVariedWhenEvaluatedWithTheMahonyCacheThenEqualsTheFullReplay) {
+  // GIVEN caches of the stream: with the recorded Mahony parameters, and with others (kp, ki,
+  // and the bias-corrected gyro feeding the EKF, whose input then depends on Mahony's integral)
+  auto other = recorded();
+  for (auto& p : other) {
+    p.mahony.kp = 2.5f;
+    p.mahony.ki = 0.05f;
+    p.ekf_uses_bias_corrected_gyro = true;
+  }
+  for (const auto& mahony_params : {recorded(), other}) {
+    const MahonyCache cache(*stream_, mahony_params);
+    for (const auto& params : ekf_variants(mahony_params)) {
+      ASSERT_TRUE(cache.matches(params));
+      for (int every : {1, 3}) {
+        for (int methods = 1; methods <= 3; ++methods) {
+          StreamScoreOptions so;
+          so.method[kBefore] = (methods & 1) != 0;
+          so.method[kAfter] = (methods & 2) != 0;
+          so.score_every = every;
+          // WHEN the cached replay (EKF only) and the full replay score the same parameters
+          const StreamScore full = evaluate_stream(*stream_, params, so);
+          const StreamScore fast = evaluate_stream(*stream_, params, so, &cache);
+          // THEN every error statistic, Euler and quaternion, before and after, is the same bits
+          for (int n = 0; n < 2; ++n) {
+            for (int m = 0; m < 2; ++m) {
+              if (!so.method[m]) continue;
+              ASSERT_GT(full[n][m].total.count(), 100);
+              expect_same(fast[n][m], full[n][m], true, true);
+            }
+          }
+        }
+      }
+    }
+  }
+  // And the EKF parameters matter (the cache does not freeze the "after" estimate).
+  const MahonyCache cache(*stream_, recorded());
+  const auto v = ekf_variants(recorded());
+  EXPECT_NE(evaluate_stream(*stream_, v[0], {}, &cache)[1][kAfter].total.rms(),
+            evaluate_stream(*stream_, v[2], {}, &cache)[1][kAfter].total.rms());
+}
+
+TEST_F(StreamVsRunner, GivenAMahonyCacheWhenMahonyParamsOrTheStreamDifferThenItIsRefused) {
+  // GIVEN a cache made with the recorded parameters
+  const MahonyCache cache(*stream_, recorded());
+  // WHEN a Mahony parameter (or the EKF's gyro input) differs THEN it does not match and
+  // evaluation with it throws instead of scoring a stale Mahony run
+  for (int what = 0; what < 3; ++what) {
+    auto p = recorded();
+    if (what == 0) p[1].mahony.kp = std::nextafter(p[1].mahony.kp, 1e9f);
+    if (what == 1) p[0].mahony.ki += 0.01f;
+    if (what == 2) p[1].ekf_uses_bias_corrected_gyro = !p[1].ekf_uses_bias_corrected_gyro;
+    EXPECT_FALSE(cache.matches(p)) << what;
+    EXPECT_THROW((void)evaluate_stream(*stream_, p, {}, &cache), std::invalid_argument) << what;
+  }
+  // WHEN used with another stream (a copy is another stream) THEN refused too
+  const SensorStream copy = *stream_;
+  EXPECT_THROW((void)evaluate_stream(copy, recorded(), {}, &cache), std::invalid_argument);
 }
 
 TEST_F(StreamVsRunner, GivenTheCalibrationWhenRecordedThenTheNodesStartAfterBootAndOneSecond) {

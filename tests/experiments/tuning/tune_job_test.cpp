@@ -124,6 +124,33 @@ TEST(TuneJob, GivenTwoShardsWhenMergedThenBestTraceAndScoresEqualTheUnshardedRun
   }
 }
 
+TEST(TuneJob, GivenOnlyEkfParamsTunedWhenRunWithTheMahonyCacheThenOutputsEqualTheUncachedRun) {
+  std::filesystem::remove_all(dir());
+  // GIVEN the definition above without kp (only EKF keys: the Mahony cache applies)
+  TuneDefinition def = definition();
+  def.params.erase(def.params.begin());
+  def.search.start_u.erase(def.search.start_u.begin());
+  def.params.push_back({"r_accel_gain", 1.0, 1000.0, true});
+  def.search.start_u.push_back(0.5);
+  ASSERT_TRUE(tunes_only_ekf(def));
+  ASSERT_FALSE(tunes_only_ekf(definition()));
+  TuneOptions o;
+  o.plot = false;
+  o.quiet = true;
+  o.stream_dir = dir() + "/streams";
+  // WHEN tuned with the cache and without it
+  o.out_dir = dir() + "/cached";
+  const TuneReport cached = run_tune(def, o);
+  o.out_dir = dir() + "/full";
+  o.cache_mahony = false;
+  const TuneReport full = run_tune(def, o);
+  // THEN every output file is byte-identical (each evaluation gave the same bits)
+  EXPECT_GT(cached.result.evaluated, 9);
+  EXPECT_EQ(cached.result.evaluated, full.result.evaluated);
+  for (const char* f : {"best.toml", "trace.csv", "scores.csv", "sensitivity.csv", "journal.tsv"})
+    EXPECT_EQ(slurp(dir() + "/cached/" + f), slurp(dir() + "/full/" + f)) << f;
+}
+
 TEST(TuneJob, GivenABadDefinitionWhenLoadedThenTheErrorNamesFileLineAndKey) {
   const std::string p = write("bad.toml",
                               "[[param]]\nkey = \"kq\"\nmin = 0\nmax = 1\n"

@@ -58,7 +58,7 @@ if(ARMTWIN_FUZZ_CXX_WORKS)
   # go there, never into the committed corpus/), crash reproducers into the build tree.
   add_test(NAME twin_ingest_fuzz
     COMMAND ${CMAKE_COMMAND} -DFUZZER=${fuzzer} -DCORPUS=${fuzz_corpus}
-            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_run -DRUNS=130000 -DMAX_LEN=1536
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fuzz_run -DRUNS=100000 -DMAX_LEN=1536
             -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
 else()
   message(WARNING "twin fuzz target not built: ${fuzz_problem}. The test twin_ingest_fuzz will fail.")

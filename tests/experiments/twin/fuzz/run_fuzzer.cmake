@@ -9,8 +9,10 @@ if(NOT EXISTS "${FUZZER}")
 endif()
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}/corpus" "${WORK}/artifacts")
+# -use_cmp=0: comparison operands include heap addresses, which vary from run to run; without them
+# the same seed and run count give the same inputs every time.
 execute_process(
-  COMMAND "${FUZZER}" -seed=1 -runs=${RUNS} -max_len=${MAX_LEN} -timeout=20
+  COMMAND "${FUZZER}" -seed=1 -runs=${RUNS} -max_len=${MAX_LEN} -use_cmp=0 -timeout=20
           -print_final_stats=1 "-artifact_prefix=${WORK}/artifacts/" "${WORK}/corpus" "${CORPUS}"
   RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)

@@ -185,6 +185,8 @@ class WebBrowser : public ::testing::Test {
   void TearDown() override {
     view_.reset();  // the view before the feed it reads
     twin_.reset();
+    // Kept when a test failed: the DOM, the screenshot and Chromium's log are what to look at.
+    if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
   }
 
   LiveFeed feed_{20000};

@@ -13,8 +13,6 @@
 // Innovations of roll and yaw are wrapped to +-pi.
 #pragma once
 
-#include <Eigen/LU>
-
 #include "fusion/portable_math.hpp"
 #include "fusion/scalar.hpp"
 
@@ -35,7 +33,7 @@ struct EulerEkfParams {
 template <typename T>
 struct EulerEkfState {
   Vec3<T> x_rad = Vec3<T>::Zero();  // [roll pitch yaw]
-  Mat3<T> P_rad2 = Mat3<T>::Zero();
+  Mat3<T> P_rad2 = Mat3<T>::Zero();  // symmetric; predict() and correct() read its upper triangle
   bool initialised = false;  // false until the first measurement
 };
 
@@ -117,7 +115,7 @@ class EulerEkf {
 
   // Factor on R0 from the specific force: 1 + c * max(0, | |f| - g | / g - d)^2.
   T rScale(const Vec3<T>& f_S) const {
-    const T dev = pm::abs(pm::sqrt(f_S.squaredNorm()) - params_.gravity_mps2) * coeffs_.inv_g;
+    const T dev = pm::fabs(pm::sqrt(f_S.squaredNorm()) - params_.gravity_mps2) * coeffs_.inv_g;
     const T ex = dev - params_.r_accel_deadzone;
     return ex > T(0) ? T(1) + params_.r_accel_gain * ex * ex : T(1);
   }
@@ -125,14 +123,12 @@ class EulerEkf {
   // True if v (a state or a measurement, pitch in [-pi/2, pi/2]) is in the near-gimbal-lock
   // band |pitch| > gimbal_pitch_rad; NaN counts as inside (then x = z, nothing is amplified).
   bool nearGimbal(const Vec3<T>& v_rad) const {
-    return !(pm::abs(v_rad.y()) <= params_.gimbal_pitch_rad);
+    return !(pm::fabs(v_rad.y()) <= params_.gimbal_pitch_rad);
   }
 
   // Eq 21 and P- = Phi P Phi^T + Q. Caller guarantees the state is not near gimbal lock.
-  // Written out on the structure of W and Phi (zeros and ones skipped: 12 products for Phi P Phi^T
-  // instead of 54). Every sum keeps the order of Eigen's fixed-size 3-term product,
-  // a0 + (a1 + a2), so the results are those of `phi * P * phi.transpose()` and `w * (omega * dt)`
-  // bit for bit (up to the sign of an exact zero); tests/fusion/euler_ekf_test.cpp checks it.
+  // Written out on the structure of W and Phi (their zeros and ones skipped) and on the symmetry
+  // of P: only P's upper triangle is read, and P- is written symmetric.
   void predict(const Vec3<T>& omega_S, T dt_s) {
     T sr, cr, sp, cp;
     pm::sinCos(state_.x_rad.x(), sr, cr);
@@ -146,7 +142,7 @@ class EulerEkf {
     const T uy = wy * dt_s;
     const T uz = wz * dt_s;
     state_.x_rad.x() += ux + ((sr * tp) * uy + (cr * tp) * uz);
-    state_.x_rad.y() += cr * uy + (-sr) * uz;
+    state_.x_rad.y() += cr * uy - sr * uz;
     state_.x_rad.z() += (sr * sec) * uy + (cr * sec) * uz;
     // Phi (eq 23) = [[f00, f01, 0], [f10, 1, 0], [f20, f21, 1]], as predictionMatrices.
     const T a = sr * wy + cr * wz;
@@ -157,83 +153,66 @@ class EulerEkf {
     const T f20 = b * dt_s * sec;
     const T f21 = a * sp * dt_s * sec * sec;
     Mat3<T>& p = state_.P_rad2;
-    // M = Phi P, row by row.
-    T m[3][3];
-    for (int j = 0; j < 3; ++j) {
-      m[0][j] = f00 * p(0, j) + f01 * p(1, j);
-      m[1][j] = f10 * p(0, j) + p(1, j);
-      m[2][j] = f20 * p(0, j) + (f21 * p(1, j) + p(2, j));
-    }
-    // P- = M Phi^T + Q.
+    const T p00 = p(0, 0), p01 = p(0, 1), p02 = p(0, 2), p11 = p(1, 1), p12 = p(1, 2),
+            p22 = p(2, 2);
+    // M = Phi P (P symmetric).
+    const T m00 = f00 * p00 + f01 * p01, m01 = f00 * p01 + f01 * p11, m02 = f00 * p02 + f01 * p12;
+    const T m10 = f10 * p00 + p01, m11 = f10 * p01 + p11, m12 = f10 * p02 + p12;
+    const T m20 = f20 * p00 + f21 * p01 + p02, m21 = f20 * p01 + f21 * p11 + p12,
+            m22 = f20 * p02 + f21 * p12 + p22;
+    // P- = M Phi^T + Q, upper triangle, mirrored.
     const Vec3<T> q_step =
         dt_s == coeffs_.dt_s ? coeffs_.q_step_rad2 : Vec3<T>(params_.q_rad2_s * dt_s);
-    for (int i = 0; i < 3; ++i) {
-      p(i, 0) = m[i][0] * f00 + m[i][1] * f01;
-      p(i, 1) = m[i][0] * f10 + m[i][1];
-      p(i, 2) = m[i][0] * f20 + (m[i][1] * f21 + m[i][2]);
-    }
-    p(0, 0) += q_step.x();
-    p(1, 1) += q_step.y();
-    p(2, 2) += q_step.z();
+    p(0, 0) = m00 * f00 + m01 * f01 + q_step.x();
+    p(0, 1) = p(1, 0) = m00 * f10 + m01;
+    p(0, 2) = p(2, 0) = m00 * f20 + m01 * f21 + m02;
+    p(1, 1) = m10 * f10 + m11 + q_step.y();
+    p(1, 2) = p(2, 1) = m10 * f20 + m11 * f21 + m12;
+    p(2, 2) = m20 * f20 + m21 * f21 + m22 + q_step.z();
     normaliseAngles(state_.x_rad, state_.P_rad2);
   }
 
   // Eqs 17-19 with H = I and R = diag(r_rad2); roll and yaw innovations wrapped to +-pi.
-  // K = P- (P- + R)^-1 by the adjugate (Eigen's 3x3 inverse, written out in its own order),
-  // x = x- + K y, P = (I - K) P-, symmetrised; sums in Eigen's order as in predict().
+  // S = P- + R is symmetric, so S^-1 = adj(S) / det(S) from 6 cofactors; K = P- S^-1;
+  // x = x- + K y; P = (I - K) P- = P- - K P-, which is symmetric (P- S^-1 P-): its upper
+  // triangle is computed and mirrored, so P stays exactly symmetric.
   void correct(const Vec3<T>& z_rad, const Vec3<T>& r_rad2) {
     Vec3<T> y = z_rad - state_.x_rad;
     y.x() = pm::wrapPi(y.x());
     y.z() = pm::wrapPi(y.z());
-    const Mat3<T>& p = state_.P_rad2;
-    // S = P- + R.
-    const T s00 = p(0, 0) + r_rad2.x(), s01 = p(0, 1), s02 = p(0, 2);
-    const T s10 = p(1, 0), s11 = p(1, 1) + r_rad2.y(), s12 = p(1, 2);
-    const T s20 = p(2, 0), s21 = p(2, 1), s22 = p(2, 2) + r_rad2.z();
-    // Cofactors c_ij; S^-1(i, j) = c_ji / det.
-    const T c00 = s11 * s22 - s12 * s21;
-    const T c10 = s21 * s02 - s22 * s01;
-    const T c20 = s01 * s12 - s02 * s11;
-    const T inv_det = T(1) / (c00 * s00 + (c10 * s10 + c20 * s20));
-    T si[3][3];
-    si[0][0] = c00 * inv_det;
-    si[0][1] = c10 * inv_det;
-    si[0][2] = c20 * inv_det;
-    si[1][0] = (s12 * s20 - s10 * s22) * inv_det;
-    si[1][1] = (s22 * s00 - s20 * s02) * inv_det;
-    si[1][2] = (s02 * s10 - s00 * s12) * inv_det;
-    si[2][0] = (s10 * s21 - s11 * s20) * inv_det;
-    si[2][1] = (s20 * s01 - s21 * s00) * inv_det;
-    si[2][2] = (s00 * s11 - s01 * s10) * inv_det;
-    // K = P- S^-1 and x = x- + K y.
-    T k[3][3];
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        k[i][j] = p(i, 0) * si[0][j] + (p(i, 1) * si[1][j] + p(i, 2) * si[2][j]);
-      }
-    }
-    for (int i = 0; i < 3; ++i) {
-      state_.x_rad[i] += k[i][0] * y.x() + (k[i][1] * y.y() + k[i][2] * y.z());
-    }
-    // A = I - K; P = A P-, then (P + P^T) / 2.
-    T am[3][3];
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        am[i][j] = (i == j ? T(1) : T(0)) - k[i][j];
-      }
-    }
-    T pn[3][3];
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        pn[i][j] = am[i][0] * p(0, j) + (am[i][1] * p(1, j) + am[i][2] * p(2, j));
-      }
-    }
-    Mat3<T>& po = state_.P_rad2;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) {
-        po(i, j) = T(0.5) * (pn[i][j] + pn[j][i]);
-      }
-    }
+    Mat3<T>& p = state_.P_rad2;
+    const T p00 = p(0, 0), p01 = p(0, 1), p02 = p(0, 2), p11 = p(1, 1), p12 = p(1, 2),
+            p22 = p(2, 2);
+    const T s00 = p00 + r_rad2.x(), s11 = p11 + r_rad2.y(), s22 = p22 + r_rad2.z();
+    // Cofactors of S (symmetric), then S^-1.
+    const T c00 = s11 * s22 - p12 * p12;
+    const T c01 = p12 * p02 - p01 * s22;
+    const T c02 = p01 * p12 - s11 * p02;
+    const T inv_det = T(1) / (s00 * c00 + p01 * c01 + p02 * c02);
+    const T i00 = c00 * inv_det, i01 = c01 * inv_det, i02 = c02 * inv_det;
+    const T i11 = (s00 * s22 - p02 * p02) * inv_det;
+    const T i12 = (p01 * p02 - s00 * p12) * inv_det;
+    const T i22 = (s00 * s11 - p01 * p01) * inv_det;
+    // K = P- S^-1 (not symmetric).
+    const T k00 = p00 * i00 + p01 * i01 + p02 * i02;
+    const T k01 = p00 * i01 + p01 * i11 + p02 * i12;
+    const T k02 = p00 * i02 + p01 * i12 + p02 * i22;
+    const T k10 = p01 * i00 + p11 * i01 + p12 * i02;
+    const T k11 = p01 * i01 + p11 * i11 + p12 * i12;
+    const T k12 = p01 * i02 + p11 * i12 + p12 * i22;
+    const T k20 = p02 * i00 + p12 * i01 + p22 * i02;
+    const T k21 = p02 * i01 + p12 * i11 + p22 * i12;
+    const T k22 = p02 * i02 + p12 * i12 + p22 * i22;
+    state_.x_rad.x() += k00 * y.x() + k01 * y.y() + k02 * y.z();
+    state_.x_rad.y() += k10 * y.x() + k11 * y.y() + k12 * y.z();
+    state_.x_rad.z() += k20 * y.x() + k21 * y.y() + k22 * y.z();
+    // P = P- - K P-, upper triangle, mirrored.
+    p(0, 0) = p00 - (k00 * p00 + k01 * p01 + k02 * p02);
+    p(0, 1) = p(1, 0) = p01 - (k00 * p01 + k01 * p11 + k02 * p12);
+    p(0, 2) = p(2, 0) = p02 - (k00 * p02 + k01 * p12 + k02 * p22);
+    p(1, 1) = p11 - (k10 * p01 + k11 * p11 + k12 * p12);
+    p(1, 2) = p(2, 1) = p12 - (k10 * p02 + k11 * p12 + k12 * p22);
+    p(2, 2) = p22 - (k20 * p02 + k21 * p12 + k22 * p22);
     normaliseAngles(state_.x_rad, state_.P_rad2);
   }
 

@@ -71,9 +71,17 @@ inline T sqrt(T x) {
   return std::sqrt(x);
 }
 
+// |x|, keeping the sign of a zero (abs(-0) = -0) as atan2 relies on.
 template <typename T>
 inline T abs(T x) {
   return x < T(0) ? -x : x;
+}
+
+// |x| by clearing the sign bit (one instruction; exact, as IEEE 754 requires). Differs from abs
+// only for -0 and NaN, so it is for comparisons and for values that are never -0.
+template <typename T>
+inline T fabs(T x) {
+  return std::fabs(x);
 }
 
 // Nearest integer (halves away from zero) as an int32; |v| must be < 2^30 (callers check).
@@ -179,7 +187,7 @@ inline T atanUnit(T a) {
 template <typename T>
 inline void sinCos(T x, T& s, T& c) {
   using C = Consts<T>;
-  if (!(abs(x) <= detail::kMaxReduce<T>)) {
+  if (!(fabs(x) <= detail::kMaxReduce<T>)) {
     if (x != x) {  // NaN in, NaN out (and no float-to-int conversion of a NaN below)
       s = x;
       c = x;
@@ -277,10 +285,10 @@ inline T asin(T x) {
 template <typename T>
 inline T wrapPi(T x) {
   using C = Consts<T>;
-  if (!(abs(x) <= detail::kMaxReduce<T>)) {
+  if (x <= C::pi_hi && x > -C::pi_hi) {  // the common case first (NaN fails it)
     return x;
   }
-  if (x <= C::pi_hi && x > -C::pi_hi) {
+  if (!(fabs(x) <= detail::kMaxReduce<T>)) {
     return x;
   }
   const std::int32_t k = roundToInt(x * (T(0.5) * C::two_over_pi * T(0.5)));

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
+#include <limits>
 #include <random>
 
 #include "tests/fusion/fusion_test_util.hpp"
@@ -209,7 +210,7 @@ void textbookStep(Vec3<T>& x, Mat3<T>& p, const Vec3<T>& w, const Vec3<T>& z, co
   EulerEkf<T>::normaliseAngles(x, p);
 }
 
-TYPED_TEST(EulerEkfTest, GivenRandomStatesWhenStepThenEqualsTheTextbookMatrixExpressions) {
+TYPED_TEST(EulerEkfTest, GivenRandomStatesWhenStepThenMatchesTheTextbookMatrixExpressions) {
   using T = TypeParam;
   // GIVEN random states with a full (correlated) P, rates, measurements and R
   std::mt19937_64 rng(11);
@@ -222,35 +223,40 @@ TYPED_TEST(EulerEkfTest, GivenRandomStatesWhenStepThenEqualsTheTextbookMatrixExp
     EulerEkfState<T> st;
     st.x_rad = Vec3<T>(T(3.0 * u(rng)), T(1.4 * u(rng)), T(3.0 * u(rng)));
     Eigen::Matrix3d a;
-    for (int i = 0; i < 9; ++i) a(i) = 0.01 * u(rng);
+    for (int i = 0; i < 9; ++i) a(i) = 0.01 * u(rng) * (trial % 2 ? 1.0 : 10.0);
     st.P_rad2 = (a * a.transpose() + 1e-4 * Eigen::Matrix3d::Identity()).cast<T>();
     st.initialised = true;
     ekf.setState(st);
     const Vec3<T> w(T(3.0 * u(rng)), T(3.0 * u(rng)), T(3.0 * u(rng)));
     const Vec3<T> z(T(3.1 * u(rng)), T(1.5 * u(rng)), T(3.1 * u(rng)));
     const Vec3<T> r(T(1e-4 * (1.2 + u(rng))), T(1e-4), T(1e-2 * (1.2 + u(rng))));
-    // WHEN our written-out step runs, and the Eigen expressions on a copy
+    // WHEN our written-out step runs in T, and the Eigen expressions in double on the same inputs
     ekf.predict(w, T(0.001));
     ekf.correct(z, r);
-    Vec3<T> x = st.x_rad;
-    Mat3<T> p = st.P_rad2;
-    textbookStep(x, p, w, z, r, ekf.coefficients().q_step_rad2, T(0.001));
-    // THEN they agree: bit for bit in float (the firmware's type; no 3-vector is vectorised, so
-    // Eigen sums a0 + (a1 + a2) as we do); in double, where Eigen's SSE2 paths may sum in
-    // another order, to rounding
+    Eigen::Vector3d x = st.x_rad.template cast<double>();
+    Eigen::Matrix3d p = st.P_rad2.template cast<double>();
+    textbookStep<double>(x, p, w.template cast<double>(), z.template cast<double>(),
+                         r.template cast<double>(),
+                         ekf.coefficients().q_step_rad2.template cast<double>(), 0.001);
+    // ... and the same expressions in T, for the rounding T itself brings
+    Vec3<T> xt = st.x_rad;
+    Mat3<T> pt = st.P_rad2;
+    textbookStep<T>(xt, pt, w, z, r, ekf.coefficients().q_step_rad2, T(0.001));
+    // THEN ours is as close to the double result as the textbook form in T is (within 4x, plus
+    // 128 / 64 eps for x / P, P relative to the largest entry of P-: P- - K P- and (I - K) P- cancel
+    // differently when R << P-), and exactly symmetric
+    const double eps = std::numeric_limits<T>::epsilon();
+    const double p_scale = st.P_rad2.template cast<double>().cwiseAbs().maxCoeff();  // ~ P-
     for (int i = 0; i < 3; ++i) {
-      if constexpr (std::is_same_v<T, float>) {
-        ASSERT_EQ(ekf.x_rad()[i], x[i]) << "trial " << trial;
-      } else {
-        ASSERT_NEAR(ekf.x_rad()[i], x[i], 1e-13) << "trial " << trial;
-      }
+      const double ref_x = std::abs(double(xt[i]) - x[i]);
+      ASSERT_LE(std::abs(double(ekf.x_rad()[i]) - x[i]), 4 * ref_x + 128 * eps * (1.0 + std::abs(x[i])))
+          << "trial " << trial;
       for (int j = 0; j < 3; ++j) {
-        const T got = ekf.getState().P_rad2(i, j);
-        if constexpr (std::is_same_v<T, float>) {
-          ASSERT_EQ(got, p(i, j)) << "trial " << trial << " P" << i << j;
-        } else {
-          ASSERT_NEAR(got, p(i, j), 1e-12 * std::abs(p(i, j)) + 1e-20) << "trial " << trial;
-        }
+        const double ref_p = std::abs(double(pt(i, j)) - p(i, j));
+        ASSERT_LE(std::abs(double(ekf.getState().P_rad2(i, j)) - p(i, j)),
+                  4 * ref_p + 64 * eps * p_scale)
+            << "trial " << trial << " P" << i << j;
+        ASSERT_EQ(ekf.getState().P_rad2(i, j), ekf.getState().P_rad2(j, i));
       }
     }
     ++checked;

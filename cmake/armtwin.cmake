@@ -7,8 +7,14 @@ function(armtwin_add_test)
   cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${T_NAME} ${T_SOURCES})
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} armtwin::root GTest::gtest GTest::gmock GTest::gtest_main)
-  # A list of labels must reach the test properties as one escaped list.
-  string(REPLACE ";" "\\;" T_LABELS "${T_LABELS}")
-  gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${T_NAME} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  # Labels are set by a file ctest includes after the discovered tests: gtest_discover_tests'
+  # PROPERTIES loses a list's escaping on the way (CMake 3.25), so only the first label would stick.
+  if(T_LABELS)
+    set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${T_NAME}_labels.cmake)
+    file(WRITE ${labels_file} "foreach(t IN LISTS ${T_NAME}_TESTS)\n"
+                              "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${T_LABELS}\")\n"
+                              "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  endif()
 endfunction()

@@ -80,8 +80,8 @@ void write_png(const std::string& path, const Image& image) {
   try {
     io::write_file_atomically(
         path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
-  } catch (const std::runtime_error& e) {
-    throw RenderError(e.what());
+  } catch (const std::runtime_error& e) {  // also std::filesystem::filesystem_error
+    throw RenderError(path + ": " + e.what());
   }
 }
 

@@ -16,7 +16,8 @@ struct Image {
 
 // The image as PNG file bytes (fast compression); throws RenderError naming name_for_errors.
 std::vector<uint8_t> encode_png(const Image& image, const std::string& name_for_errors = "image");
-// Writes `path` through "<path>.tmp" and a rename, so a reader never sees half a file.
+// Writes `path` through "<path>.tmp" and a rename, so a reader never sees half a file; creates
+// the parent directories.
 // Throws RenderError naming the path.
 void write_png(const std::string& path, const Image& image);
 // Reads an 8-bit RGB or RGBA PNG (alpha dropped); throws RenderError naming the path.

@@ -84,12 +84,24 @@ TEST(Png, GivenRenderedFrameWhenRoundTrippedThenIdentical) {
   fs::remove_all(d);
 }
 
-TEST(Png, GivenMissingDirectoryWhenWrittenThenErrorNamesPath) {
+TEST(Png, GivenAMissingDirectoryWhenWrittenThenItIsCreated) {
+  const fs::path d = temp_dir("png_mkdir");
+  const fs::path p = d / "a" / "b" / "x.png";
+  write_png(p.string(), pattern(4, 4));
+  EXPECT_EQ(read_png(p.string()).rgb, pattern(4, 4).rgb);
+}
+
+TEST(Png, GivenAPathBelowAPlainFileWhenWrittenThenErrorNamesPath) {
+  // GIVEN a directory that cannot exist: its parent is a file
+  const fs::path d = temp_dir("png_under_file");
+  const fs::path file = d / "plain";
+  std::ofstream(file) << "x";
+  const std::string p = (file / "x.png").string();
   try {
-    write_png("/nonexistent_dir_armtwin/x.png", pattern(4, 4));
+    write_png(p, pattern(4, 4));
     FAIL() << "no exception";
   } catch (const RenderError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent_dir_armtwin/x.png"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
   }
 }
 

@@ -6,6 +6,7 @@
 #include "experiments/cli/suite_command.hpp"
 #include "experiments/cli/truth_command.hpp"
 #include "experiments/cli/tune_command.hpp"
+#include "experiments/cli/twin_command.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "models/scene.hpp"
 #include "sim/io/text_io.hpp"
@@ -36,6 +37,7 @@ void register_commands(CLI::App& app) {
   register_render_command(app, add);
   register_suite_command(app, add);
   register_tune_commands(app, add);
+  register_twin_commands(app, add);
   {
     auto opts = std::make_shared<TruthOptions>();
     auto* sub = app.add_subcommand(

@@ -20,9 +20,12 @@ void register_render_command(CLI::App& app,
   auto* sub = app.add_subcommand(
       "render",
       "Render a run directory (from `armtwin run`: the true arm, with the firmware's estimate as a "
-      "translucent ghost) or a truth CSV (from `armtwin truth`) offscreen: PNG frames and an MP4.");
+      "translucent ghost), a twin recording (from `armtwin twin`: the mirrored arm, with the "
+      "received node attitudes as the ghost) or a truth CSV (from `armtwin truth`) offscreen: PNG "
+      "frames and an MP4.");
   sub->add_option("input", o->input,
-                  "Run directory (truth.csv, series.csv, scenario.toml) or a truth CSV")
+                  "Run directory (truth.csv, series.csv, scenario.toml), twin recording (mirror.csv, "
+                  "frames.csv) or a truth CSV")
       ->required()
       ->check(CLI::ExistingPath);
   sub->add_option("-o,--out", o->out, "Output directory (default: <run>/render or beside the CSV)");
@@ -45,15 +48,22 @@ void register_render_command(CLI::App& app,
     job.png_frames = !o->no_frames;
     if (fs::is_directory(o->input)) {
       const fs::path dir(o->input);
-      job.truth_csv = (dir / "truth.csv").string();
-      job.estimate_csv = (dir / "series.csv").string();
+      // A twin recording (armtwin twin): the MuJoCo arm fitted to the frames is drawn solid, the
+      // received node attitudes as the ghost. A run (armtwin run): the truth and its estimate.
+      const bool twin = fs::exists(dir / "mirror.csv") && fs::exists(dir / "frames.csv");
+      job.truth_csv = (dir / (twin ? "mirror.csv" : "truth.csv")).string();
+      job.estimate_csv = (dir / (twin ? "frames.csv" : "series.csv")).string();
       job.estimate_prefix = o->method + "_";
       job.out_dir = o->out.empty() ? (dir / "render").string() : o->out;
       // The run's own scene: mounts, rig axis, the subject's URDF.
-      const Scenario sc = load_scenario((dir / "scenario.toml").string());
-      job.scene = sc.truth.scene_options;
-      job.rig = sc.truth.rig;
-      job.arm_urdf = sc.truth.arm_urdf_path;
+      if (!twin || fs::exists(dir / "scenario.toml")) {
+        const Scenario sc = load_scenario((dir / "scenario.toml").string());
+        job.scene = sc.truth.scene_options;
+        job.rig = sc.truth.rig;
+        job.arm_urdf = sc.truth.arm_urdf_path;
+      } else {
+        job.arm_urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+      }
     } else {
       job.truth_csv = o->input;
       job.out_dir =

@@ -9,7 +9,7 @@ add_test(NAME Cli.GivenTheReadmeMainCommandWhenRunThenTheReportIsWritten
 set_tests_properties(Cli.GivenTheReadmeMainCommandWhenRunThenTheReportIsWritten PROPERTIES
                      LABELS "experiments;cli;no-sanitize" TIMEOUT 600)
 
-foreach(cmd truth check scene run render log broad suite main)
+foreach(cmd truth check scene run render log broad suite main twin device twin-score)
   add_test(NAME Cli.GivenHelpFlagWhen${cmd}ThenItsUsageIsPrinted
            COMMAND $<TARGET_FILE:armtwin> ${cmd} --help)
   set_tests_properties(Cli.GivenHelpFlagWhen${cmd}ThenItsUsageIsPrinted PROPERTIES
@@ -25,3 +25,22 @@ add_test(NAME Cli.GivenElbowBeyondItsLimitWhenCheckedThenExitNonZeroNamingLineAn
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Cli.GivenElbowBeyondItsLimitWhenCheckedThenExitNonZeroNamingLineAndKey PROPERTIES
                      LABELS "experiments;cli")
+
+# The twin from the command line: the simulated device writes its byte stream into a file, the
+# twin replays it as a plain capture into a recording, and the recording is scored and rendered.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/twin_elbow.toml
+     "[scenario]\nname = \"twin_elbow\"\nseed = 5\n[truth]\nscene = \"arm\"\n[motion]\nkind = \"elbow_ramp\"\nrate = \"40 deg/s\"\nfrom = \"0 deg\"\nto = \"40 deg\"\nhold_before = \"1.5 s\"\nhold_after = \"0.5 s\"\n[fusion]\nlevel_calibration = true\n")
+set(twin_out ${CMAKE_CURRENT_BINARY_DIR}/twin_out)
+add_test(NAME Cli.GivenADeviceCaptureWhenTheTwinReplaysItThenTheRecordingScoresAndRenders
+         COMMAND sh -c "set -e; rm -rf \"$2\"; \"$0\" device \"$1\" --file \"$2/capture.bin\" --speed 0 --drop-every 25 -o \"$2/dev\"; \"$0\" twin --replay \"$2/capture.bin\" --speed 0 --no-http -q -o \"$2/rec\" --scenario \"$1\" | tee \"$2/twin.txt\"; grep -q ' lost' \"$2/twin.txt\"; \"$0\" twin-score \"$2/rec\" --truth \"$2/dev/truth.csv\"; test -s \"$2/rec/metrics.json\"; \"$0\" render \"$2/rec\" --still 2.5; test -s \"$2/rec/render/still.png\""
+                 $<TARGET_FILE:armtwin> ${CMAKE_CURRENT_BINARY_DIR}/twin_elbow.toml ${twin_out}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Cli.GivenADeviceCaptureWhenTheTwinReplaysItThenTheRecordingScoresAndRenders PROPERTIES
+                     LABELS "experiments;cli;twin" TIMEOUT 300)
+
+# Bad input: a port out of range, and a replay file that is neither a raw log nor readable.
+add_test(NAME Cli.GivenAPortOutOfRangeWhenTheTwinStartsThenItExitsNonZeroNamingIt
+         COMMAND sh -c "out=$(\"$0\" twin --udp 99999 --no-http -o \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -ne 0 && echo \"$out\" | grep -q 'endpoint \"99999\": port must be 0..65535'"
+                 $<TARGET_FILE:armtwin> ${CMAKE_CURRENT_BINARY_DIR}/twin_bad_port)
+set_tests_properties(Cli.GivenAPortOutOfRangeWhenTheTwinStartsThenItExitsNonZeroNamingIt PROPERTIES
+                     LABELS "experiments;cli;twin")

@@ -1,0 +1,314 @@
+#include "experiments/cli/twin_command.hpp"
+
+#include "experiments/runner/run_config.hpp"
+#include "experiments/scenario/scenario.hpp"
+#include "experiments/twin/byte_source.hpp"
+#include "experiments/twin/device.hpp"
+#include "experiments/twin/live_feed.hpp"
+#include "experiments/twin/live_mirror.hpp"
+#include "experiments/twin/score.hpp"
+#include "experiments/twin/session.hpp"
+#include "experiments/twin/web/web_view.hpp"
+#include "firmware/link/budget.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+namespace armtwin::experiments::cli {
+namespace {
+
+namespace tw = experiments::twin;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop = true;
+}
+
+std::string session_dir_name() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "out/twin/session-%Y%m%d-%H%M%S", &tm);
+  return buf;
+}
+
+struct TwinOpts {
+  std::string udp, tcp, serial, replay;
+  uint32_t baud = firmware::link::kHostUartBaud;
+  double speed = 1.0;
+  std::string out, scenario;
+  std::string http = "9760";
+  bool no_http = false, no_render = false, quiet = false, tcp_once = false;
+  double duration_s = 0.0, idle_timeout_s = 0.0, fps = 10.0;
+};
+
+void print_counters(const tw::IngestCounters& c) {
+  std::printf(
+      "frames %llu accepted, %u lost, %u CRC errors, %llu rejected, %u bad headers, %u truncated, "
+      "%llu gaps (longest %.1f ms), %u garbage bytes\n",
+      static_cast<unsigned long long>(c.accepted), c.link.lost, c.link.crc_errors,
+      static_cast<unsigned long long>(c.rejected), c.link.bad_header, c.link.truncated,
+      static_cast<unsigned long long>(c.gaps), static_cast<double>(c.longest_gap_us) * 1e-3,
+      c.link.garbage_bytes);
+}
+
+int run_twin(const TwinOpts& o) {
+  namespace fs = std::filesystem;
+  const int chosen = !o.udp.empty() + !o.tcp.empty() + !o.serial.empty() + !o.replay.empty();
+  if (chosen > 1) {
+    std::fprintf(stderr, "armtwin twin: choose one source of --udp, --tcp, --serial, --replay\n");
+    return 2;
+  }
+  std::unique_ptr<tw::ByteSource> source;
+  if (!o.tcp.empty()) {
+    source = std::make_unique<tw::TcpSource>(tw::parse_endpoint(o.tcp), o.tcp_once);
+  } else if (!o.serial.empty()) {
+    source = std::make_unique<tw::SerialSource>(o.serial, o.baud);
+  } else if (!o.replay.empty()) {
+    source = std::make_unique<tw::FileSource>(o.replay, o.speed, o.baud);
+  } else {
+    source = std::make_unique<tw::UdpSource>(tw::parse_endpoint(o.udp.empty() ? "9750" : o.udp));
+  }
+  tw::SessionParams sp;
+  sp.out_dir = o.out.empty() ? session_dir_name() : o.out;
+  sp.scenario_path = o.scenario;
+  sp.source = source->describe();
+  if (!o.replay.empty() && fs::absolute(fs::path(o.replay).parent_path()) == fs::absolute(sp.out_dir)) {
+    std::fprintf(stderr, "armtwin twin: --replay %s would overwrite its own recording; give -o DIR\n",
+                 o.replay.c_str());
+    return 2;
+  }
+
+  tw::LiveFeed feed;
+  std::unique_ptr<tw::WebView> web;
+  if (!o.no_http) {
+    tw::WebViewParams wp;
+    const tw::Endpoint e = tw::parse_endpoint(o.http);
+    wp.host = e.host;
+    wp.port = e.port;
+    web = std::make_unique<tw::WebView>(feed, wp);
+    web->start();
+  }
+  std::unique_ptr<tw::LiveMirror> mirror;
+  if (!o.no_render && web) {
+    models::SceneOptions scene;
+    std::string urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+    if (!o.scenario.empty()) {
+      const Scenario sc = load_scenario(o.scenario);
+      scene = sc.truth.scene_options;
+      urdf = sc.truth.arm_urdf_path;
+    }
+    tw::LiveMirrorParams mp;
+    mp.fps = o.fps;
+    mirror = std::make_unique<tw::LiveMirror>(feed, models::load_arm_urdf(urdf), scene, mp);
+  }
+  tw::Session session(sp, &feed);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::fprintf(stderr, "armtwin twin: receiving from %s, recording into %s/\n",
+               sp.source.c_str(), sp.out_dir.c_str());
+  if (web) std::fprintf(stderr, "armtwin twin: live view at %s\n", web->url().c_str());
+
+  tw::SessionClock clock;
+  std::vector<uint8_t> buf;
+  int64_t last_data_ns = -1, last_print_ns = 0;
+  const char* why_end = "interrupted";
+  while (!g_stop) {
+    int64_t rx_ns = 0;
+    const tw::ReadStatus st = source->read(buf, 100, rx_ns);
+    if (st == tw::ReadStatus::kEnd) {
+      why_end = "source ended";
+      break;
+    }
+    const int64_t now = clock.now_ns();
+    if (st == tw::ReadStatus::kData) {
+      session.on_bytes(buf.data(), buf.size(), rx_ns);
+      last_data_ns = now;
+    }
+    if (o.duration_s > 0 && now > static_cast<int64_t>(o.duration_s * 1e9)) {
+      why_end = "duration reached";
+      break;
+    }
+    if (o.idle_timeout_s > 0 && last_data_ns >= 0 &&
+        now - last_data_ns > static_cast<int64_t>(o.idle_timeout_s * 1e9)) {
+      why_end = "idle timeout";
+      break;
+    }
+    if (!o.quiet && now - last_print_ns > 1'000'000'000) {
+      last_print_ns = now;
+      const auto c = session.counters();
+      std::fprintf(stderr, "\r  %llu frames, %u lost, %u CRC errors, %llu rejected   ",
+                   static_cast<unsigned long long>(c.accepted), c.link.lost, c.link.crc_errors,
+                   static_cast<unsigned long long>(c.rejected));
+    }
+  }
+  if (!o.quiet) std::fputc('\n', stderr);
+  if (mirror) mirror->stop();
+  const tw::IngestCounters c = session.finish();
+  if (web) web->stop();
+  std::printf("armtwin twin: %s; %s\n", why_end, sp.source.c_str());
+  print_counters(c);
+  std::printf("wrote %s/ (raw.atwr, frames.csv, mirror.csv, stats.json)\n", sp.out_dir.c_str());
+  if (mirror && !mirror->error().empty())
+    std::fprintf(stderr, "armtwin twin: the live picture stopped: %s\n", mirror->error().c_str());
+  return 0;
+}
+
+struct DeviceOpts {
+  std::string scenario, udp, tcp, serial, file, out;
+  double speed = 1.0;
+  uint32_t drop_every = 0, corrupt_every = 0;
+  int truth_every = 1;
+};
+
+int run_device_command(const DeviceOpts& o) {
+  const int chosen = !o.udp.empty() + !o.tcp.empty() + !o.serial.empty() + !o.file.empty();
+  if (chosen > 1) {
+    std::fprintf(stderr, "armtwin device: choose one sink of --udp, --tcp, --serial, --file\n");
+    return 2;
+  }
+  const Scenario sc = load_scenario(o.scenario);
+  const RunConfig rc = load_run_config(sc);
+  std::unique_ptr<tw::FrameSink> sink;
+  if (!o.tcp.empty())
+    sink = tw::tcp_sink(tw::parse_endpoint(o.tcp));
+  else if (!o.serial.empty())
+    sink = tw::serial_sink(o.serial, firmware::link::kHostUartBaud);
+  else if (!o.file.empty())
+    sink = tw::file_sink(o.file);
+  else
+    sink = tw::udp_sink(tw::parse_endpoint(o.udp.empty() ? "127.0.0.1:9750" : o.udp));
+  tw::DeviceOptions opt;
+  opt.speed = o.speed;
+  opt.drop_every = o.drop_every;
+  opt.corrupt_every = o.corrupt_every;
+  opt.out_dir = o.out;
+  opt.truth_every = o.truth_every;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::fprintf(stderr, "armtwin device: %s to %s at %gx real time\n", sc.name.c_str(),
+               sink->describe().c_str(), o.speed);
+  const tw::DeviceResult r = tw::run_device(sc, rc, *sink, opt, &g_stop);
+  std::printf("armtwin device: %.1f s simulated; %llu host frames, %llu sent, %llu dropped, %llu "
+              "corrupted\n",
+              r.duration_s, static_cast<unsigned long long>(r.frames),
+              static_cast<unsigned long long>(r.sent), static_cast<unsigned long long>(r.dropped),
+              static_cast<unsigned long long>(r.corrupted));
+  if (!o.out.empty()) std::printf("wrote %s/ (truth.csv, scenario.toml, device.json)\n", o.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void register_twin_commands(CLI::App& app,
+                            std::function<void(CLI::App*, std::function<int()>)> add) {
+  {
+    auto o = std::make_shared<TwinOpts>();
+    auto* sub = app.add_subcommand(
+        "twin",
+        "The live digital twin: receive the master node's host frames (UDP by default), mirror "
+        "the arm in MuJoCo, serve a live view on localhost and record everything.");
+    sub->add_option("--udp", o->udp, "Listen for UDP datagrams on [HOST:]PORT (default 9750 on 127.0.0.1)");
+    sub->add_option("--tcp", o->tcp, "Listen for a TCP byte stream on [HOST:]PORT");
+    sub->add_flag("--tcp-once", o->tcp_once, "With --tcp: end when the first client disconnects");
+    sub->add_option("--serial", o->serial, "Read a serial device (e.g. /dev/ttyUSB0)");
+    sub->add_option("--baud", o->baud, "Serial baud rate; plain capture files are timed at it")
+        ->capture_default_str();
+    sub->add_option("--replay", o->replay,
+                    "Replay a file: a raw log (raw.atwr) of an earlier session, or a plain byte capture")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--speed", o->speed, "Replay at this multiple of real time; 0: as fast as possible")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    sub->add_option("-o,--out", o->out, "Recording directory (default: out/twin/session-<time>)");
+    sub->add_option("--scenario", o->scenario,
+                    "Scenario giving the arm model and node mounts (default: models/arm.urdf, "
+                    "default mounts)")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--http", o->http, "Serve the live view on [HOST:]PORT (127.0.0.1 unless a host is given)")
+        ->capture_default_str();
+    sub->add_flag("--no-http", o->no_http, "No live view");
+    sub->add_flag("--no-render", o->no_render, "No rendered arm in the live view");
+    sub->add_option("--fps", o->fps, "Rendered pictures per second in the live view")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    sub->add_option("--duration", o->duration_s, "Stop after this many seconds [s]")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--idle-timeout", o->idle_timeout_s,
+                    "Stop when no bytes came for this long after the first [s]")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_flag("-q,--quiet", o->quiet, "No progress line");
+    add(sub, [o] { return run_twin(*o); });
+  }
+  {
+    auto o = std::make_shared<DeviceOpts>();
+    auto* sub = app.add_subcommand(
+        "device",
+        "The simulated device: run a scenario through both nodes' firmware (host build) and send "
+        "the master's host frames like the ESP-01S (UDP to 127.0.0.1:9750 by default).");
+    sub->add_option("scenario", o->scenario, "Scenario file (TOML)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sub->add_option("--udp", o->udp, "Send one datagram per frame to HOST:PORT");
+    sub->add_option("--tcp", o->tcp, "Connect to HOST:PORT and send the byte stream");
+    sub->add_option("--serial", o->serial, "Write the byte stream to a serial device or pty");
+    sub->add_option("--file", o->file, "Write the byte stream into a file");
+    sub->add_option("--speed", o->speed, "Multiple of real time; 0: as fast as possible")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    sub->add_option("--drop-every", o->drop_every, "Drop every N-th frame on purpose");
+    sub->add_option("--corrupt-every", o->corrupt_every, "Corrupt one bit of every N-th frame");
+    sub->add_option("-o,--out", o->out, "Write the truth (truth.csv), scenario and device.json here");
+    sub->add_option("--truth-every", o->truth_every, "truth.csv keeps every N-th 1 kHz sample")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    add(sub, [o] { return run_device_command(*o); });
+  }
+  {
+    struct ScoreOpts {
+      std::string dir, truth;
+      std::vector<double> window;
+    };
+    auto o = std::make_shared<ScoreOpts>();
+    auto* sub = app.add_subcommand(
+        "twin-score",
+        "Score a twin recording against a truth CSV (e.g. from `armtwin device -o`); writes "
+        "<recording>/metrics.json.");
+    sub->add_option("recording", o->dir, "Recording directory (from armtwin twin)")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    sub->add_option("--truth", o->truth, "Truth CSV")->required()->check(CLI::ExistingFile);
+    sub->add_option("--window", o->window, "Score only device times [T0, T1) [s]")->expected(2);
+    add(sub, [o] {
+      tw::TwinScoreOptions opt;
+      if (o->window.size() == 2) opt.window = {o->window[0], o->window[1]};
+      const auto j = tw::score_recording(o->dir, o->truth, opt);
+      std::printf("%s: %lld frames scored against %s\n", o->dir.c_str(),
+                  static_cast<long long>(j["scored_frames"].get<int64_t>()), o->truth.c_str());
+      std::printf("  %-10s %-7s %12s %12s %12s\n", "node", "method", "total rms", "heading rms",
+                  "incl. rms");
+      for (const char* n : {"upper_arm", "forearm"})
+        for (const char* m : {"before", "after"}) {
+          const auto& s = j["nodes"][n][m];
+          std::printf("  %-10s %-7s %11.3f° %11.3f° %11.3f°\n", n, m,
+                      s["total"]["rms_deg"].get<double>(), s["heading"]["rms_deg"].get<double>(),
+                      s["inclination"]["rms_deg"].get<double>());
+        }
+      if (j.contains("joints"))
+        std::printf("  elbow flexion rms: %.3f° (relative rotation), %.3f° (paper's)\n",
+                    j["joints"]["relative"]["elbow_flexion"]["rms_deg"].get<double>(),
+                    j["joints"]["paper"]["elbow_flexion"]["rms_deg"].get<double>());
+      std::printf("wrote %s/metrics.json\n", o->dir.c_str());
+      return 0;
+    });
+  }
+}
+
+}  // namespace armtwin::experiments::cli

@@ -36,7 +36,10 @@ std::string session_dir_name() {
   localtime_r(&now, &tm);
   char buf[64];
   std::strftime(buf, sizeof buf, "out/twin/session-%Y%m%d-%H%M%S", &tm);
-  return buf;
+  // Two sessions started in the same second get their own directories.
+  std::string dir = buf;
+  for (int i = 2; std::filesystem::exists(dir); ++i) dir = std::string(buf) + "-" + std::to_string(i);
+  return dir;
 }
 
 struct TwinOpts {

@@ -1,5 +1,7 @@
 #include "experiments/twin/arm_mirror.hpp"
 
+#include "sim/truth/truth_generator.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -16,12 +18,6 @@ Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
   return aa.angle() * aa.axis();
 }
 
-// The paper's z-y-x Euler angles of q_WS [rad].
-Eigen::Vector3d zyx_rpy(const Eigen::Quaterniond& q) {
-  const Eigen::Matrix3d R = q.toRotationMatrix();
-  return {std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
-          std::atan2(R(1, 0), R(0, 0))};
-}
 }  // namespace
 
 ArmMirror::ArmMirror(const models::ArmModel& arm, const models::SceneOptions& scene,
@@ -112,7 +108,7 @@ sim::TruthSample ArmMirror::pose_sample(const MirrorSolution& s, int64_t k, int6
     auto& node = out.node[n];
     node.q_WS = Eigen::Quaterniond(Eigen::Matrix3d(R_site));
     node.p_WS_W = Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * site_[n]);
-    node.rpy = zyx_rpy(node.q_WS);
+    node.rpy = sim::euler_zyx_rpy(node.q_WS);
   }
   return out;
 }

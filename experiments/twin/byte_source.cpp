@@ -30,16 +30,6 @@ std::string errno_text() {
   return std::strerror(errno);
 }
 
-sockaddr_in to_sockaddr(const Endpoint& e) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(e.port));
-  const std::string host = e.host == "localhost" ? "127.0.0.1" : e.host;
-  if (inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1)
-    throw std::invalid_argument("not an IPv4 address: \"" + e.host + "\"");
-  return a;
-}
-
 int bound_port(int fd) {
   sockaddr_in a{};
   socklen_t len = sizeof a;
@@ -79,6 +69,16 @@ speed_t baud_constant(uint32_t baud) {
 
 }  // namespace
 
+sockaddr_in ipv4_address(const Endpoint& e) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(e.port));
+  const std::string host = e.host == "localhost" ? "127.0.0.1" : e.host;
+  if (inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1)
+    throw std::invalid_argument("not an IPv4 address: \"" + e.host + "\"");
+  return a;
+}
+
 SessionClock::SessionClock() : start_ns_(steady_ns()) {}
 int64_t SessionClock::now_ns() const {
   return steady_ns() - start_ns_;
@@ -101,7 +101,7 @@ Endpoint parse_endpoint(const std::string& text) {
                                 port + "\"");
   e.port = static_cast<int>(p);
   try {
-    (void)to_sockaddr(e);  // the host must parse
+    (void)ipv4_address(e);  // the host must parse
   } catch (const std::invalid_argument& err) {
     throw std::invalid_argument("endpoint \"" + text + "\": " + err.what());
   }
@@ -110,7 +110,7 @@ Endpoint parse_endpoint(const std::string& text) {
 
 // ---- UDP ----
 UdpSource::UdpSource(const Endpoint& bind_to) : host_(bind_to.host) {
-  const sockaddr_in a = to_sockaddr(bind_to);
+  const sockaddr_in a = ipv4_address(bind_to);
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::runtime_error("udp socket: " + errno_text());
   // Room for a few seconds of frames while the receiver is busy writing.
@@ -148,7 +148,7 @@ std::string UdpSource::describe() const {
 
 // ---- TCP ----
 TcpSource::TcpSource(const Endpoint& listen_on, bool once) : host_(listen_on.host), once_(once) {
-  const sockaddr_in a = to_sockaddr(listen_on);
+  const sockaddr_in a = ipv4_address(listen_on);
   listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (listen_fd_ < 0) throw std::runtime_error("tcp socket: " + errno_text());
   const int yes = 1;

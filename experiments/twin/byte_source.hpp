@@ -4,6 +4,8 @@
 // 127.0.0.1 unless another address is asked for.
 #pragma once
 
+#include <netinet/in.h>
+
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -39,6 +41,8 @@ struct Endpoint {
 // "9750" or "HOST:9750" (HOST a dotted IPv4 address or "localhost"); throws std::invalid_argument
 // naming the text.
 Endpoint parse_endpoint(const std::string& text);
+// The socket address of an endpoint; throws std::invalid_argument for a host that is not IPv4.
+sockaddr_in ipv4_address(const Endpoint& e);
 
 class UdpSource final : public ByteSource {
  public:

@@ -27,16 +27,6 @@ namespace armtwin::experiments::twin {
 
 namespace {
 
-sockaddr_in address_of(const Endpoint& e) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(e.port));
-  const std::string host = e.host == "localhost" ? "127.0.0.1" : e.host;
-  if (inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1)
-    throw std::invalid_argument("not an IPv4 address: \"" + e.host + "\"");
-  return a;
-}
-
 // Writes all of data to fd (a stream), retrying short writes.
 void write_all(int fd, const uint8_t* data, std::size_t n, const std::string& what) {
   while (n > 0) {
@@ -55,7 +45,7 @@ void write_all(int fd, const uint8_t* data, std::size_t n, const std::string& wh
 class UdpSink final : public FrameSink {
  public:
   explicit UdpSink(const Endpoint& to) : to_(to) {
-    const sockaddr_in a = address_of(to);
+    const sockaddr_in a = ipv4_address(to);
     fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
       throw std::runtime_error(describe() + ": " + std::strerror(errno));
@@ -80,7 +70,7 @@ class UdpSink final : public FrameSink {
 class TcpSink final : public FrameSink {
  public:
   TcpSink(const Endpoint& to, double timeout_s) : to_(to) {
-    const sockaddr_in a = address_of(to);
+    const sockaddr_in a = ipv4_address(to);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     for (;;) {
       fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);

@@ -38,7 +38,9 @@ elseif(NOT ARMTWIN_FUZZ_CXX)
 endif()
 
 if(ARMTWIN_FUZZ_CXX_WORKS)
-  set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/twin_ingest_fuzzer)
+  # In bin/: with Ninja, an output at the path of the target of the same name is a clash.
+  set(fuzzer ${CMAKE_CURRENT_BINARY_DIR}/bin/twin_ingest_fuzzer)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bin)
   set(fuzz_sources
       ${CMAKE_CURRENT_SOURCE_DIR}/ingest_fuzzer.cpp
       ${PROJECT_SOURCE_DIR}/firmware/link/frames.cpp

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace armtwin::experiments::cli {
 
@@ -97,6 +98,7 @@ void register_tune_commands(CLI::App& app,
       double seconds = 5.0;
       int jobs = 2;
       int score_every = 1;
+      bool cache_mahony = false;
     };
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand(
@@ -111,9 +113,14 @@ void register_tune_commands(CLI::App& app,
     sub->add_option("--score-every", o->score_every, "Score every n-th tick (1: all)")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
+    sub->add_flag("--cache-mahony", o->cache_mahony,
+                  "Run Mahony once and only the EKF per evaluation, as `tune` does when no kp/ki "
+                  "is tuned (the cache is built before the clock starts)");
     add(sub, [o] {
       const SensorStream s = load_stream(o->stream);
       const std::array<fusion::MahonyEkfParams<float>, 2> p{s.node[0].params, s.node[1].params};
+      std::optional<MahonyCache> cache;
+      if (o->cache_mahony) cache.emplace(s, p);
       StreamScoreOptions so;
       so.method[kBefore] = false;
       so.euler = false;
@@ -123,7 +130,7 @@ void register_tune_commands(CLI::App& app,
       const auto until = t0 + std::chrono::duration<double>(o->seconds);
       tuning::parallel_for(static_cast<size_t>(o->jobs), o->jobs, [&](size_t) {
         while (std::chrono::steady_clock::now() < until) {
-          const auto sc = evaluate_stream(s, p, so);
+          const auto sc = evaluate_stream(s, p, so, cache ? &*cache : nullptr);
           if (sc[0][kAfter].total.count() < 0) std::abort();  // keep the work observable
           ++done;
         }
@@ -132,9 +139,10 @@ void register_tune_commands(CLI::App& app,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::printf(
           "%s: %zu ticks x 2 nodes; %lld evaluations in %.2f s on %d threads = %.0f "
-          "evaluations per minute\n",
+          "evaluations per minute (%s, scoring every %d. tick)\n",
           o->stream.c_str(), s.ticks(), static_cast<long long>(done.load()), wall, o->jobs,
-          static_cast<double>(done.load()) / wall * 60.0);
+          static_cast<double>(done.load()) / wall * 60.0,
+          cache ? "EKF only, Mahony cached" : "Mahony and EKF", o->score_every);
       return 0;
     });
   }

@@ -53,16 +53,14 @@ void LiveFeed::publish(const TwinSample& s) {
   const LivePoint p = to_live_point(s, t0_us_);
   ring_[published_ % ring_.size()] = p;
   ++published_;
-  // Rate over the last second of device time still held in the ring.
-  const std::size_t held = static_cast<std::size_t>(std::min<uint64_t>(published_, ring_.size()));
-  std::size_t n = 1;
-  double t_first = p.t_s;
-  while (n < held) {
-    const LivePoint& q = ring_[(published_ - 1 - n) % ring_.size()];
-    if (p.t_s - q.t_s > 1.0) break;
-    t_first = q.t_s;
-    ++n;
-  }
+  // Rate over the last second of device time still held in the ring: the window's first point
+  // only moves forward, so this is O(1) per frame on average.
+  const uint64_t oldest = published_ - std::min<uint64_t>(published_, ring_.size());
+  if (rate_first_ < oldest) rate_first_ = oldest;
+  while (rate_first_ + 1 < published_ && p.t_s - ring_[rate_first_ % ring_.size()].t_s > 1.0)
+    ++rate_first_;
+  const double t_first = ring_[rate_first_ % ring_.size()].t_s;
+  const uint64_t n = published_ - rate_first_;
   status_.rate_hz = p.t_s > t_first ? static_cast<double>(n - 1) / (p.t_s - t_first) : 0.0;
 }
 

@@ -70,6 +70,7 @@ class LiveFeed {
   mutable std::mutex mu_;
   std::vector<LivePoint> ring_;
   uint64_t published_ = 0;  // points published in all
+  uint64_t rate_first_ = 0; // first point of the rate's one-second window
   bool have_t0_ = false;
   int64_t t0_us_ = 0;
   LiveStatus status_;

@@ -41,6 +41,18 @@ TEST(LiveFeed, GivenMorePointsThanItsCapacity_WhenRead_ThenTheNewestAreKeptInOrd
   EXPECT_NEAR(feed.status().rate_hz, 500.0, 1e-9);
 }
 
+TEST(LiveFeed, GivenTheFrameRateDrops_WhenMeasured_ThenTheRateIsThatOfTheLastSecond) {
+  // GIVEN 3 s at 500 Hz, then 2 s at 100 Hz (every 5th frame arriving)
+  LiveFeed feed(20000);
+  uint64_t i = 0;
+  int64_t t_us = 0;
+  for (; i < 1500; ++i, t_us += 2000) feed.publish(sample(i, t_us, 0.0f));
+  EXPECT_NEAR(feed.status().rate_hz, 500.0, 1.0);
+  for (int k = 0; k < 200; ++k, ++i, t_us += 10000) feed.publish(sample(i, t_us, 0.0f));
+  // THEN
+  EXPECT_NEAR(feed.status().rate_hz, 100.0, 1.5);
+}
+
 TEST(LiveFeed, GivenAQuaternion_WhenConverted_ThenTheZyxAnglesAreThoseOfTheRotation) {
   // GIVEN q_WU = a 30 deg turn about z (yaw), w-x-y-z
   TwinSample s = sample(0, 0, 0.0f);

@@ -38,7 +38,8 @@ std::string session_dir_name() {
   std::strftime(buf, sizeof buf, "out/twin/session-%Y%m%d-%H%M%S", &tm);
   // Two sessions started in the same second get their own directories.
   std::string dir = buf;
-  for (int i = 2; std::filesystem::exists(dir); ++i) dir = std::string(buf) + "-" + std::to_string(i);
+  for (int i = 2; std::filesystem::exists(dir); ++i)
+    dir = std::string(buf) + "-" + std::to_string(i);
   return dir;
 }
 
@@ -83,8 +84,10 @@ int run_twin(const TwinOpts& o) {
   sp.out_dir = o.out.empty() ? session_dir_name() : o.out;
   sp.scenario_path = o.scenario;
   sp.source = source->describe();
-  if (!o.replay.empty() && fs::absolute(fs::path(o.replay).parent_path()) == fs::absolute(sp.out_dir)) {
-    std::fprintf(stderr, "armtwin twin: --replay %s would overwrite its own recording; give -o DIR\n",
+  if (!o.replay.empty() &&
+      fs::absolute(fs::path(o.replay).parent_path()) == fs::absolute(sp.out_dir)) {
+    std::fprintf(stderr,
+                 "armtwin twin: --replay %s would overwrite its own recording; give -o DIR\n",
                  o.replay.c_str());
     return 2;
   }
@@ -115,8 +118,8 @@ int run_twin(const TwinOpts& o) {
   tw::Session session(sp, &feed);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::fprintf(stderr, "armtwin twin: receiving from %s, recording into %s/\n",
-               sp.source.c_str(), sp.out_dir.c_str());
+  std::fprintf(stderr, "armtwin twin: receiving from %s, recording into %s/\n", sp.source.c_str(),
+               sp.out_dir.c_str());
   if (web) std::fprintf(stderr, "armtwin twin: live view at %s\n", web->url().c_str());
 
   tw::SessionClock clock;
@@ -199,12 +202,14 @@ int run_device_command(const DeviceOpts& o) {
   std::fprintf(stderr, "armtwin device: %s to %s at %gx real time\n", sc.name.c_str(),
                sink->describe().c_str(), o.speed);
   const tw::DeviceResult r = tw::run_device(sc, rc, *sink, opt, &g_stop);
-  std::printf("armtwin device: %.1f s simulated; %llu host frames, %llu sent, %llu dropped, %llu "
-              "corrupted\n",
-              r.duration_s, static_cast<unsigned long long>(r.frames),
-              static_cast<unsigned long long>(r.sent), static_cast<unsigned long long>(r.dropped),
-              static_cast<unsigned long long>(r.corrupted));
-  if (!o.out.empty()) std::printf("wrote %s/ (truth.csv, scenario.toml, device.json)\n", o.out.c_str());
+  std::printf(
+      "armtwin device: %.1f s simulated; %llu host frames, %llu sent, %llu dropped, %llu "
+      "corrupted\n",
+      r.duration_s, static_cast<unsigned long long>(r.frames),
+      static_cast<unsigned long long>(r.sent), static_cast<unsigned long long>(r.dropped),
+      static_cast<unsigned long long>(r.corrupted));
+  if (!o.out.empty())
+    std::printf("wrote %s/ (truth.csv, scenario.toml, device.json)\n", o.out.c_str());
   return 0;
 }
 
@@ -218,16 +223,19 @@ void register_twin_commands(CLI::App& app,
         "twin",
         "The live digital twin: receive the master node's host frames (UDP by default), mirror "
         "the arm in MuJoCo, serve a live view on localhost and record everything.");
-    sub->add_option("--udp", o->udp, "Listen for UDP datagrams on [HOST:]PORT (default 9750 on 127.0.0.1)");
+    sub->add_option("--udp", o->udp,
+                    "Listen for UDP datagrams on [HOST:]PORT (default 9750 on 127.0.0.1)");
     sub->add_option("--tcp", o->tcp, "Listen for a TCP byte stream on [HOST:]PORT");
     sub->add_flag("--tcp-once", o->tcp_once, "With --tcp: end when the first client disconnects");
     sub->add_option("--serial", o->serial, "Read a serial device (e.g. /dev/ttyUSB0)");
     sub->add_option("--baud", o->baud, "Serial baud rate; plain capture files are timed at it")
         ->capture_default_str();
-    sub->add_option("--replay", o->replay,
-                    "Replay a file: a raw log (raw.atwr) of an earlier session, or a plain byte capture")
+    sub->add_option(
+           "--replay", o->replay,
+           "Replay a file: a raw log (raw.atwr) of an earlier session, or a plain byte capture")
         ->check(CLI::ExistingFile);
-    sub->add_option("--speed", o->speed, "Replay at this multiple of real time; 0: as fast as possible")
+    sub->add_option("--speed", o->speed,
+                    "Replay at this multiple of real time; 0: as fast as possible")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();
     sub->add_option("-o,--out", o->out, "Recording directory (default: out/twin/session-<time>)");
@@ -235,7 +243,8 @@ void register_twin_commands(CLI::App& app,
                     "Scenario giving the arm model and node mounts (default: models/arm.urdf, "
                     "default mounts)")
         ->check(CLI::ExistingFile);
-    sub->add_option("--http", o->http, "Serve the live view on [HOST:]PORT (127.0.0.1 unless a host is given)")
+    sub->add_option("--http", o->http,
+                    "Serve the live view on [HOST:]PORT (127.0.0.1 unless a host is given)")
         ->capture_default_str();
     sub->add_flag("--no-http", o->no_http, "No live view");
     sub->add_flag("--no-render", o->no_render, "No rendered arm in the live view");
@@ -268,7 +277,8 @@ void register_twin_commands(CLI::App& app,
         ->capture_default_str();
     sub->add_option("--drop-every", o->drop_every, "Drop every N-th frame on purpose");
     sub->add_option("--corrupt-every", o->corrupt_every, "Corrupt one bit of every N-th frame");
-    sub->add_option("-o,--out", o->out, "Write the truth (truth.csv), scenario and device.json here");
+    sub->add_option("-o,--out", o->out,
+                    "Write the truth (truth.csv), scenario and device.json here");
     sub->add_option("--truth-every", o->truth_every, "truth.csv keeps every N-th 1 kHz sample")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();

@@ -25,7 +25,8 @@ ArmMirror::ArmMirror(const models::ArmModel& arm, const models::SceneOptions& sc
     : arm_(arm), params_(params) {
   models::SceneOptions opt = scene;
   opt.with_sensors = false;
-  model_ = models::load_mjcf_string(models::arm_scene_mjcf(arm, opt), "twin arm of " + arm.source_path);
+  model_ =
+      models::load_mjcf_string(models::arm_scene_mjcf(arm, opt), "twin arm of " + arm.source_path);
   data_ = models::make_data(model_.get());
   for (std::size_t i = 0; i < models::kArmJointNames.size(); ++i) {
     const std::string name(models::kArmJointNames[i]);
@@ -63,8 +64,8 @@ MirrorSolution ArmMirror::solve(const Eigen::Quaterniond& q_WS_upper,
   for (s.iterations = 0; s.iterations <= params_.max_iterations; ++s.iterations) {
     kinematics(q_);
     for (int n = 0; n < 2; ++n) {
-      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_site(
-          data_->site_xmat + 9 * site_[n]);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_site(data_->site_xmat +
+                                                                                  9 * site_[n]);
       // World-frame rotation still to go from the site to the target.
       r.segment<3>(3 * n) = rotation_vector(R_target[n] * R_site.transpose());
       mj_jacSite(model_.get(), data_.get(), nullptr, jacr.data(), site_[n]);
@@ -103,8 +104,8 @@ sim::TruthSample ArmMirror::pose_sample(const MirrorSolution& s, int64_t k, int6
   out.joint_count = 5;
   for (int i = 0; i < 5; ++i) out.q_joint[i] = s.q_joint[i];
   for (int n = 0; n < 2; ++n) {
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_site(
-        data_->site_xmat + 9 * site_[n]);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_site(data_->site_xmat +
+                                                                                9 * site_[n]);
     auto& node = out.node[n];
     node.q_WS = Eigen::Quaterniond(Eigen::Matrix3d(R_site));
     node.p_WS_W = Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * site_[n]);

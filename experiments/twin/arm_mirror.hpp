@@ -17,14 +17,14 @@ namespace armtwin::experiments::twin {
 
 struct ArmMirrorParams {
   int max_iterations = 20;
-  double damping = 1e-4;         // Levenberg damping of the normal equations [rad^2]
+  double damping = 1e-4;  // Levenberg damping of the normal equations [rad^2]
   double step_tolerance_rad = 1e-10;
-  bool clamp_to_limits = true;   // keep each joint within the URDF's limits
+  bool clamp_to_limits = true;  // keep each joint within the URDF's limits
 };
 
 struct MirrorSolution {
-  std::array<double, 5> q_joint{};         // models::kArmJointNames order [rad]
-  std::array<double, 2> residual_rad{};    // remaining rotation error per node [rad]
+  std::array<double, 5> q_joint{};       // models::kArmJointNames order [rad]
+  std::array<double, 2> residual_rad{};  // remaining rotation error per node [rad]
   int iterations = 0;
 };
 

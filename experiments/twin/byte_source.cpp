@@ -50,17 +50,28 @@ bool wait_readable(int fd, int timeout_ms) {
 
 speed_t baud_constant(uint32_t baud) {
   switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 500000: return B500000;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 2000000: return B2000000;
+    case 9600:
+      return B9600;
+    case 19200:
+      return B19200;
+    case 38400:
+      return B38400;
+    case 57600:
+      return B57600;
+    case 115200:
+      return B115200;
+    case 230400:
+      return B230400;
+    case 460800:
+      return B460800;
+    case 500000:
+      return B500000;
+    case 921600:
+      return B921600;
+    case 1000000:
+      return B1000000;
+    case 2000000:
+      return B2000000;
     default:
       throw std::invalid_argument("serial baud rate " + std::to_string(baud) +
                                   " is not one termios offers (9600 ... 2000000)");
@@ -97,8 +108,8 @@ Endpoint parse_endpoint(const std::string& text) {
   errno = 0;
   const long p = std::strtol(port.c_str(), &end, 10);
   if (port.empty() || *end != '\0' || errno != 0 || p < 0 || p > 65535)
-    throw std::invalid_argument("endpoint \"" + text + "\": port must be 0..65535, got \"" +
-                                port + "\"");
+    throw std::invalid_argument("endpoint \"" + text + "\": port must be 0..65535, got \"" + port +
+                                "\"");
   e.port = static_cast<int>(p);
   try {
     (void)ipv4_address(e);  // the host must parse
@@ -206,8 +217,8 @@ void set_tty_raw(int fd, uint32_t baud, const std::string& name) {
   ::cfsetispeed(&t, speed);
   ::cfsetospeed(&t, speed);
   if (::tcsetattr(fd, TCSANOW, &t) != 0)
-    throw std::runtime_error(name + ": cannot set " + std::to_string(baud) + " baud raw: " +
-                             errno_text());
+    throw std::runtime_error(name + ": cannot set " + std::to_string(baud) +
+                             " baud raw: " + errno_text());
 }
 
 SerialSource::SerialSource(const std::string& device, uint32_t baud)

@@ -71,7 +71,8 @@ class TcpSink final : public FrameSink {
  public:
   TcpSink(const Endpoint& to, double timeout_s) : to_(to) {
     const sockaddr_in a = ipv4_address(to);
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    const auto deadline =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     for (;;) {
       fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
       if (fd_ >= 0 && ::connect(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) == 0) break;
@@ -193,9 +194,10 @@ DeviceResult run_device(const Scenario& sc, const RunConfig& rc, FrameSink& sink
       ++r.sent;
     }
     if (opt.speed > 0) {
-      const auto due = wall0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                   std::chrono::duration<double>(static_cast<double>(s.t_ns) *
-                                                                 1e-9 / opt.speed));
+      const auto due =
+          wall0 +
+          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              std::chrono::duration<double>(static_cast<double>(s.t_ns) * 1e-9 / opt.speed));
       std::this_thread::sleep_until(due);
     }
   }
@@ -205,11 +207,10 @@ DeviceResult run_device(const Scenario& sc, const RunConfig& rc, FrameSink& sink
     std::ifstream src(sc.path, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
     sim::io::write_file_atomically(opt.out_dir + "/scenario.toml", text);
-    nlohmann::json j = {{"scenario", sc.name},     {"seed", sc.seed},
-                        {"sink", sink.describe()}, {"duration_s", r.duration_s},
-                        {"frames", r.frames},      {"sent", r.sent},
-                        {"dropped", r.dropped},    {"corrupted", r.corrupted},
-                        {"dropped_seq", r.dropped_seq}};
+    nlohmann::json j = {
+        {"scenario", sc.name},        {"seed", sc.seed},          {"sink", sink.describe()},
+        {"duration_s", r.duration_s}, {"frames", r.frames},       {"sent", r.sent},
+        {"dropped", r.dropped},       {"corrupted", r.corrupted}, {"dropped_seq", r.dropped_seq}};
     sim::io::write_file_atomically(opt.out_dir + "/device.json", j.dump(2) + "\n");
   }
   return r;

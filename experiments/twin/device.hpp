@@ -44,11 +44,11 @@ struct DeviceOptions {
 };
 
 struct DeviceResult {
-  uint64_t frames = 0;     // host frames the master sent
-  uint64_t sent = 0;       // passed to the sink (corrupted ones included)
+  uint64_t frames = 0;  // host frames the master sent
+  uint64_t sent = 0;    // passed to the sink (corrupted ones included)
   uint64_t dropped = 0;
   uint64_t corrupted = 0;
-  double duration_s = 0.0;  // simulated
+  double duration_s = 0.0;                             // simulated
   std::vector<firmware::host::HostFrame> frames_made;  // with keep_frames
   std::vector<uint16_t> dropped_seq;                   // sequence numbers of dropped frames
 };

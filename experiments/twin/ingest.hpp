@@ -15,17 +15,17 @@
 namespace armtwin::experiments::twin {
 
 struct IngestParams {
-  double frame_period_s = 2e-3;     // the master's host-frame period (500 Hz) [s]
-  double gap_factor = 1.5;          // a time-stamp step above gap_factor * period is a gap [-]
+  double frame_period_s = 2e-3;       // the master's host-frame period (500 Hz) [s]
+  double gap_factor = 1.5;            // a time-stamp step above gap_factor * period is a gap [-]
   float max_quat_norm_error = 0.05f;  // |‖q‖ - 1| above this: rejected [-]
 };
 
 // One accepted host frame.
 struct TwinSample {
-  uint64_t index = 0;         // 0, 1, 2, ... over accepted frames
-  int64_t rx_ns = 0;          // host receive time of the bytes that completed it [ns]
-  uint16_t seq = 0;           // the master's sequence number
-  int64_t t_device_us = 0;    // device time stamp, unwrapped across the 32-bit wrap [us]
+  uint64_t index = 0;       // 0, 1, 2, ... over accepted frames
+  int64_t rx_ns = 0;        // host receive time of the bytes that completed it [ns]
+  uint16_t seq = 0;         // the master's sequence number
+  int64_t t_device_us = 0;  // device time stamp, unwrapped across the 32-bit wrap [us]
   firmware::link::HostJointPayload frame;
 };
 

@@ -19,10 +19,10 @@ namespace armtwin::experiments::twin {
 struct LivePoint {
   uint64_t index = 0;  // TwinSample::index
   uint16_t seq = 0;
-  double t_s = 0.0;    // device time since the session's first frame [s]
+  double t_s = 0.0;  // device time since the session's first frame [s]
   // Joint angles from the relative rotation (firmware/node/joint_angles.hpp) [deg]:
   float elbow_flexion_deg = 0, pronation_deg = 0, carrying_deg = 0;
-  float elbow_flexion_paper_deg = 0;   // the paper's Euler-difference elbow angle [deg]
+  float elbow_flexion_paper_deg = 0;             // the paper's Euler-difference elbow angle [deg]
   float ua_rpy_deg[3] = {}, fa_rpy_deg[3] = {};  // z-y-x of q_WU / q_WF after the EKF [deg]
   float q_WU[4] = {1, 0, 0, 0}, q_WF[4] = {1, 0, 0, 0};  // the node attitudes as received, w-x-y-z
   uint8_t flags = 0;
@@ -37,11 +37,11 @@ struct LiveImage {
 };
 
 struct LiveStatus {
-  std::string source;         // "udp://127.0.0.1:9750" ...
+  std::string source;  // "udp://127.0.0.1:9750" ...
   IngestCounters counters;
-  double rate_hz = 0.0;       // accepted frames per second over the last second of device time
-  bool running = true;        // false once the source has ended
-  uint64_t images = 0;        // images published
+  double rate_hz = 0.0;  // accepted frames per second over the last second of device time
+  bool running = true;   // false once the source has ended
+  uint64_t images = 0;   // images published
 };
 
 class LiveFeed {
@@ -69,8 +69,8 @@ class LiveFeed {
  private:
   mutable std::mutex mu_;
   std::vector<LivePoint> ring_;
-  uint64_t published_ = 0;  // points published in all
-  uint64_t rate_first_ = 0; // first point of the rate's one-second window
+  uint64_t published_ = 0;   // points published in all
+  uint64_t rate_first_ = 0;  // first point of the rate's one-second window
   bool have_t0_ = false;
   int64_t t0_us_ = 0;
   LiveStatus status_;

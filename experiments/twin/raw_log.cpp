@@ -131,8 +131,8 @@ bool RawLogReader::is_raw_log(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return false;
   char m[sizeof kRawMagic];
-  const bool ok = std::fread(m, 1, sizeof m, f) == sizeof m &&
-                  std::memcmp(m, kRawMagic, sizeof kRawMagic) == 0;
+  const bool ok =
+      std::fread(m, 1, sizeof m, f) == sizeof m && std::memcmp(m, kRawMagic, sizeof kRawMagic) == 0;
   std::fclose(f);
   return ok;
 }

@@ -85,24 +85,25 @@ std::vector<RecordedFrame> read_frames_csv(const std::string& path) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> guard(f, &std::fclose);
   std::string line;
   if (!sim::io::read_line(f, line) || line + "\n" != header())
-    throw sim::io::ConfigError(path, 1, 1, "", "not a twin frames.csv (header differs from docs/twin.md)");
+    throw sim::io::ConfigError(path, 1, 1, "",
+                               "not a twin frames.csv (header differs from docs/twin.md)");
   std::vector<RecordedFrame> out;
   std::vector<std::string_view> cells;
   const std::size_t want = 4 + 16 + 5;
   for (int64_t line_no = 2; sim::io::read_line(f, line); ++line_no) {
     sim::io::split_csv(line, cells);
     if (cells.size() != want)
-      throw sim::io::ConfigError(path, static_cast<int>(line_no), 1, "",
-                                 std::to_string(cells.size()) + " columns, expected " +
-                                     std::to_string(want));
+      throw sim::io::ConfigError(
+          path, static_cast<int>(line_no), 1, "",
+          std::to_string(cells.size()) + " columns, expected " + std::to_string(want));
     double v[4 + 16 + 5];
     for (std::size_t i = 0; i < want; ++i) {
       const auto c = cells[i];
       const auto res = std::from_chars(c.data(), c.data() + c.size(), v[i]);
       if (res.ec != std::errc() || res.ptr != c.data() + c.size())
         throw sim::io::ConfigError(path, static_cast<int>(line_no),
-                                   static_cast<int>(c.data() - line.data() + 1),
-                                   header_column(i), "not a number: \"" + std::string(c) + "\"");
+                                   static_cast<int>(c.data() - line.data() + 1), header_column(i),
+                                   "not a number: \"" + std::string(c) + "\"");
     }
     RecordedFrame r;
     r.t_s = v[0];

@@ -26,7 +26,7 @@ nlohmann::json score_recording(const std::string& dir_text, const std::string& t
   };
   const int i_elbow = index_of("elbow_flexion"), i_pron = index_of("forearm_pronation");
 
-  std::array<std::array<RunningStats, 3>, 4> att;  // [node * 2 + method][total, heading, incl]
+  std::array<std::array<RunningStats, 3>, 4> att;    // [node * 2 + method][total, heading, incl]
   std::array<std::array<RunningStats, 2>, 2> joint;  // [way][elbow, pronation]
   int64_t scored = 0, unmatched = 0;
   double worst_dt = 0.0;
@@ -66,9 +66,9 @@ nlohmann::json score_recording(const std::string& dir_text, const std::string& t
     }
   }
   if (scored == 0)
-    throw std::runtime_error(truth_csv + ": no truth sample within " +
-                             std::to_string(opt.max_time_mismatch_s * 1e3) + " ms of any frame in " +
-                             (dir / kFramesFile).string() + " (a truth of another run?)");
+    throw std::runtime_error(
+        truth_csv + ": no truth sample within " + std::to_string(opt.max_time_mismatch_s * 1e3) +
+        " ms of any frame in " + (dir / kFramesFile).string() + " (a truth of another run?)");
   nlohmann::json j;
   j["recording"] = dir.string();
   j["truth"] = truth_csv;

@@ -12,7 +12,7 @@
 namespace armtwin::experiments::twin {
 
 struct TwinScoreOptions {
-  Window window;                     // device time window scored [s]
+  Window window;                      // device time window scored [s]
   double max_time_mismatch_s = 1e-3;  // a frame with no truth sample this close is not scored
 };
 

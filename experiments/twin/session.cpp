@@ -16,7 +16,9 @@ namespace armtwin::experiments::twin {
 namespace fs = std::filesystem;
 
 Session::Session(const SessionParams& params, LiveFeed* feed)
-    : params_(params), feed_(feed), ingest_([this](const TwinSample& s) { accept(s); }, params.ingest) {
+    : params_(params),
+      feed_(feed),
+      ingest_([this](const TwinSample& s) { accept(s); }, params.ingest) {
   if (!params_.out_dir.empty()) {
     fs::create_directories(params_.out_dir);
     raw_.emplace((fs::path(params_.out_dir) / kRawLogFile).string());
@@ -51,12 +53,9 @@ std::string stats_json(const IngestCounters& c, const std::string& source, uint6
   j["duration_s"] = duration_s;
   j["bytes"] = c.bytes;
   j["raw_log_bytes"] = raw_bytes;
-  j["frames"] = {{"accepted", c.accepted},
-                 {"decoded", c.link.frames},
-                 {"lost", c.link.lost},
-                 {"out_of_order", c.link.out_of_order},
-                 {"rejected", c.rejected},
-                 {"other_types", c.other_types}};
+  j["frames"] = {{"accepted", c.accepted}, {"decoded", c.link.frames},
+                 {"lost", c.link.lost},    {"out_of_order", c.link.out_of_order},
+                 {"rejected", c.rejected}, {"other_types", c.other_types}};
   j["errors"] = {{"crc", c.link.crc_errors},
                  {"bad_header", c.link.bad_header},
                  {"truncated", c.link.truncated},
@@ -80,9 +79,9 @@ IngestCounters Session::finish() {
   const fs::path dir(params_.out_dir);
   raw_->close();
   frames_->commit();
-  sim::io::write_file_atomically((dir / kStatsFile).string(),
-                                 stats_json(c, params_.source, raw_->bytes(),
-                                            static_cast<double>(last_rx_ns_) * 1e-9));
+  sim::io::write_file_atomically(
+      (dir / kStatsFile).string(),
+      stats_json(c, params_.source, raw_->bytes(), static_cast<double>(last_rx_ns_) * 1e-9));
   if (!params_.scenario_path.empty() &&
       fs::absolute(params_.scenario_path) != fs::absolute(dir / kScenarioFile)) {
     std::ifstream src(params_.scenario_path, std::ios::binary);
@@ -109,7 +108,8 @@ int64_t write_mirror_csv(const std::string& dir_text, int every_n_frames) {
   sim::TruthCsvWriter out((dir / kMirrorFile).string(), joints);
   const auto frames = read_frames_csv((dir / kFramesFile).string());
   int64_t rows = 0;
-  for (std::size_t i = 0; i < frames.size(); i += static_cast<std::size_t>(std::max(every_n_frames, 1))) {
+  for (std::size_t i = 0; i < frames.size();
+       i += static_cast<std::size_t>(std::max(every_n_frames, 1))) {
     const RecordedFrame& f = frames[i];
     const MirrorSolution s = mirror.solve(f.q_after_WS[0], f.q_after_WS[1]);
     out.write(mirror.pose_sample(s, rows, static_cast<int64_t>(std::llround(f.t_s * 1e9))));

@@ -21,7 +21,7 @@ struct SessionParams {
   std::string scenario_path;  // arm model and node mounts, copied to scenario.toml; empty: none
   std::string source;         // description for stats.json ("udp://127.0.0.1:9750" ...)
   IngestParams ingest;
-  int mirror_every = 5;       // mirror.csv keeps every n-th frame (5: 100 Hz of a 500 Hz stream)
+  int mirror_every = 5;  // mirror.csv keeps every n-th frame (5: 100 Hz of a 500 Hz stream)
 };
 
 class Session {

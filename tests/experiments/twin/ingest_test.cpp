@@ -119,7 +119,8 @@ TEST(Ingest, GivenTheSameBytesInAnyChunking_WhenPushed_ThenTheSameSamplesComeOut
   ASSERT_EQ(whole.samples.size(), 2u);
   ASSERT_EQ(bytewise.samples.size(), 2u);
   for (int i = 0; i < 2; ++i)
-    EXPECT_EQ(whole.samples[i].frame.joint_relative[1], bytewise.samples[i].frame.joint_relative[1]);
+    EXPECT_EQ(whole.samples[i].frame.joint_relative[1],
+              bytewise.samples[i].frame.joint_relative[1]);
   EXPECT_EQ(whole.ingest.counters().link.crc_errors, 1u);
   EXPECT_EQ(bytewise.ingest.counters().link.crc_errors, 1u);
   EXPECT_EQ(whole.ingest.counters().bytes, stream.size());

@@ -124,15 +124,16 @@ TEST_F(Loopback, GivenTheSimulatedDeviceOverUdp_WhenTheTwinReceives_ThenItHasThe
   for (std::size_t i = 0; i < mirror.size(); ++i) {
     const RecordedFrame& f = frames[5 * i];
     EXPECT_EQ(mirror[i].t_ns, std::llround(f.t_s * 1e9));
-    worst_deg = std::max(worst_deg,
-                         std::fabs(mirror[i].q_joint[3] - f.elbow_flexion_rad) * kRadToDeg);
+    worst_deg =
+        std::max(worst_deg, std::fabs(mirror[i].q_joint[3] - f.elbow_flexion_rad) * kRadToDeg);
   }
   EXPECT_LT(worst_deg, 1.0);
   // The elbow reached the scenario's 60 deg.
   EXPECT_NEAR(mirror.back().q_joint[3] * kRadToDeg, 60.0, 2.0);
 
   // AND the recording scores against the device's truth like a run: the paper's ~1 deg class
-  const auto j_score = score_recording((dir / "rec").string(), (dir / "device" / "truth.csv").string());
+  const auto j_score =
+      score_recording((dir / "rec").string(), (dir / "device" / "truth.csv").string());
   EXPECT_EQ(j_score["scored_frames"].get<uint64_t>(), c.accepted);
   EXPECT_LT(j_score["worst_time_mismatch_ms"].get<double>(), 1e-6);
   for (const char* n : {"upper_arm", "forearm"})

@@ -49,7 +49,7 @@ struct TwinOpts {
   double speed = 1.0;
   std::string out, scenario;
   std::string http = "9760";
-  bool no_http = false, no_render = false, quiet = false, tcp_once = false;
+  bool no_http = false, no_render = false, quiet = false, tcp_once = false, align_heading = false;
   double duration_s = 0.0, idle_timeout_s = 0.0, fps = 10.0;
 };
 
@@ -84,6 +84,7 @@ int run_twin(const TwinOpts& o) {
   sp.out_dir = o.out.empty() ? session_dir_name() : o.out;
   sp.scenario_path = o.scenario;
   sp.source = source->describe();
+  sp.align_heading = o.align_heading;
   if (!o.replay.empty() &&
       fs::absolute(fs::path(o.replay).parent_path()) == fs::absolute(sp.out_dir)) {
     std::fprintf(stderr,
@@ -113,6 +114,7 @@ int run_twin(const TwinOpts& o) {
     }
     tw::LiveMirrorParams mp;
     mp.fps = o.fps;
+    mp.align_heading = o.align_heading;
     mirror = std::make_unique<tw::LiveMirror>(feed, models::load_arm_urdf(urdf), scene, mp);
   }
   tw::Session session(sp, &feed);
@@ -251,6 +253,10 @@ void register_twin_commands(CLI::App& app,
     sub->add_option("--fps", o->fps, "Rendered pictures per second in the live view")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
+    sub->add_flag("--align-heading", o->align_heading,
+                  "A real wearer faces any direction: hold the model's zero pose for the first "
+                  "second, and the mirrored arm is turned about the vertical to face the model's "
+                  "way (the recording's frames stay as received)");
     sub->add_option("--duration", o->duration_s, "Stop after this many seconds [s]")
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--idle-timeout", o->idle_timeout_s,

@@ -41,6 +41,13 @@ class ArmMirror {
   MirrorSolution solve(const Eigen::Quaterniond& q_WS_upper, const Eigen::Quaterniond& q_WS_fore);
   void reset(const std::array<double, 5>& q_joint = {});
 
+  // For a real device, whose wearer faces any compass direction: the rotation about W's vertical
+  // that best takes the two node attitudes, measured while the wearer holds the model's zero pose,
+  // onto the zero-pose IMU site attitudes (the mean of the two nodes' heading offsets). Applied
+  // to every later frame (q_aligned = q_align * q_WS), it turns the arm to face the model's way.
+  Eigen::Quaterniond heading_alignment(const Eigen::Quaterniond& q_WS_upper,
+                                       const Eigen::Quaterniond& q_WS_fore);
+
   // A truth-format sample of the mirrored pose: q_joint, and each node's q_WS / position / rpy
   // from MuJoCo's kinematics of that pose (the other fields zero).
   sim::TruthSample pose_sample(const MirrorSolution& s, int64_t k, int64_t t_ns);

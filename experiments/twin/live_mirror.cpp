@@ -1,6 +1,7 @@
 #include "experiments/twin/live_mirror.hpp"
 
 #include "experiments/twin/arm_mirror.hpp"
+#include "experiments/twin/session.hpp"
 #include "sim/render/arm_view.hpp"
 #include "sim/render/image.hpp"
 
@@ -34,14 +35,22 @@ void LiveMirror::run() {
     sim::render::Image image;
     const auto period = std::chrono::duration<double>(1.0 / params_.fps);
     uint64_t last_index = UINT64_MAX;
+    Eigen::Quaterniond q_align = Eigen::Quaterniond::Identity();
+    bool aligned = false;
     auto next = std::chrono::steady_clock::now();
     while (!stop_) {
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
       LivePoint p;
       if (feed_.latest(p) && p.index != last_index) {
         last_index = p.index;
-        const Eigen::Quaterniond q_U(p.q_WU[0], p.q_WU[1], p.q_WU[2], p.q_WU[3]);
-        const Eigen::Quaterniond q_F(p.q_WF[0], p.q_WF[1], p.q_WF[2], p.q_WF[3]);
+        Eigen::Quaterniond q_U(p.q_WU[0], p.q_WU[1], p.q_WU[2], p.q_WU[3]);
+        Eigen::Quaterniond q_F(p.q_WF[0], p.q_WF[1], p.q_WF[2], p.q_WF[3]);
+        if (params_.align_heading && !aligned && p.t_s >= kAlignAfterS) {
+          q_align = mirror.heading_alignment(q_U, q_F);
+          aligned = true;
+        }
+        q_U = q_align * q_U;
+        q_F = q_align * q_F;
         const MirrorSolution s = mirror.solve(q_U, q_F);
         const sim::TruthSample pose =
             mirror.pose_sample(s, static_cast<int64_t>(p.index), static_cast<int64_t>(p.t_s * 1e9));

@@ -17,6 +17,7 @@ namespace armtwin::experiments::twin {
 struct LiveMirrorParams {
   double fps = 10.0;              // pictures per second at most
   int width = 480, height = 360;  // [px], even
+  bool align_heading = false;     // as SessionParams::align_heading (session.hpp)
 };
 
 class LiveMirror {

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -79,26 +80,33 @@ IngestCounters Session::finish() {
   const fs::path dir(params_.out_dir);
   raw_->close();
   frames_->commit();
-  sim::io::write_file_atomically(
-      (dir / kStatsFile).string(),
-      stats_json(c, params_.source, raw_->bytes(), static_cast<double>(last_rx_ns_) * 1e-9));
   if (!params_.scenario_path.empty() &&
       fs::absolute(params_.scenario_path) != fs::absolute(dir / kScenarioFile)) {
     std::ifstream src(params_.scenario_path, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
     sim::io::write_file_atomically((dir / kScenarioFile).string(), text);
   }
-  write_mirror_csv(params_.out_dir, params_.mirror_every);
+  const MirrorCsvResult m =
+      write_mirror_csv(params_.out_dir, params_.mirror_every, params_.align_heading);
+  std::string stats =
+      stats_json(c, params_.source, raw_->bytes(), static_cast<double>(last_rx_ns_) * 1e-9);
+  if (params_.align_heading) {
+    auto j = nlohmann::json::parse(stats);
+    j["mirror"] = {{"heading_alignment_deg", m.heading_alignment_deg}};
+    stats = j.dump(2) + "\n";
+  }
+  sim::io::write_file_atomically((dir / kStatsFile).string(), stats);
   return c;
 }
 
-int64_t write_mirror_csv(const std::string& dir_text, int every_n_frames) {
+MirrorCsvResult write_mirror_csv(const std::string& dir_text, int every_n_frames,
+                                 bool align_heading) {
   const fs::path dir(dir_text);
   models::SceneOptions scene;
   std::string urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
   if (fs::exists(dir / kScenarioFile)) {
     const Scenario sc = load_scenario((dir / kScenarioFile).string());
-    if (sc.truth.scene == sim::SceneKind::kRig) return 0;  // a rig has no arm to mirror
+    if (sc.truth.scene == sim::SceneKind::kRig) return {};  // a rig has no arm to mirror
     scene = sc.truth.scene_options;
     if (!sc.truth.arm_urdf_path.empty()) urdf = sc.truth.arm_urdf_path;
   }
@@ -107,16 +115,23 @@ int64_t write_mirror_csv(const std::string& dir_text, int every_n_frames) {
   std::vector<std::string> joints(models::kArmJointNames.begin(), models::kArmJointNames.end());
   sim::TruthCsvWriter out((dir / kMirrorFile).string(), joints);
   const auto frames = read_frames_csv((dir / kFramesFile).string());
-  int64_t rows = 0;
-  for (std::size_t i = 0; i < frames.size();
-       i += static_cast<std::size_t>(std::max(every_n_frames, 1))) {
+  MirrorCsvResult result;
+  Eigen::Quaterniond q_align = Eigen::Quaterniond::Identity();
+  if (align_heading && !frames.empty()) {
+    std::size_t k = 0;  // the zero pose is read kAlignAfterS into the stream (filters settled)
+    while (k + 1 < frames.size() && frames[k].t_s < frames[0].t_s + kAlignAfterS) ++k;
+    q_align = mirror.heading_alignment(frames[k].q_after_WS[0], frames[k].q_after_WS[1]);
+    result.heading_alignment_deg = 2.0 * std::atan2(q_align.z(), q_align.w()) * 180.0 / M_PI;
+  }
+  const auto step = static_cast<std::size_t>(std::max(every_n_frames, 1));
+  for (std::size_t i = 0; i < frames.size(); i += step) {
     const RecordedFrame& f = frames[i];
-    const MirrorSolution s = mirror.solve(f.q_after_WS[0], f.q_after_WS[1]);
-    out.write(mirror.pose_sample(s, rows, static_cast<int64_t>(std::llround(f.t_s * 1e9))));
-    ++rows;
+    const MirrorSolution s = mirror.solve(q_align * f.q_after_WS[0], q_align * f.q_after_WS[1]);
+    out.write(mirror.pose_sample(s, result.rows, static_cast<int64_t>(std::llround(f.t_s * 1e9))));
+    ++result.rows;
   }
   out.commit();
-  return rows;
+  return result;
 }
 
 }  // namespace armtwin::experiments::twin

@@ -16,12 +16,18 @@
 
 namespace armtwin::experiments::twin {
 
+// With heading alignment, the wearer holds the model's zero pose from the start; the frame this
+// long after the first (the filters have settled) is taken as that pose [s].
+inline constexpr double kAlignAfterS = 0.5;
+
 struct SessionParams {
   std::string out_dir;        // the recording directory; empty: record nothing
   std::string scenario_path;  // arm model and node mounts, copied to scenario.toml; empty: none
   std::string source;         // description for stats.json ("udp://127.0.0.1:9750" ...)
   IngestParams ingest;
-  int mirror_every = 5;  // mirror.csv keeps every n-th frame (5: 100 Hz of a 500 Hz stream)
+  int mirror_every = 5;        // mirror.csv keeps every n-th frame (5: 100 Hz of a 500 Hz stream)
+  bool align_heading = false;  // mirror.csv: turn the wearer to face the model's way, taking the
+                               // frame kAlignAfterS into the stream as the model's zero pose
 };
 
 class Session {
@@ -58,8 +64,14 @@ class Session {
 std::string stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
                        double duration_s);
 
+struct MirrorCsvResult {
+  int64_t rows = 0;
+  double heading_alignment_deg = 0.0;  // the turn applied (0 without align_heading)
+};
+
 // Fits the MuJoCo arm of <dir>/scenario.toml (the default arm when absent) to <dir>/frames.csv
-// and writes <dir>/mirror.csv; returns the number of rows. Throws naming the file on bad input.
-int64_t write_mirror_csv(const std::string& dir, int every_n_frames);
+// and writes <dir>/mirror.csv (nothing for a rig scenario). Throws naming the file on bad input.
+MirrorCsvResult write_mirror_csv(const std::string& dir, int every_n_frames,
+                                 bool align_heading = false);
 
 }  // namespace armtwin::experiments::twin

@@ -28,11 +28,13 @@ set_tests_properties(Cli.GivenElbowBeyondItsLimitWhenCheckedThenExitNonZeroNamin
 
 # The twin from the command line: the simulated device writes its byte stream into a file, the
 # twin replays it as a plain capture into a recording, and the recording is scored and rendered.
+# The simulated wearer starts in the model's zero pose facing the model's way, so the heading
+# alignment must come out near 0 (within 1 deg).
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/twin_elbow.toml
      "[scenario]\nname = \"twin_elbow\"\nseed = 5\n[truth]\nscene = \"arm\"\n[motion]\nkind = \"elbow_ramp\"\nrate = \"40 deg/s\"\nfrom = \"0 deg\"\nto = \"40 deg\"\nhold_before = \"1.5 s\"\nhold_after = \"0.5 s\"\n[fusion]\nlevel_calibration = true\n")
 set(twin_out ${CMAKE_CURRENT_BINARY_DIR}/twin_out)
 add_test(NAME Cli.GivenADeviceCaptureWhenTheTwinReplaysItThenTheRecordingScoresAndRenders
-         COMMAND sh -c "set -e; rm -rf \"$2\"; \"$0\" device \"$1\" --file \"$2/capture.bin\" --speed 0 --drop-every 25 -o \"$2/dev\"; \"$0\" twin --replay \"$2/capture.bin\" --speed 0 --no-http -q -o \"$2/rec\" --scenario \"$1\" | tee \"$2/twin.txt\"; grep -q ' lost' \"$2/twin.txt\"; \"$0\" twin-score \"$2/rec\" --truth \"$2/dev/truth.csv\"; test -s \"$2/rec/metrics.json\"; \"$0\" render \"$2/rec\" --still 2.5; test -s \"$2/rec/render/still.png\""
+         COMMAND sh -c "set -e; rm -rf \"$2\"; \"$0\" device \"$1\" --file \"$2/capture.bin\" --speed 0 --drop-every 25 -o \"$2/dev\"; \"$0\" twin --replay \"$2/capture.bin\" --speed 0 --no-http -q -o \"$2/rec\" --scenario \"$1\" --align-heading | tee \"$2/twin.txt\"; grep -q ' lost' \"$2/twin.txt\"; python3 -c 'import json,sys; a=json.load(open(sys.argv[1]))[\"mirror\"][\"heading_alignment_deg\"]; sys.exit(abs(a) > 1.0)' \"$2/rec/stats.json\"; \"$0\" twin-score \"$2/rec\" --truth \"$2/dev/truth.csv\"; test -s \"$2/rec/metrics.json\"; \"$0\" render \"$2/rec\" --still 2.5; test -s \"$2/rec/render/still.png\""
                  $<TARGET_FILE:armtwin> ${CMAKE_CURRENT_BINARY_DIR}/twin_elbow.toml ${twin_out}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Cli.GivenADeviceCaptureWhenTheTwinReplaysItThenTheRecordingScoresAndRenders PROPERTIES

@@ -91,3 +91,43 @@ TEST(ArmMirror, GivenASolution_WhenTurnedIntoAPoseSample_ThenItsNodesAreWhereThe
 
 }  // namespace
 }  // namespace armtwin::experiments::twin
+
+namespace armtwin::experiments::twin {
+namespace {
+
+TEST(ArmMirror, GivenAWearerFacingAnotherWay_WhenAlignedOnTheZeroPose_ThenLaterPosesAreRecovered) {
+  const models::ArmModel a = arm();
+  ArmMirror mirror(a, models::SceneOptions{});
+  for (double facing_deg : {70.0, -135.0, 178.0}) {
+    // GIVEN the wearer turned by facing_deg about the vertical, holding the zero pose
+    const Eigen::Quaterniond turn(Eigen::AngleAxisd(facing_deg * kDeg, Eigen::Vector3d::UnitZ()));
+    const auto zero = node_attitudes(a, {0, 0, 0, 0, 0});
+    // WHEN
+    const Eigen::Quaterniond q_align = mirror.heading_alignment(turn * zero[0], turn * zero[1]);
+    // THEN the alignment undoes the turn, and a later pose is found as if facing the model's way
+    EXPECT_LT(q_align.angularDistance(turn.conjugate()), 1e-9) << facing_deg;
+    const std::array<double, 5> q = {20 * kDeg, 10 * kDeg, 5 * kDeg, 60 * kDeg, 30 * kDeg};
+    const auto later = node_attitudes(a, q);
+    mirror.reset();
+    const MirrorSolution s = mirror.solve(q_align * (turn * later[0]), q_align * (turn * later[1]));
+    for (int i = 0; i < 5; ++i) EXPECT_NEAR(s.q_joint[i], q[i], 1e-6) << facing_deg << " " << i;
+  }
+}
+
+TEST(ArmMirror, GivenAZeroPoseHeldWithATilt_WhenAligned_ThenOnlyTheHeadingIsTaken) {
+  // GIVEN the zero pose turned 30 deg about the vertical and tipped 5 deg about the arm's axis
+  const models::ArmModel a = arm();
+  ArmMirror mirror(a, models::SceneOptions{});
+  const auto zero = node_attitudes(a, {0, 0, 0, 0, 0});
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond tip(Eigen::AngleAxisd(5 * kDeg, Eigen::Vector3d::UnitX()));
+  // WHEN
+  const Eigen::Quaterniond q_align =
+      mirror.heading_alignment(turn * zero[0] * tip, turn * zero[1] * tip);
+  // THEN a pure turn about z of -30 deg (the tip is left to the fit)
+  EXPECT_NEAR(std::hypot(q_align.x(), q_align.y()), 0.0, 1e-12);
+  EXPECT_NEAR(2 * std::atan2(q_align.z(), q_align.w()) / kDeg, -30.0, 0.5);
+}
+
+}  // namespace
+}  // namespace armtwin::experiments::twin

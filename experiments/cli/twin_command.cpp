@@ -6,6 +6,7 @@
 #include "experiments/twin/device.hpp"
 #include "experiments/twin/live_feed.hpp"
 #include "experiments/twin/live_mirror.hpp"
+#include "experiments/twin/recording.hpp"
 #include "experiments/twin/score.hpp"
 #include "experiments/twin/session.hpp"
 #include "experiments/twin/web/web_view.hpp"
@@ -104,14 +105,19 @@ int run_twin(const TwinOpts& o) {
     web->start();
   }
   std::unique_ptr<tw::LiveMirror> mirror;
-  if (!o.no_render && web) {
-    models::SceneOptions scene;
-    std::string urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
-    if (!o.scenario.empty()) {
-      const Scenario sc = load_scenario(o.scenario);
-      scene = sc.truth.scene_options;
-      urdf = sc.truth.arm_urdf_path;
-    }
+  bool arm = true;
+  models::SceneOptions scene;
+  std::string urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+  if (!o.scenario.empty()) {
+    const Scenario sc = load_scenario(o.scenario);
+    arm = sc.truth.scene != sim::SceneKind::kRig;
+    scene = sc.truth.scene_options;
+    urdf = sc.truth.arm_urdf_path;
+  }
+  if (!arm && !o.no_render)
+    std::fprintf(stderr, "armtwin twin: %s is a rig scenario: no arm to mirror, no picture\n",
+                 o.scenario.c_str());
+  if (!o.no_render && web && arm) {
     tw::LiveMirrorParams mp;
     mp.fps = o.fps;
     mp.align_heading = o.align_heading;
@@ -163,7 +169,11 @@ int run_twin(const TwinOpts& o) {
   if (web) web->stop();
   std::printf("armtwin twin: %s; %s\n", why_end, sp.source.c_str());
   print_counters(c);
-  std::printf("wrote %s/ (raw.atwr, frames.csv, mirror.csv, stats.json)\n", sp.out_dir.c_str());
+  std::string files;
+  for (const char* f :
+       {tw::kRawLogFile, tw::kFramesFile, tw::kMirrorFile, tw::kStatsFile, tw::kScenarioFile})
+    if (fs::exists(fs::path(sp.out_dir) / f)) files += std::string(files.empty() ? "" : ", ") + f;
+  std::printf("wrote %s/ (%s)\n", sp.out_dir.c_str(), files.c_str());
   if (mirror && !mirror->error().empty())
     std::fprintf(stderr, "armtwin twin: the live picture stopped: %s\n", mirror->error().c_str());
   return 0;

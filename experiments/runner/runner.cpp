@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 
 namespace armtwin::experiments {
@@ -364,9 +363,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
     j["revision"] = out.revision.empty() ? project_revision() : out.revision;
     j["scenario_file"] = sc.path;
     sim::io::write_file_atomically(out.dir + "/metrics.json", j.dump(2) + "\n");
-    std::ifstream src(sc.path, std::ios::binary);
-    std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
-    sim::io::write_file_atomically(out.dir + "/scenario.toml", text);
+    sim::io::copy_file_atomically(sc.path, out.dir + "/scenario.toml");
   }
   return r;
 }

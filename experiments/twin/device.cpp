@@ -17,8 +17,6 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -204,9 +202,7 @@ DeviceResult run_device(const Scenario& sc, const RunConfig& rc, FrameSink& sink
   r.duration_s = static_cast<double>(k) / sc.truth.rate_hz;
   if (truth_csv) {
     truth_csv->commit();
-    std::ifstream src(sc.path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
-    sim::io::write_file_atomically(opt.out_dir + "/scenario.toml", text);
+    sim::io::copy_file_atomically(sc.path, opt.out_dir + "/scenario.toml");
     nlohmann::json j = {
         {"scenario", sc.name},        {"seed", sc.seed},          {"sink", sink.describe()},
         {"duration_s", r.duration_s}, {"frames", r.frames},       {"sent", r.sent},

@@ -9,8 +9,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 
 namespace armtwin::experiments::twin {
 
@@ -82,9 +80,7 @@ IngestCounters Session::finish() {
   frames_->commit();
   if (!params_.scenario_path.empty() &&
       fs::absolute(params_.scenario_path) != fs::absolute(dir / kScenarioFile)) {
-    std::ifstream src(params_.scenario_path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
-    sim::io::write_file_atomically((dir / kScenarioFile).string(), text);
+    sim::io::copy_file_atomically(params_.scenario_path, (dir / kScenarioFile).string());
   }
   const MirrorCsvResult m =
       write_mirror_csv(params_.out_dir, params_.mirror_every, params_.align_heading);

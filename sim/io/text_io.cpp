@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 namespace armtwin::sim::io {
@@ -71,6 +73,12 @@ void write_file_atomically(const std::string& path, std::string_view text) {
   if (std::fwrite(text.data(), 1, text.size(), f.get()) != text.size())
     throw std::runtime_error(path + ".tmp: write failed");
   f.commit();
+}
+
+void copy_file_atomically(const std::string& from, const std::string& to) {
+  std::ifstream src(from, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
+  write_file_atomically(to, text);
 }
 
 }  // namespace armtwin::sim::io

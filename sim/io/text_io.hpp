@@ -37,4 +37,8 @@ class AtomicFile {
 // The whole of `text` into `path`, atomically; creates the parent directories.
 void write_file_atomically(const std::string& path, std::string_view text);
 
+// The bytes of file `from` into `to`, atomically (a scenario beside a run's outputs). A `from`
+// that cannot be read gives an empty file: a scenario parsed from text has no file behind it.
+void copy_file_atomically(const std::string& from, const std::string& to);
+
 }  // namespace armtwin::sim::io

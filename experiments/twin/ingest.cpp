@@ -26,6 +26,16 @@ IngestCounters Ingest::counters() const {
   return c;
 }
 
+FrameJointAngles joint_angles(const link::HostJointPayload& p) {
+  FrameJointAngles j;
+  j.pronation_rad = p.joint_relative[0];
+  j.elbow_flexion_rad = -p.joint_relative[1];
+  j.carrying_rad = p.joint_relative[2];
+  j.pronation_paper_rad = p.joint_paper[0];
+  j.elbow_flexion_paper_rad = -p.joint_paper[1];
+  return j;
+}
+
 bool Ingest::plausible(const link::HostJointPayload& p, float max_quat_norm_error) {
   for (const float* q : {p.q_WU, p.q_WF}) {
     float n2 = 0.0f;

@@ -29,6 +29,15 @@ struct TwinSample {
   firmware::link::HostJointPayload frame;
 };
 
+// A host frame's joint angles in models/arm.urdf's sense [rad]. Of the relative rotation
+// (firmware/node/joint_angles.hpp), a about the forearm's x is the pronation, b about the hinge y
+// is minus the flexion, c the carrying angle; the paper's Euler differences likewise.
+struct FrameJointAngles {
+  double elbow_flexion_rad = 0, pronation_rad = 0, carrying_rad = 0;
+  double elbow_flexion_paper_rad = 0, pronation_paper_rad = 0;
+};
+FrameJointAngles joint_angles(const firmware::link::HostJointPayload& p);
+
 struct IngestCounters {
   firmware::link::DecoderCounters link;  // frames, garbage, bad headers, CRC, truncated, lost ...
   uint64_t bytes = 0;                    // bytes pushed

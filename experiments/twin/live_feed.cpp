@@ -27,11 +27,11 @@ LivePoint to_live_point(const TwinSample& s, int64_t t0_device_us) {
   p.seq = s.seq;
   p.t_s = static_cast<double>(s.t_device_us - t0_device_us) * 1e-6;
   const auto& f = s.frame;
-  // joint_relative = (a about x: pronation, b about y: the hinge, flexion = -b, c: carrying).
-  p.pronation_deg = static_cast<float>(f.joint_relative[0] * kRadToDeg);
-  p.elbow_flexion_deg = static_cast<float>(-f.joint_relative[1] * kRadToDeg);
-  p.carrying_deg = static_cast<float>(f.joint_relative[2] * kRadToDeg);
-  p.elbow_flexion_paper_deg = static_cast<float>(-f.joint_paper[1] * kRadToDeg);
+  const FrameJointAngles j = joint_angles(f);
+  p.pronation_deg = static_cast<float>(j.pronation_rad * kRadToDeg);
+  p.elbow_flexion_deg = static_cast<float>(j.elbow_flexion_rad * kRadToDeg);
+  p.carrying_deg = static_cast<float>(j.carrying_rad * kRadToDeg);
+  p.elbow_flexion_paper_deg = static_cast<float>(j.elbow_flexion_paper_rad * kRadToDeg);
   for (int i = 0; i < 4; ++i) {
     p.q_WU[i] = f.q_WU[i];
     p.q_WF[i] = f.q_WF[i];

@@ -43,12 +43,7 @@ RecordedFrame to_recorded_frame(const TwinSample& s) {
   r.q_after_WS[1] = Eigen::Quaterniond(f.q_WF[0], f.q_WF[1], f.q_WF[2], f.q_WF[3]);
   r.q_before_WS[0] = from_rpy(f.rpy_mahony_U);
   r.q_before_WS[1] = from_rpy(f.rpy_mahony_F);
-  // joint_relative = (a: pronation about x, b: about the hinge y, flexion = -b, c: carrying).
-  r.pronation_rad = f.joint_relative[0];
-  r.elbow_flexion_rad = -f.joint_relative[1];
-  r.carrying_rad = f.joint_relative[2];
-  r.pronation_paper_rad = f.joint_paper[0];
-  r.elbow_flexion_paper_rad = -f.joint_paper[1];
+  r.joint = joint_angles(f);
   return r;
 }
 
@@ -69,8 +64,9 @@ void FramesCsvWriter::write(const TwinSample& s) {
                static_cast<unsigned>(r.flags));
   for (const auto* qs : {&r.q_after_WS, &r.q_before_WS})
     for (const auto& q : *qs) std::fprintf(f, ",%.9g,%.9g,%.9g,%.9g", q.w(), q.x(), q.y(), q.z());
-  for (double a : {r.elbow_flexion_rad, r.pronation_rad, r.carrying_rad, r.elbow_flexion_paper_rad,
-                   r.pronation_paper_rad})
+  const FrameJointAngles& j = r.joint;
+  for (double a : {j.elbow_flexion_rad, j.pronation_rad, j.carrying_rad, j.elbow_flexion_paper_rad,
+                   j.pronation_paper_rad})
     std::fprintf(f, ",%.6f", a * kRadToDeg);
   std::fputc('\n', f);
 }
@@ -117,11 +113,11 @@ std::vector<RecordedFrame> read_frames_csv(const std::string& path) {
       r.q_before_WS[n] = Eigen::Quaterniond(b[0], b[1], b[2], b[3]);
     }
     constexpr double kDegToRad = 1.0 / kRadToDeg;
-    r.elbow_flexion_rad = v[20] * kDegToRad;
-    r.pronation_rad = v[21] * kDegToRad;
-    r.carrying_rad = v[22] * kDegToRad;
-    r.elbow_flexion_paper_rad = v[23] * kDegToRad;
-    r.pronation_paper_rad = v[24] * kDegToRad;
+    r.joint.elbow_flexion_rad = v[20] * kDegToRad;
+    r.joint.pronation_rad = v[21] * kDegToRad;
+    r.joint.carrying_rad = v[22] * kDegToRad;
+    r.joint.elbow_flexion_paper_rad = v[23] * kDegToRad;
+    r.joint.pronation_paper_rad = v[24] * kDegToRad;
     out.push_back(r);
   }
   return out;

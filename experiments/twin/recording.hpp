@@ -36,8 +36,7 @@ struct RecordedFrame {
   uint16_t seq = 0;
   uint8_t flags = 0;
   std::array<Eigen::Quaterniond, 2> q_after_WS, q_before_WS;  // [node]
-  double elbow_flexion_rad = 0, pronation_rad = 0, carrying_rad = 0;
-  double elbow_flexion_paper_rad = 0, pronation_paper_rad = 0;
+  FrameJointAngles joint;
 };
 
 RecordedFrame to_recorded_frame(const TwinSample& s);

@@ -59,10 +59,10 @@ nlohmann::json score_recording(const std::string& dir_text, const std::string& t
       }
     }
     if (i_elbow >= 0 && i_pron >= 0) {
-      joint[0][0].add(wrap_pi(f.elbow_flexion_paper_rad - cur.q_joint[i_elbow]));
-      joint[0][1].add(wrap_pi(f.pronation_paper_rad - cur.q_joint[i_pron]));
-      joint[1][0].add(wrap_pi(f.elbow_flexion_rad - cur.q_joint[i_elbow]));
-      joint[1][1].add(wrap_pi(f.pronation_rad - cur.q_joint[i_pron]));
+      joint[0][0].add(wrap_pi(f.joint.elbow_flexion_paper_rad - cur.q_joint[i_elbow]));
+      joint[0][1].add(wrap_pi(f.joint.pronation_paper_rad - cur.q_joint[i_pron]));
+      joint[1][0].add(wrap_pi(f.joint.elbow_flexion_rad - cur.q_joint[i_elbow]));
+      joint[1][1].add(wrap_pi(f.joint.pronation_rad - cur.q_joint[i_pron]));
     }
   }
   if (scored == 0)

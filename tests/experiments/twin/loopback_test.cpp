@@ -124,8 +124,8 @@ TEST_F(Loopback, GivenTheSimulatedDeviceOverUdp_WhenTheTwinReceives_ThenItHasThe
   for (std::size_t i = 0; i < mirror.size(); ++i) {
     const RecordedFrame& f = frames[5 * i];
     EXPECT_EQ(mirror[i].t_ns, std::llround(f.t_s * 1e9));
-    worst_deg =
-        std::max(worst_deg, std::fabs(mirror[i].q_joint[3] - f.elbow_flexion_rad) * kRadToDeg);
+    worst_deg = std::max(worst_deg,
+                         std::fabs(mirror[i].q_joint[3] - f.joint.elbow_flexion_rad) * kRadToDeg);
   }
   EXPECT_LT(worst_deg, 1.0);
   // The elbow reached the scenario's 60 deg.

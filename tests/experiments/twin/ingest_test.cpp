@@ -1,5 +1,7 @@
 #include "experiments/twin/ingest.hpp"
 
+#include "twin_test_util.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,21 +11,12 @@ namespace armtwin::experiments::twin {
 namespace {
 
 namespace link = firmware::link;
+using testing::host_frame;
 
 link::HostJointPayload payload_with_elbow(float b_rad) {
   link::HostJointPayload p;
   p.joint_relative[1] = b_rad;
   return p;
-}
-
-std::vector<uint8_t> host_frame(uint16_t seq, uint32_t t_us, const link::HostJointPayload& p) {
-  std::vector<uint8_t> out(link::frame_bytes(link::FrameType::kHostJoint));
-  link::FrameHeader h;
-  h.type = link::FrameType::kHostJoint;
-  h.seq = seq;
-  h.t_us = t_us;
-  out.resize(link::encode(h, p, out.data()));
-  return out;
 }
 
 struct Collected {

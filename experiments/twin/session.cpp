@@ -45,8 +45,8 @@ void Session::accept(const TwinSample& s) {
   if (on_sample_) on_sample_(s);
 }
 
-std::string stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
-                       double duration_s) {
+nlohmann::json stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
+                          double duration_s) {
   nlohmann::json j;
   j["source"] = source;
   j["duration_s"] = duration_s;
@@ -62,7 +62,7 @@ std::string stats_json(const IngestCounters& c, const std::string& source, uint6
   j["timing"] = {{"gaps", c.gaps},
                  {"longest_gap_ms", static_cast<double>(c.longest_gap_us) * 1e-3},
                  {"time_backwards", c.time_backwards}};
-  return j.dump(2) + "\n";
+  return j;
 }
 
 IngestCounters Session::finish() {
@@ -84,14 +84,10 @@ IngestCounters Session::finish() {
   }
   const MirrorCsvResult m =
       write_mirror_csv(params_.out_dir, params_.mirror_every, params_.align_heading);
-  std::string stats =
+  nlohmann::json stats =
       stats_json(c, params_.source, raw_->bytes(), static_cast<double>(last_rx_ns_) * 1e-9);
-  if (params_.align_heading) {
-    auto j = nlohmann::json::parse(stats);
-    j["mirror"] = {{"heading_alignment_deg", m.heading_alignment_deg}};
-    stats = j.dump(2) + "\n";
-  }
-  sim::io::write_file_atomically((dir / kStatsFile).string(), stats);
+  if (params_.align_heading) stats["mirror"] = {{"heading_alignment_deg", m.heading_alignment_deg}};
+  sim::io::write_file_atomically((dir / kStatsFile).string(), stats.dump(2) + "\n");
   return c;
 }
 

@@ -9,6 +9,8 @@
 #include "experiments/twin/raw_log.hpp"
 #include "experiments/twin/recording.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <functional>
 #include <memory>
 #include <optional>
@@ -61,8 +63,8 @@ class Session {
 };
 
 // The stats.json of a session's counters (keys: docs/twin.md).
-std::string stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
-                       double duration_s);
+nlohmann::json stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
+                          double duration_s);
 
 struct MirrorCsvResult {
   int64_t rows = 0;

@@ -46,13 +46,8 @@ std::string chromium_binary() {
   return env && *env ? env : "/usr/bin/chromium";
 }
 
-std::vector<uint8_t> read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 // A small PNG of the kind the mirror publishes: a gradient with a dark bar across it.
-std::shared_ptr<const std::vector<uint8_t>> test_png(const fs::path& dir) {
+std::shared_ptr<const std::vector<uint8_t>> test_png() {
   sim::render::Image im;
   im.width = kImageWidth;
   im.height = kImageHeight;
@@ -65,9 +60,7 @@ std::shared_ptr<const std::vector<uint8_t>> test_png(const fs::path& dir) {
       px[1] = bar ? 40 : static_cast<uint8_t>(120 + y);
       px[2] = bar ? 60 : 220;
     }
-  const fs::path p = dir / "arm.png";
-  sim::render::write_png(p.string(), im);
-  return std::make_shared<const std::vector<uint8_t>>(read_bytes(p));
+  return std::make_shared<const std::vector<uint8_t>>(sim::render::encode_png(im));
 }
 
 // The receiver and the mirror, as threads: 500 frames/s of device and wall time holding the
@@ -115,22 +108,33 @@ struct BrowserRun {
 
 // Chromium headless on `url` with `mode` (--dump-dom or --screenshot=...); its stderr (mostly
 // D-Bus complaints in a container) goes to dir/chromium.log. `timeout` bounds a hung browser.
+// Headless Chromium now and then hangs at start-up with no output (seen once in ~20 runs here,
+// the zygote stops answering); a run killed by the timeout is tried once more with a fresh
+// profile. Every check on what it produced stays as it is.
 BrowserRun chromium(const fs::path& dir, const std::string& url, const std::string& mode) {
-  const std::string cmd = "timeout -k 5 120 " + chromium_binary() +
-                          " --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage"
-                          " --no-first-run --no-default-browser-check --disable-extensions"
-                          " --hide-scrollbars --window-size=1280,900"
-                          " --user-data-dir=" + (dir / "profile").string() +
-                          " --virtual-time-budget=4000 " + mode + " '" + url + "' 2>>" +
-                          (dir / "chromium.log").string();
+  constexpr int kTimedOut = 124;  // timeout(1)'s exit status
   BrowserRun r;
-  std::FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    fs::remove_all(dir / "profile");
+    if (attempt > 0)
+      std::ofstream(dir / "chromium.log", std::ios::app) << "\n[retry after a hang]\n";
+    const std::string cmd = "timeout -k 5 90 " + chromium_binary() +
+                            " --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage"
+                            " --no-first-run --no-default-browser-check --disable-extensions"
+                            " --hide-scrollbars --window-size=1280,900"
+                            " --user-data-dir=" +
+                            (dir / "profile").string() + " --virtual-time-budget=4000 " + mode +
+                            " '" + url + "' 2>>" + (dir / "chromium.log").string();
+    r = BrowserRun{};
+    std::FILE* p = popen(cmd.c_str(), "r");
+    if (!p) return r;
+    char buf[4096];
+    std::size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    const int status = pclose(p);
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (r.exit_code != kTimedOut) break;
+  }
   return r;
 }
 
@@ -173,7 +177,7 @@ class WebBrowser : public ::testing::Test {
         << "(apt-get install chromium; .ci/install installs it), or ARMTWIN_CHROMIUM naming a "
         << "Chromium binary.";
     dir_ = test_dir();
-    twin_ = std::make_unique<SyntheticTwin>(feed_, test_png(dir_));
+    twin_ = std::make_unique<SyntheticTwin>(feed_, test_png());
     WebViewParams p;
     p.port = 0;
     p.title = "armtwin live (browser test)";

@@ -285,26 +285,36 @@ bool FileSource::truncated() const {
 }
 
 ReadStatus FileSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) {
-  if (raw_) {
-    if (!raw_->reader.next(raw_->chunk)) return ReadStatus::kEnd;
-    out.swap(raw_->chunk.bytes);
-    rx_ns = raw_->chunk.rx_ns;
-  } else {
-    out.resize(4096);
-    const std::size_t n = std::fread(out.data(), 1, out.size(), plain_);
-    if (n == 0) return ReadStatus::kEnd;
-    out.resize(n);
-    plain_offset_ += n;
-    rx_ns = static_cast<int64_t>(plain_offset_ * 10 * 1'000'000'000ull / plain_baud_);
+  if (!have_pending_) {
+    if (raw_) {
+      if (!raw_->reader.next(raw_->chunk)) return ReadStatus::kEnd;
+      pending_.swap(raw_->chunk.bytes);
+      pending_rx_ns_ = raw_->chunk.rx_ns;
+    } else {
+      pending_.resize(4096);
+      const std::size_t n = std::fread(pending_.data(), 1, pending_.size(), plain_);
+      if (n == 0) return ReadStatus::kEnd;
+      pending_.resize(n);
+      plain_offset_ += n;
+      pending_rx_ns_ = static_cast<int64_t>(plain_offset_ * 10 * 1'000'000'000ull / plain_baud_);
+    }
+    have_pending_ = true;
   }
   if (speed_ > 0) {
-    // Pace to the recorded time; a long pause is cut into timeout-sized waits.
-    const auto due = static_cast<int64_t>(static_cast<double>(rx_ns) / speed_);
+    // Paced to the recorded time; a pause longer than the timeout is waited out over several
+    // calls, so the caller stays responsive (Ctrl-C, --duration) during it.
+    const auto due = static_cast<int64_t>(static_cast<double>(pending_rx_ns_) / speed_);
     const int64_t wait = due - clock_.now_ns();
-    if (wait > 0)
-      std::this_thread::sleep_for(std::chrono::nanoseconds(
-          std::min<int64_t>(wait, int64_t{std::max(timeout_ms, 1)} * 1'000'000 * 100)));
+    const int64_t timeout_ns = int64_t{std::max(timeout_ms, 0)} * 1'000'000;
+    if (wait > timeout_ns) {
+      std::this_thread::sleep_for(std::chrono::nanoseconds(timeout_ns));
+      return ReadStatus::kTimeout;
+    }
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
   }
+  out.swap(pending_);
+  rx_ns = pending_rx_ns_;
+  have_pending_ = false;
   return ReadStatus::kData;
 }
 

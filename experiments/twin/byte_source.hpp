@@ -99,7 +99,8 @@ class SerialSource final : public ByteSource {
 
 // A raw log replays its chunks with their recorded receive times; any other file is read as a
 // plain byte stream, stamped as if it arrived at `plain_baud` (10 bits per byte). speed > 0 paces
-// the replay at that multiple of real time; 0 reads as fast as possible.
+// the replay at that multiple of real time (a chunk not yet due within timeout_ms gives kTimeout
+// and comes on a later call); 0 reads as fast as possible.
 class FileSource final : public ByteSource {
  public:
   FileSource(const std::string& path, double speed, uint32_t plain_baud);
@@ -117,6 +118,9 @@ class FileSource final : public ByteSource {
   std::unique_ptr<Raw> raw_;
   std::FILE* plain_ = nullptr;
   uint64_t plain_offset_ = 0;
+  std::vector<uint8_t> pending_;  // read, not yet due (paced replay)
+  int64_t pending_rx_ns_ = 0;
+  bool have_pending_ = false;
   SessionClock clock_;
 };
 

@@ -119,6 +119,37 @@ TEST(FileSource, GivenAPlainCapture_WhenRead_ThenItIsStampedAtTheBaudRate) {
   EXPECT_FALSE(src.is_raw_log());
 }
 
+TEST(FileSource, GivenAPausedRawLog_WhenReplayedInRealTime_ThenThePauseIsWaitedOutInTimeouts) {
+  // GIVEN a raw log with chunks received at 0 and 300 ms
+  const auto dir = testing::test_dir();
+  const std::string path = (dir / "raw.atwr").string();
+  {
+    RawLogWriter w(path);
+    const uint8_t a = 1, b = 2;
+    w.append(&a, 1, 0);
+    w.append(&b, 1, 300'000'000);
+    w.close();
+  }
+  // WHEN replayed at 1x with reads of at most 50 ms
+  FileSource src(path, 1.0, 921600);
+  SessionClock clock;
+  std::vector<uint8_t> buf;
+  int64_t rx_ns = 0;
+  ASSERT_EQ(src.read(buf, 50, rx_ns), ReadStatus::kData);
+  EXPECT_EQ(rx_ns, 0);
+  int timeouts = 0;
+  ReadStatus st;
+  while ((st = src.read(buf, 50, rx_ns)) == ReadStatus::kTimeout) ++timeouts;
+  // THEN the second chunk came no earlier than its time, after several timeouts (the caller
+  // stayed in control during the pause), and then the log ended
+  ASSERT_EQ(st, ReadStatus::kData);
+  EXPECT_EQ(rx_ns, 300'000'000);
+  EXPECT_EQ(buf, std::vector<uint8_t>{2});
+  EXPECT_GE(clock.now_ns(), 300'000'000);
+  EXPECT_GE(timeouts, 3);
+  EXPECT_EQ(src.read(buf, 50, rx_ns), ReadStatus::kEnd);
+}
+
 TEST(Endpoint, GivenPortsAndAddresses_WhenParsed_ThenLoopbackIsTheDefaultAndBadOnesAreNamed) {
   EXPECT_EQ(parse_endpoint("9750").host, "127.0.0.1");
   EXPECT_EQ(parse_endpoint("9750").port, 9750);

@@ -7,7 +7,7 @@ target_link_libraries(armtwin_experiments_scenario PUBLIC armtwin::root armtwin:
 
 add_library(armtwin_experiments_scoring scoring/metrics.cpp)
 add_library(armtwin::experiments_scoring ALIAS armtwin_experiments_scoring)
-target_link_libraries(armtwin_experiments_scoring PUBLIC armtwin::root Eigen3::Eigen)
+target_link_libraries(armtwin_experiments_scoring PUBLIC armtwin::root armtwin::fusion Eigen3::Eigen)
 
 add_library(armtwin_experiments scenario/scenario.cpp recordings/imu_log.cpp recordings/log_run.cpp)
 add_library(armtwin::experiments ALIAS armtwin_experiments)

@@ -2,6 +2,7 @@
 
 #include "experiments/gates/gates.hpp"
 #include "experiments/scenario/scenario.hpp"
+#include "experiments/tuning/batch_eval.hpp"
 #include "experiments/tuning/tuner.hpp"
 
 #include <chrono>
@@ -99,6 +100,7 @@ void register_tune_commands(CLI::App& app,
       int jobs = 2;
       int score_every = 1;
       bool cache_mahony = false;
+      int lanes = 8;
     };
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand(
@@ -116,11 +118,31 @@ void register_tune_commands(CLI::App& app,
     sub->add_flag("--cache-mahony", o->cache_mahony,
                   "Run Mahony once and only the EKF per evaluation, as `tune` does when no kp/ki "
                   "is tuned (the cache is built before the clock starts)");
+    sub->add_option("--lanes", o->lanes,
+                    "Parameter sets per batch, as `tune` batches its grid and Nelder-Mead "
+                    "candidates: replayed together in SIMD lanes on AVX2 (1: one at a time)")
+        ->check(CLI::Range(1, 8))
+        ->capture_default_str();
     add(sub, [o] {
       const SensorStream s = load_stream(o->stream);
       const std::array<fusion::MahonyEkfParams<float>, 2> p{s.node[0].params, s.node[1].params};
       std::optional<MahonyCache> cache;
       if (o->cache_mahony) cache.emplace(s, p);
+      // The batch: the recorded parameters with kp, ki, q and r0 scaled per set, so every set
+      // differs in what Mahony and the EKF compute.
+      std::vector<tuning::NodeParams> batch;
+      for (int i = 0; i < o->lanes; ++i) {
+        tuning::NodeParams q = p;
+        for (auto& n : q) {
+          if (!o->cache_mahony) {
+            n.mahony.kp *= 1.0f + 0.05f * static_cast<float>(i);
+            n.mahony.ki *= 1.0f + 0.1f * static_cast<float>(i);
+          }
+          n.ekf.q_rad2_s *= 1.0f + 0.2f * static_cast<float>(i);
+          n.ekf.r0_rad2 *= 1.0f + 0.3f * static_cast<float>(i);
+        }
+        batch.push_back(q);
+      }
       StreamScoreOptions so;
       so.method[kBefore] = false;
       so.euler = false;
@@ -130,19 +152,21 @@ void register_tune_commands(CLI::App& app,
       const auto until = t0 + std::chrono::duration<double>(o->seconds);
       tuning::parallel_for(static_cast<size_t>(o->jobs), o->jobs, [&](size_t) {
         while (std::chrono::steady_clock::now() < until) {
-          const auto sc = evaluate_stream(s, p, so, cache ? &*cache : nullptr);
-          if (sc[0][kAfter].total.count() < 0) std::abort();  // keep the work observable
-          ++done;
+          const auto sc = tuning::evaluate_batch(s, batch, so, cache ? &*cache : nullptr);
+          if (sc[0][0][kAfter].total.count() < 0) std::abort();  // keep the work observable
+          done += o->lanes;
         }
       });
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const bool lanes = tuning::pack_uses_lanes(o->lanes, cache.has_value());
       std::printf(
           "%s: %zu ticks x 2 nodes; %lld evaluations in %.2f s on %d threads = %.0f "
-          "evaluations per minute (%s, scoring every %d. tick)\n",
+          "evaluations per minute (%s, scoring every %d. tick, batches of %d %s)\n",
           o->stream.c_str(), s.ticks(), static_cast<long long>(done.load()), wall, o->jobs,
           static_cast<double>(done.load()) / wall * 60.0,
-          cache ? "EKF only, Mahony cached" : "Mahony and EKF", o->score_every);
+          cache ? "EKF only, Mahony cached" : "Mahony and EKF", o->score_every, o->lanes,
+          lanes ? "in AVX2 lanes" : "one by one");
       return 0;
     });
   }

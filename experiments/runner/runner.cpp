@@ -4,6 +4,8 @@
 #include "sim/truth/truth_generator.hpp"
 #include "sim/truth/truth_io.hpp"
 
+#include "fusion/quaternion.hpp"
+
 #include <unistd.h>
 #include <chrono>
 #include <cmath>
@@ -18,10 +20,11 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 }  // namespace
 
 Eigen::Quaterniond from_rpy(const float rpy[3]) {
-  using Eigen::AngleAxisd;
-  return Eigen::Quaterniond(AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
-                            AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                            AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()));
+  // The fusion's own z-y-x formula in double (= Rz(yaw) Ry(pitch) Rx(roll)), so the tuner's SIMD
+  // lanes reproduce the scoring bit for bit (experiments/tuning/lanes).
+  const fusion::Quat<double> q = fusion::fromEuler(fusion::EulerAngles<double>{
+      static_cast<double>(rpy[0]), static_cast<double>(rpy[1]), static_cast<double>(rpy[2])});
+  return Eigen::Quaterniond(q.w, q.x, q.y, q.z);
 }
 
 nlohmann::json stats_deg(const RunningStats& s) {

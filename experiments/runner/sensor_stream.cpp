@@ -124,13 +124,6 @@ fusion::MahonyEkfState<float> get_state(Reader& r) {
   return s;
 }
 
-Eigen::Quaterniond from_rpy(const float rpy[3]) {
-  using Eigen::AngleAxisd;
-  return Eigen::Quaterniond(AngleAxisd(rpy[2], Eigen::Vector3d::UnitZ()) *
-                            AngleAxisd(rpy[1], Eigen::Vector3d::UnitY()) *
-                            AngleAxisd(rpy[0], Eigen::Vector3d::UnitX()));
-}
-
 // What NodeCore::output() holds: the estimates of the last fusion update.
 struct Output {
   float rpy[2][3] = {};  // [method]

@@ -1,5 +1,7 @@
 #include "experiments/scoring/metrics.hpp"
 
+#include "fusion/quaternion.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -22,6 +24,17 @@ void RunningStats::add(double x) {
   max_abs_ = std::max(max_abs_, std::abs(x));
 }
 
+RunningStats RunningStats::from_sums(int64_t n, double mean, double m2, double sum_sq,
+                                     double max_abs) {
+  RunningStats s;
+  s.n_ = n;
+  s.mean_ = mean;
+  s.m2_ = m2;
+  s.sum_sq_ = sum_sq;
+  s.max_abs_ = max_abs;
+  return s;
+}
+
 double RunningStats::rms() const {
   return n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0;
 }
@@ -32,14 +45,22 @@ double RunningStats::stddev() const {
 
 AttitudeError attitude_error(const Eigen::Quaterniond& q_est_WS,
                              const Eigen::Quaterniond& q_true_WS) {
-  const Eigen::Quaterniond e = q_est_WS.normalized() * q_true_WS.normalized().conjugate();
-  const double w = std::abs(e.w());
-  // Keep the sign of z relative to a non-negative w; only magnitudes are used below.
-  const double z = e.w() < 0 ? -e.z() : e.z();
+  // Every angle is an atan2 of two norms of the parts of q_err, so neither quaternion needs to be
+  // unit and small errors keep their precision (acos near 1 does not). Written with the portable
+  // functions and a fixed order of operations so that the tuner's SIMD lanes
+  // (experiments/tuning/lanes) reproduce it bit for bit.
+  using fusion::Quat;
+  const Quat<double> a{q_est_WS.w(), q_est_WS.x(), q_est_WS.y(), q_est_WS.z()};
+  const Quat<double> b{q_true_WS.w(), q_true_WS.x(), q_true_WS.y(), q_true_WS.z()};
+  const Quat<double> e = fusion::multiply(a, fusion::conjugate(b));
+  const double w = std::fabs(e.w);  // q and -q are the same rotation
+  const double z = std::fabs(e.z);
+  const double xy2 = e.x * e.x + e.y * e.y;
   AttitudeError out;
-  out.total_rad = 2.0 * std::acos(std::min(1.0, w));
-  out.heading_rad = 2.0 * std::atan(std::abs(z) / std::max(w, 1e-300));
-  out.inclination_rad = 2.0 * std::acos(std::min(1.0, std::sqrt(w * w + z * z)));
+  out.total_rad = 2.0 * fusion::pm::atan2(fusion::pm::sqrt(xy2 + z * z), w);
+  out.heading_rad = 2.0 * fusion::pm::atan2(z, w);
+  out.inclination_rad =
+      2.0 * fusion::pm::atan2(fusion::pm::sqrt(xy2), fusion::pm::sqrt(w * w + z * z));
   return out;
 }
 

@@ -23,6 +23,9 @@ class RunningStats {
   double rms() const;
   double max_abs() const { return max_abs_; }
   double stddev() const;  // population standard deviation (divides by n)
+  // The accumulator add() would have built with these sums, for copies kept elsewhere (the
+  // tuner's SIMD lanes run add()'s arithmetic per lane).
+  static RunningStats from_sums(int64_t n, double mean, double m2, double sum_sq, double max_abs);
 
  private:
   int64_t n_ = 0;
@@ -39,7 +42,9 @@ struct AttitudeError {
   double heading_rad = 0.0;
   double inclination_rad = 0.0;
 };
-// q_err = q_est ⊗ conj(q_true), expressed in W; sign-invariant.
+// q_err = q_est ⊗ conj(q_true), expressed in W; sign- and scale-invariant (neither needs to be
+// unit): total = 2 atan2(|v|, |w|), heading = 2 atan2(|z|, |w|),
+// inclination = 2 atan2(sqrt(x^2 + y^2), sqrt(w^2 + z^2)).
 AttitudeError attitude_error(const Eigen::Quaterniond& q_est_WS,
                              const Eigen::Quaterniond& q_true_WS);
 

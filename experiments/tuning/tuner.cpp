@@ -1,5 +1,7 @@
 #include "experiments/tuning/tuner.hpp"
 
+#include "experiments/tuning/batch_eval.hpp"
+
 #include "sim/io/text_io.hpp"
 
 #include "experiments/scenario/scenario.hpp"
@@ -685,11 +687,9 @@ std::vector<SensorStream> streams_for(const std::vector<StreamRef>& refs, const 
   return out;
 }
 
-using NodeParams2 = std::array<fusion::MahonyEkfParams<float>, 2>;
-
-NodeParams2 params_at(const SensorStream& s, const TuneDefinition& def,
-                      const std::vector<double>* u) {
-  NodeParams2 p{s.node[0].params, s.node[1].params};
+NodeParams params_at(const SensorStream& s, const TuneDefinition& def,
+                     const std::vector<double>* u) {
+  NodeParams p{s.node[0].params, s.node[1].params};
   if (u)
     for (auto& np : p)
       for (size_t i = 0; i < def.params.size(); ++i)
@@ -728,13 +728,22 @@ std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
                                         int jobs) {
   const StreamScoreOptions so = score_options(def);
   const size_t ns = streams.size();
-  std::vector<StreamMetrics> m(points.size() * ns);
-  parallel_for(m.size(), jobs, [&](size_t k) {
-    const size_t p = k / ns, s = k % ns;
+  const size_t np = points.size();
+  // Packs of up to eight points per stream for the SIMD lanes (batch_eval.hpp), and at least one
+  // pack per thread where that leaves four or more points in a pack.
+  const size_t threads = jobs > 0 ? static_cast<size_t>(jobs) : std::thread::hardware_concurrency();
+  const size_t packs = std::max(
+      {size_t{1}, (np + 7) / 8, std::min((threads + ns - 1) / std::max<size_t>(ns, 1), np / 4)});
+  std::vector<StreamMetrics> m(np * ns);
+  parallel_for(packs * ns, jobs, [&](size_t k) {
+    const size_t pack = k / ns, s = k % ns;
+    const size_t begin = pack * np / packs, end = (pack + 1) * np / packs;
+    std::vector<NodeParams> params;
+    for (size_t p = begin; p < end; ++p) params.push_back(params_at(streams[s], def, points[p]));
     const MahonyCache* cache = s < caches.size() ? caches[s].get() : nullptr;
-    m[k] = stream_metrics(
-        evaluate_stream(streams[s], params_at(streams[s], def, points[p]), so, cache),
-        def.objective);
+    const std::vector<StreamScore> scores = evaluate_batch(streams[s], params, so, cache);
+    for (size_t p = begin; p < end; ++p)
+      m[p * ns + s] = stream_metrics(scores[p - begin], def.objective);
   });
   std::vector<Evaluation> out(points.size());
   for (size_t p = 0; p < points.size(); ++p) {

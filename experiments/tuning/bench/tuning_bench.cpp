@@ -4,6 +4,7 @@
 // 2 * 60 s / (CPU time per iteration). The stream is recorded from experiments/scenarios/
 // static.toml (60 s, both nodes) on first use and cached in the working directory.
 #include "experiments/runner/sensor_stream.hpp"
+#include "experiments/tuning/batch_eval.hpp"
 #include "experiments/tuning/tuner.hpp"
 
 #include <benchmark/benchmark.h>
@@ -27,7 +28,7 @@ const SensorStream& stream() {
 
 const std::array<armtwin::fusion::MahonyEkfParams<float>, 2>& recorded_params() {
   static const std::array<armtwin::fusion::MahonyEkfParams<float>, 2> p{stream().node[0].params,
-                                                                       stream().node[1].params};
+                                                                        stream().node[1].params};
   return p;
 }
 
@@ -69,6 +70,46 @@ ARMTWIN_EVAL_BENCH(kBefore, 1, false);
 ARMTWIN_EVAL_BENCH(kBefore, 10, false);
 ARMTWIN_EVAL_BENCH(kAfter, 1, true);
 ARMTWIN_EVAL_BENCH(kAfter, 10, true);
+
+// A batch of kLanes parameter sets (different kp, ki, q and r0 per set, as a grid chunk or
+// Nelder-Mead's speculative candidates) through evaluate_batch: in SIMD lanes when the CPU has
+// AVX2. evals_per_min counts every set of the batch.
+template <int kMethod, int kEvery, int kLanes>
+void BM_EvaluateBatch(benchmark::State& st) {
+  const SensorStream& s = stream();
+  std::vector<tuning::NodeParams> batch;
+  for (int i = 0; i < kLanes; ++i) {
+    tuning::NodeParams p = recorded_params();
+    for (auto& n : p) {
+      n.mahony.kp *= 1.0f + 0.05f * static_cast<float>(i);
+      n.mahony.ki *= 1.0f + 0.1f * static_cast<float>(i);
+      n.ekf.q_rad2_s *= 1.0f + 0.2f * static_cast<float>(i);
+      n.ekf.r0_rad2 *= 1.0f + 0.3f * static_cast<float>(i);
+    }
+    batch.push_back(p);
+  }
+  StreamScoreOptions so;
+  so.method[kMethod == kAfter ? kBefore : kAfter] = false;
+  so.euler = false;
+  so.score_every = kEvery;
+  for (auto _ : st) {
+    auto r = tuning::evaluate_batch(s, batch, so);
+    benchmark::DoNotOptimize(r);
+  }
+  st.counters["evals_per_min"] = benchmark::Counter(
+      60.0 * kLanes * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.SetLabel(tuning::lanes_available() ? "AVX2 lanes" : "one by one (no AVX2)");
+}
+#define ARMTWIN_BATCH_BENCH(method, every, lanes)            \
+  BENCHMARK_TEMPLATE(BM_EvaluateBatch, method, every, lanes) \
+      ->Unit(benchmark::kMillisecond)                        \
+      ->UseRealTime()                                        \
+      ->Threads(1)                                           \
+      ->Threads(2)
+ARMTWIN_BATCH_BENCH(kAfter, 1, 8);
+ARMTWIN_BATCH_BENCH(kAfter, 10, 8);
+ARMTWIN_BATCH_BENCH(kBefore, 1, 8);
+ARMTWIN_BATCH_BENCH(kAfter, 1, 4);
 
 // Building the cache: one Mahony pass over both nodes of the stream.
 void BM_BuildMahonyCache(benchmark::State& st) {

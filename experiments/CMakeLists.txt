@@ -17,7 +17,7 @@ target_link_libraries(armtwin_experiments PUBLIC armtwin::experiments_scenario a
 # The runner: truth -> virtual chips -> firmware (host build) -> scores.
 add_library(armtwin_experiments_runner runner/run_config.cpp runner/runner.cpp)
 add_library(armtwin::experiments_runner ALIAS armtwin_experiments_runner)
-target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::firmware_host armtwin::sim_io
+target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::experiments_fusion_file armtwin::firmware_host armtwin::sim_io
                                                         armtwin::sim_sensors nlohmann_json::nlohmann_json)
 
 # The user's entry point, at the top of the build tree: build/armtwin.

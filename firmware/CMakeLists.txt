@@ -20,11 +20,26 @@ target_link_libraries(armtwin_firmware PUBLIC armtwin::root)
 # The same warnings the target build uses; no double may sneak into the float code.
 target_compile_options(armtwin_firmware PRIVATE -Wdouble-promotion)
 
+# The fusion parameters the firmware starts from (NodeParams' defaults, on the host and on the
+# target): fusion::MahonyEkfParams' defaults, or the [fusion] table of a tuned file.
+set(ARMTWIN_FUSION_PARAMS "" CACHE FILEPATH
+    "Fusion file (best.toml of armtwin tune) whose values become the firmware's defaults")
+set(ARMTWIN_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated CACHE INTERNAL "")
+set(_armtwin_fusion_header ${ARMTWIN_GENERATED_DIR}/firmware/node/build_fusion_params.hpp)
+add_custom_command(OUTPUT ${_armtwin_fusion_header}
+  COMMAND $<TARGET_FILE:armtwin_fusion_header> "${ARMTWIN_FUSION_PARAMS}" ${_armtwin_fusion_header}
+  DEPENDS armtwin_fusion_header ${ARMTWIN_FUSION_PARAMS}
+  COMMENT "Fusion parameters of the firmware build: ${ARMTWIN_FUSION_PARAMS}"
+  VERBATIM)
+add_custom_target(armtwin_build_fusion_params DEPENDS ${_armtwin_fusion_header})
+
 set(ARMTWIN_FIRMWARE_HAS_NODE OFF)
 if(TARGET armtwin::fusion AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/node_core.cpp)
   set(ARMTWIN_FIRMWARE_HAS_NODE ON)
   target_sources(armtwin_firmware PRIVATE ${ARMTWIN_FIRMWARE_NODE_SOURCES} ${ARMTWIN_FIRMWARE_REPLAY_SOURCES})
   target_link_libraries(armtwin_firmware PUBLIC armtwin::fusion)
+  target_include_directories(armtwin_firmware PUBLIC ${ARMTWIN_GENERATED_DIR})
+  add_dependencies(armtwin_firmware armtwin_build_fusion_params)
 endif()
 set(ARMTWIN_FIRMWARE_HAS_NODE ${ARMTWIN_FIRMWARE_HAS_NODE} PARENT_SCOPE)
 

@@ -2,6 +2,8 @@
 
 #include "sim/sensors/param_file.hpp"
 
+#include "experiments/tuning/fusion_file.hpp"
+
 #include <cmath>
 
 namespace armtwin::experiments {
@@ -63,23 +65,10 @@ RunConfig load_run_config(const Scenario& sc) {
   fw.fusion.mahony.declination_rad = static_cast<float>(field_declination_rad(sc.truth.m_W_uT));
   if (auto f = root.sub("fusion")) {
     auto& m = fw.fusion.mahony;
-    auto& k = fw.fusion.ekf;
-    m.kp = static_cast<float>(f->number("kp", m.kp));
-    m.ki = static_cast<float>(f->number("ki", m.ki));
-    if (m.kp < 0 || m.ki < 0) f->fail(m.kp < 0 ? "kp" : "ki", "gains must not be negative");
+    tuning::read_fusion_gains(*f, fw.fusion);
     m.declination_rad =
         static_cast<float>(f->quantity("declination", Dimension::kAngle, m.declination_rad));
     m.use_magnetometer = f->boolean("use_magnetometer", m.use_magnetometer);
-    auto vec = [&](const char* key, fusion::Vec3<float>& v) {
-      if (!f->has(key)) return;
-      const Eigen::Vector3d d = f->vector3(key, Dimension::kDimensionless);
-      if ((d.array() <= 0).any()) f->fail(key, "covariances must be positive");
-      v = d.cast<float>();
-    };
-    vec("ekf_q", k.q_rad2_s);
-    vec("ekf_r0", k.r0_rad2);
-    k.r_accel_gain = static_cast<float>(f->number("r_accel_gain", k.r_accel_gain));
-    k.r_accel_deadzone = static_cast<float>(f->number("r_accel_deadzone", k.r_accel_deadzone));
     const double calib = f->quantity("calibration", Dimension::kTime, fw.calibration_ticks * 1e-3);
     if (calib < 0) f->fail("calibration", "must not be negative");
     fw.calibration_ticks = static_cast<uint32_t>(std::lround(calib * 1e3));

@@ -1,6 +1,7 @@
 #include "experiments/tuning/tuner.hpp"
 
 #include "experiments/tuning/batch_eval.hpp"
+#include "experiments/tuning/fusion_file.hpp"
 
 #include "sim/io/text_io.hpp"
 
@@ -605,30 +606,7 @@ TuneDefinition load_tune_definition(const std::string& path) {
 // Streams, [fusion] files, the job.
 
 void apply_fusion_file(const std::string& path, RunConfig& rc) {
-  const toml::table root = parse_toml_file(path);
-  check_keys(root, path, "", {"fusion"});
-  const auto* t = root["fusion"].as_table();
-  if (!t) throw ScenarioError(path, 1, 0, "fusion", "missing [fusion] table");
-  TableReader f(*t, path, "fusion");
-  for (int n = 0; n < 2; ++n) {
-    auto& p = rc.system.node[n].firmware.fusion;
-    p.mahony.kp = static_cast<float>(f.number("kp", p.mahony.kp));
-    p.mahony.ki = static_cast<float>(f.number("ki", p.mahony.ki));
-    if (p.mahony.kp < 0 || p.mahony.ki < 0)
-      f.fail(p.mahony.kp < 0 ? "kp" : "ki", "gains must not be negative");
-    auto vec = [&](const char* key, fusion::Vec3<float>& v) {
-      if (!f.has(key)) return;
-      const Eigen::Vector3d d = f.vector3(key, Dimension::kDimensionless);
-      if ((d.array() <= 0).any()) f.fail(key, "covariances must be positive");
-      v = d.cast<float>();
-    };
-    vec("ekf_q", p.ekf.q_rad2_s);
-    vec("ekf_r0", p.ekf.r0_rad2);
-    p.ekf.r_accel_gain = static_cast<float>(f.number("r_accel_gain", p.ekf.r_accel_gain));
-    p.ekf.r_accel_deadzone =
-        static_cast<float>(f.number("r_accel_deadzone", p.ekf.r_accel_deadzone));
-  }
-  f.finish();
+  for (auto& node : rc.system.node) read_fusion_file(path, node.firmware.fusion);
 }
 
 SensorStream record_scenario_stream(const std::string& scenario_path, std::optional<uint64_t> seed,

@@ -17,6 +17,19 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 
+# firmware/node/build_fusion_params.hpp: the main build generates it from ARMTWIN_FUSION_PARAMS
+# and passes its directory; a build by hand without it starts from the fusion defaults.
+set(ARMTWIN_GENERATED_DIR "" CACHE PATH "Directory of the main build's generated headers")
+if(NOT ARMTWIN_GENERATED_DIR)
+  set(ARMTWIN_GENERATED_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  file(WRITE ${ARMTWIN_GENERATED_DIR}/firmware/node/build_fusion_params.hpp
+       "// Written by firmware/ports/stm32f405/CMakeLists.txt for a build by hand: the defaults.\n"
+       "#pragma once\n#include \"fusion/mahony_ekf.hpp\"\n"
+       "namespace armtwin::firmware::node {\n"
+       "inline fusion::MahonyEkfParams<float> build_fusion_params() { return {}; }\n"
+       "}  // namespace armtwin::firmware::node\n")
+endif()
+
 set(FW ${ARMTWIN_ROOT}/firmware)
 set(FIRMWARE_SOURCES
     ${FW}/drivers/icm20602.cpp ${FW}/drivers/ak8975.cpp
@@ -24,7 +37,8 @@ set(FIRMWARE_SOURCES
     ${FW}/node/node_core.cpp ${FW}/node/roles.cpp ${FW}/node/joint_angles.cpp)
 
 add_library(fw_common OBJECT ${FIRMWARE_SOURCES} startup.cpp semihosting.cpp)
-target_include_directories(fw_common PUBLIC ${ARMTWIN_ROOT} ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fw_common PUBLIC ${ARMTWIN_ROOT} ${CMAKE_CURRENT_SOURCE_DIR}
+                                            ${ARMTWIN_GENERATED_DIR})
 target_include_directories(fw_common SYSTEM PUBLIC ${EIGEN3_INCLUDE_DIR})
 target_compile_definitions(fw_common PUBLIC EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE)
 target_compile_options(fw_common PUBLIC -Wall -Wextra -Wdouble-promotion)

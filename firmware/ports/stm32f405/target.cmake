@@ -24,6 +24,8 @@ ExternalProject_Add(armtwin_stm32f405
              -DARMTWIN_ROOT=${PROJECT_SOURCE_DIR}
              -DEIGEN3_INCLUDE_DIR=${_armtwin_eigen_inc}
              -DCMAKE_BUILD_TYPE=Release
+             -DARMTWIN_GENERATED_DIR=${ARMTWIN_GENERATED_DIR}
+  DEPENDS armtwin_build_fusion_params  # the fusion parameters the images start from
   BUILD_ALWAYS ON  # the sources live outside the external project; let its own build decide
   INSTALL_COMMAND ""
   BUILD_BYPRODUCTS ${_armtwin_stm32_dir}/armtwin_replay.elf ${_armtwin_stm32_dir}/armtwin_node.elf)

@@ -1,0 +1,32 @@
+// armtwin_fusion_header FILE OUT: writes the firmware build's fusion-parameter header OUT from a
+// fusion file (best.toml of `armtwin tune`); FILE "" gives the defaults. Run by the build
+// (firmware/CMakeLists.txt) before any firmware source compiles; OUT is rewritten only when its
+// text changes, so an unchanged file rebuilds nothing.
+#include "experiments/tuning/fusion_file.hpp"
+
+#include "sim/io/text_io.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: armtwin_fusion_header FUSION_FILE|\"\" OUT_HEADER\n");
+    return 2;
+  }
+  const std::string file = argv[1], out = argv[2];
+  try {
+    armtwin::fusion::MahonyEkfParams<float> p{};
+    if (!file.empty()) armtwin::experiments::tuning::read_fusion_file(file, p);
+    const std::string text = armtwin::experiments::tuning::fusion_params_header(p, file);
+    std::ifstream in(out, std::ios::binary);
+    const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (old != text) armtwin::sim::io::write_file_atomically(out, text);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ARMTWIN_FUSION_PARAMS: %s\n", e.what());
+    return 1;
+  }
+}

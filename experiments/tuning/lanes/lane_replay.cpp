@@ -414,6 +414,7 @@ void evaluate_node(const SensorStream& s, int node,
     const StreamTick& tk = nd.ticks[k];
     if (!(tk.flags & StreamTick::kRunning) || !(tk.flags & StreamTick::kUpdated)) continue;
     fusion.update(tk, on[kAfter]);
+    if (!opt.quaternion) continue;  // nothing else to score (lanes_apply: no Euler errors)
     if (opt.score_every > 1 && k % static_cast<size_t>(opt.score_every) != 0) continue;
     const double t = s.t_s[k];
     if (!s.window.contains(t)) continue;

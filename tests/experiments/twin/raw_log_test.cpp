@@ -130,9 +130,10 @@ TEST(FileSource, GivenAPausedRawLog_WhenReplayedInRealTime_ThenThePauseIsWaitedO
     w.append(&b, 1, 300'000'000);
     w.close();
   }
-  // WHEN replayed at 1x with reads of at most 50 ms
-  FileSource src(path, 1.0, 921600);
+  // WHEN replayed at 1x with reads of at most 50 ms (the test's clock starts first, so it can
+  // only be ahead of the source's own)
   SessionClock clock;
+  FileSource src(path, 1.0, 921600);
   std::vector<uint8_t> buf;
   int64_t rx_ns = 0;
   ASSERT_EQ(src.read(buf, 50, rx_ns), ReadStatus::kData);

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include <cstring>
+
 namespace armtwin::fusion {
 
 // The scalar the firmware runs on: float on the MCU. A host build may define
@@ -40,5 +42,12 @@ struct EulerAngles {
   T pitch_rad = T(0);
   T yaw_rad = T(0);
 };
+
+// True if a and b hold the same bits: unlike ==, -0 differs from +0 and a NaN equals its copy.
+// For comparing parameter sets exactly (the host's tools); no filter step uses it.
+template <typename T>
+inline bool sameBits(T a, T b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 }  // namespace armtwin::fusion

@@ -128,21 +128,9 @@ void register_tune_commands(CLI::App& app,
       const std::array<fusion::MahonyEkfParams<float>, 2> p{s.node[0].params, s.node[1].params};
       std::optional<MahonyCache> cache;
       if (o->cache_mahony) cache.emplace(s, p);
-      // The batch: the recorded parameters with kp, ki, q and r0 scaled per set, so every set
-      // differs in what Mahony and the EKF compute.
-      std::vector<tuning::NodeParams> batch;
-      for (int i = 0; i < o->lanes; ++i) {
-        tuning::NodeParams q = p;
-        for (auto& n : q) {
-          if (!o->cache_mahony) {
-            n.mahony.kp *= 1.0f + 0.05f * static_cast<float>(i);
-            n.mahony.ki *= 1.0f + 0.1f * static_cast<float>(i);
-          }
-          n.ekf.q_rad2_s *= 1.0f + 0.2f * static_cast<float>(i);
-          n.ekf.r0_rad2 *= 1.0f + 0.3f * static_cast<float>(i);
-        }
-        batch.push_back(q);
-      }
+      // With a cache, only EKF parameters may differ (the cache serves one Mahony run).
+      const std::vector<tuning::NodeParams> batch =
+          tuning::benchmark_batch(p, o->lanes, !o->cache_mahony);
       StreamScoreOptions so;
       so.method[kBefore] = false;
       so.euler = false;

@@ -248,24 +248,28 @@ void evaluate_node(const SensorStream& s, int node, const fusion::MahonyEkfParam
   }
 }
 
-bool same_bits(float a, float b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
 // The Mahony part of the parameters (everything a MahonyCache depends on), compared bit for bit.
 bool same_mahony(const fusion::MahonyEkfParams<float>& a, const fusion::MahonyEkfParams<float>& b) {
+  using fusion::sameBits;
   const auto& x = a.mahony;
   const auto& y = b.mahony;
-  return same_bits(x.kp, y.kp) && same_bits(x.ki, y.ki) &&
-         same_bits(x.integral_limit_rad_s, y.integral_limit_rad_s) &&
-         x.use_magnetometer == y.use_magnetometer && same_bits(x.accel_min_mps2, y.accel_min_mps2) &&
-         same_bits(x.accel_max_mps2, y.accel_max_mps2) && same_bits(x.mag_min_uT, y.mag_min_uT) &&
-         same_bits(x.mag_max_uT, y.mag_max_uT) && same_bits(x.mag_max_age_s, y.mag_max_age_s) &&
-         same_bits(x.declination_rad, y.declination_rad) &&
-         a.ekf_uses_bias_corrected_gyro == b.ekf_uses_bias_corrected_gyro;
+  return sameBits(x.kp, y.kp) && sameBits(x.ki, y.ki) &&
+         sameBits(x.integral_limit_rad_s, y.integral_limit_rad_s) && same_mahony_setup(a, b);
 }
 
 }  // namespace
+
+bool same_mahony_setup(const fusion::MahonyEkfParams<float>& a,
+                       const fusion::MahonyEkfParams<float>& b) {
+  using fusion::sameBits;
+  const auto& x = a.mahony;
+  const auto& y = b.mahony;
+  return x.use_magnetometer == y.use_magnetometer && sameBits(x.accel_min_mps2, y.accel_min_mps2) &&
+         sameBits(x.accel_max_mps2, y.accel_max_mps2) && sameBits(x.mag_min_uT, y.mag_min_uT) &&
+         sameBits(x.mag_max_uT, y.mag_max_uT) && sameBits(x.mag_max_age_s, y.mag_max_age_s) &&
+         sameBits(x.declination_rad, y.declination_rad) &&
+         a.ekf_uses_bias_corrected_gyro == b.ekf_uses_bias_corrected_gyro;
+}
 
 SensorStream record_stream(const Scenario& sc, const RunConfig& rc) {
   sim::TruthGenerator gen(sc.truth);

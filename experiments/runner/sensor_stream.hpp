@@ -69,6 +69,12 @@ struct StreamScoreOptions {
 
 using StreamScore = std::array<std::array<NodeScore, 2>, 2>;  // [node][method], as RunResult::node
 
+// True if a and b agree bit for bit in every Mahony parameter but the gains (kp, ki,
+// integral_limit_rad_s) and in the EKF's gyro input: what a Mahony run depends on besides its
+// gains.
+bool same_mahony_setup(const fusion::MahonyEkfParams<float>& a,
+                       const fusion::MahonyEkfParams<float>& b);
+
 // Mahony's half of a replay, computed once. Mahony's outputs depend on none of the EKF's
 // parameters (q, r0, r_accel_gain, r_accel_deadzone, p0, gimbal band), so while only those vary
 // every full evaluation recomputes the same Mahony run. The cache holds, per node and tick, what

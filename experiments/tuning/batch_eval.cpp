@@ -8,22 +8,10 @@
 namespace armtwin::experiments::tuning {
 namespace {
 
-bool same_bits(float a, float b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
 // The parameters the lanes share (lane_replay.cpp computes them once, from the first set).
 bool same_shared(const fusion::MahonyEkfParams<float>& a, const fusion::MahonyEkfParams<float>& b) {
-  const auto& x = a.mahony;
-  const auto& y = b.mahony;
-  return x.use_magnetometer == y.use_magnetometer &&
-         same_bits(x.accel_min_mps2, y.accel_min_mps2) &&
-         same_bits(x.accel_max_mps2, y.accel_max_mps2) && same_bits(x.mag_min_uT, y.mag_min_uT) &&
-         same_bits(x.mag_max_uT, y.mag_max_uT) && same_bits(x.mag_max_age_s, y.mag_max_age_s) &&
-         same_bits(x.declination_rad, y.declination_rad) &&
-         same_bits(a.ekf.gravity_mps2, b.ekf.gravity_mps2) &&
-         same_bits(a.ekf.gimbal_pitch_rad, b.ekf.gimbal_pitch_rad) &&
-         a.ekf_uses_bias_corrected_gyro == b.ekf_uses_bias_corrected_gyro;
+  return same_mahony_setup(a, b) && fusion::sameBits(a.ekf.gravity_mps2, b.ekf.gravity_mps2) &&
+         fusion::sameBits(a.ekf.gimbal_pitch_rad, b.ekf.gimbal_pitch_rad);
 }
 
 }  // namespace
@@ -59,24 +47,41 @@ std::vector<StreamScore> evaluate_batch(const SensorStream& s,
   std::vector<StreamScore> out(params.size());
   for (size_t b = 0; b < params.size(); b += lanes::kMaxLanes) {
     const int count = static_cast<int>(std::min<size_t>(lanes::kMaxLanes, params.size() - b));
-    bool done[2] = {false, false};
-    if (pack_uses_lanes(count, cache != nullptr)) {
+    // The pack's sets per node; both nodes go to the lanes or neither (evaluate_stream replays
+    // both nodes, so a node done in lanes would be replayed again).
+    const fusion::MahonyEkfParams<float>* p[2][lanes::kMaxLanes];
+    for (int n = 0; n < 2; ++n)
+      for (int i = 0; i < count; ++i) p[n][i] = &params[b + static_cast<size_t>(i)][n];
+    if (pack_uses_lanes(count, cache != nullptr) && lanes_apply(s.node[0], p[0], count, opt) &&
+        lanes_apply(s.node[1], p[1], count, opt)) {
       for (int n = 0; n < 2; ++n) {
-        const fusion::MahonyEkfParams<float>* p[lanes::kMaxLanes];
-        for (int i = 0; i < count; ++i) p[i] = &params[b + static_cast<size_t>(i)][n];
-        if (!lanes_apply(s.node[static_cast<size_t>(n)], p, count, opt)) continue;
         std::array<NodeScore, 2> scores[lanes::kMaxLanes];
-        lanes::evaluate_node(s, n, p, count, opt, scores);
+        lanes::evaluate_node(s, n, p[n], count, opt, scores);
         for (int i = 0; i < count; ++i) out[b + static_cast<size_t>(i)][n] = scores[i];
-        done[n] = true;
       }
+    } else {
+      for (int i = 0; i < count; ++i)
+        out[b + static_cast<size_t>(i)] =
+            evaluate_stream(s, params[b + static_cast<size_t>(i)], opt, cache);
     }
-    if (done[0] && done[1]) continue;
-    for (int i = 0; i < count; ++i) {
-      const StreamScore one = evaluate_stream(s, params[b + static_cast<size_t>(i)], opt, cache);
-      for (int n = 0; n < 2; ++n)
-        if (!done[n]) out[b + static_cast<size_t>(i)][n] = one[n];
+  }
+  return out;
+}
+
+std::vector<NodeParams> benchmark_batch(const NodeParams& base, int count, bool vary_mahony) {
+  std::vector<NodeParams> out;
+  for (int i = 0; i < count; ++i) {
+    NodeParams p = base;
+    const float f = static_cast<float>(i);
+    for (auto& n : p) {
+      if (vary_mahony) {
+        n.mahony.kp *= 1.0f + 0.05f * f;
+        n.mahony.ki *= 1.0f + 0.1f * f;
+      }
+      n.ekf.q_rad2_s *= 1.0f + 0.2f * f;
+      n.ekf.r0_rad2 *= 1.0f + 0.3f * f;
     }
+    out.push_back(p);
   }
   return out;
 }

@@ -35,4 +35,8 @@ std::vector<StreamScore> evaluate_batch(const SensorStream& s,
                                         const StreamScoreOptions& opt,
                                         const MahonyCache* cache = nullptr);
 
+// The batch the benchmarks time (tune-bench, tuning_bench): `count` copies of `base` with the EKF's
+// q and r0 and, if vary_mahony, kp and ki scaled per set, so every set's arithmetic differs.
+std::vector<NodeParams> benchmark_batch(const NodeParams& base, int count, bool vary_mahony);
+
 }  // namespace armtwin::experiments::tuning

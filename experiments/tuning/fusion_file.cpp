@@ -1,7 +1,6 @@
 #include "experiments/tuning/fusion_file.hpp"
 
 #include <cstdio>
-#include <cstring>
 
 namespace armtwin::experiments::tuning {
 
@@ -38,10 +37,6 @@ void read_fusion_file(const std::string& path, fusion::MahonyEkfParams<float>& p
 
 namespace {
 
-bool same_bits(float a, float b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
-
 std::string hex(float v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%af", static_cast<double>(v));
@@ -55,7 +50,7 @@ std::string fusion_params_header(const fusion::MahonyEkfParams<float>& p,
   const fusion::MahonyEkfParams<float> d{};
   std::string body;
   auto one = [&](const char* field, float v, float def) {
-    if (same_bits(v, def)) return;
+    if (fusion::sameBits(v, def)) return;
     char num[40];
     std::snprintf(num, sizeof num, "%.9g", static_cast<double>(v));
     body += std::string("  p.") + field + " = " + hex(v) + ";  // " + num + "\n";

@@ -168,9 +168,12 @@ double combine(const StreamMetrics& m, const ObjectiveSpec& o) {
   return std::isfinite(v) ? v : kBad;
 }
 
+size_t thread_count(int jobs) {
+  return jobs > 0 ? static_cast<size_t>(jobs) : std::max(1u, std::thread::hardware_concurrency());
+}
+
 void parallel_for(size_t n, int jobs, const std::function<void(size_t)>& fn) {
-  size_t threads = jobs > 0 ? static_cast<size_t>(jobs) : std::thread::hardware_concurrency();
-  threads = std::max<size_t>(1, std::min(threads, n));
+  const size_t threads = std::max<size_t>(1, std::min(thread_count(jobs), n));
   if (threads <= 1) {
     for (size_t i = 0; i < n; ++i) fn(i);
     return;
@@ -709,7 +712,7 @@ std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
   const size_t np = points.size();
   // Packs of up to eight points per stream for the SIMD lanes (batch_eval.hpp), and at least one
   // pack per thread where that leaves four or more points in a pack.
-  const size_t threads = jobs > 0 ? static_cast<size_t>(jobs) : std::thread::hardware_concurrency();
+  const size_t threads = thread_count(jobs);
   const size_t packs = std::max(
       {size_t{1}, (np + 7) / 8, std::min((threads + ns - 1) / std::max<size_t>(ns, 1), np / 4)});
   std::vector<StreamMetrics> m(np * ns);

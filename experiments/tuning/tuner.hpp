@@ -171,6 +171,9 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt);
 // ekf_r0, r_accel_gain, r_accel_deadzone) from a TOML file and applies it to both nodes.
 void apply_fusion_file(const std::string& path, RunConfig& rc);
 
+// Threads for `jobs` (0: every core, at least 1).
+size_t thread_count(int jobs);
+
 // Runs fn(i) for i in [0, n) on `jobs` threads (0: every core).
 void parallel_for(size_t n, int jobs, const std::function<void(size_t)>& fn);
 

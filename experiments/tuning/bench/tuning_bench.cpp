@@ -77,17 +77,8 @@ ARMTWIN_EVAL_BENCH(kAfter, 10, true);
 template <int kMethod, int kEvery, int kLanes>
 void BM_EvaluateBatch(benchmark::State& st) {
   const SensorStream& s = stream();
-  std::vector<tuning::NodeParams> batch;
-  for (int i = 0; i < kLanes; ++i) {
-    tuning::NodeParams p = recorded_params();
-    for (auto& n : p) {
-      n.mahony.kp *= 1.0f + 0.05f * static_cast<float>(i);
-      n.mahony.ki *= 1.0f + 0.1f * static_cast<float>(i);
-      n.ekf.q_rad2_s *= 1.0f + 0.2f * static_cast<float>(i);
-      n.ekf.r0_rad2 *= 1.0f + 0.3f * static_cast<float>(i);
-    }
-    batch.push_back(p);
-  }
+  const std::vector<tuning::NodeParams> batch =
+      tuning::benchmark_batch(recorded_params(), kLanes, true);
   StreamScoreOptions so;
   so.method[kMethod == kAfter ? kBefore : kAfter] = false;
   so.euler = false;

@@ -84,11 +84,6 @@ inline D4 to_double(F8 v, int h) {
   return __builtin_convertvector(f, D4);
 }
 
-template <typename S>
-inline typename Lanes<S>::V sqrt(typename Lanes<S>::V v) {
-  return Lanes<S>::sqrt(v);
-}
-
 // pm::abs: x < 0 ? -x : x (keeps -0).
 template <typename V>
 inline V abs(V x) {

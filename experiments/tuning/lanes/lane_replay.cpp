@@ -21,6 +21,7 @@
 #include "experiments/tuning/lanes/lane_math.hpp"
 
 namespace armtwin::experiments::tuning::lanes {
+static_assert(kLanes == kMaxLanes, "a pack is one register of float lanes");
 namespace {
 
 using P = fusion::pm::Consts<float>;

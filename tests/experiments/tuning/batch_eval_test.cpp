@@ -6,6 +6,7 @@
 
 #include "experiments/scenario/scenario.hpp"
 #include "fusion/quaternion.hpp"
+#include "tuning_test_util.hpp"
 
 #include <gtest/gtest.h>
 
@@ -88,27 +89,10 @@ void expect_batch_equals_scalar(const SensorStream& s, const std::vector<NodePar
   }
 }
 
-// 3.2 s of the arm: still for the boot and calibration, then a 60 deg elbow flexion, then still.
-constexpr const char* kScenario = R"(
-[scenario]
-name = "short_elbow"
-seed = 23
-[truth]
-scene = "arm"
-[motion]
-kind = "elbow_ramp"
-rate = "60 deg/s"
-from = "0 deg"
-to = "60 deg"
-hold_before = "1.5 s"
-hold_after = "0.7 s"
-[scoring]
-window = ["1.3 s", "10 s"]
-)";
-
 TEST(BatchEval, GivenAFirmwareStreamWhenThirteenSetsAreScoredInLanesThenEachEqualsItsOwnReplay) {
   // GIVEN the stream the firmware recorded on a short elbow move
-  const Scenario sc = parse_scenario(kScenario, "tests/experiments/tuning/short_elbow.toml");
+  const Scenario sc = parse_scenario(testing::short_elbow_scenario(23),
+                                     "tests/experiments/tuning/short_elbow.toml");
   const SensorStream s = record_stream(sc, load_run_config(sc));
   const auto params = variants({s.node[0].params, s.node[1].params});
   // THEN (in the helper) the lanes give every set's scores bit for bit

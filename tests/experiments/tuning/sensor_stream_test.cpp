@@ -4,6 +4,7 @@
 
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/tuning/tuner.hpp"
+#include "tuning_test_util.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,24 +14,6 @@
 
 namespace armtwin::experiments {
 namespace {
-
-// 3.2 s: still for the boot and calibration, then a 60 deg elbow flexion at 60 deg/s, then still.
-constexpr const char* kScenario = R"(
-[scenario]
-name = "short_elbow"
-seed = 17
-[truth]
-scene = "arm"
-[motion]
-kind = "elbow_ramp"
-rate = "60 deg/s"
-from = "0 deg"
-to = "60 deg"
-hold_before = "1.5 s"
-hold_after = "0.7 s"
-[scoring]
-window = ["1.3 s", "10 s"]
-)";
 
 void expect_same(const RunningStats& a, const RunningStats& b, const char* what) {
   EXPECT_EQ(a.count(), b.count()) << what;
@@ -57,7 +40,8 @@ void expect_same(const NodeScore& a, const NodeScore& b, bool euler, bool quater
 class StreamVsRunner : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    sc_ = new Scenario(parse_scenario(kScenario, "tests/experiments/tuning/short_elbow.toml"));
+    sc_ = new Scenario(parse_scenario(tuning::testing::short_elbow_scenario(17),
+                                      "tests/experiments/tuning/short_elbow.toml"));
     rc_ = new RunConfig(load_run_config(*sc_));
     stream_ = new SensorStream(record_stream(*sc_, *rc_));
   }
@@ -152,7 +136,8 @@ std::vector<std::array<fusion::MahonyEkfParams<float>, 2>> ekf_variants(
   return out;
 }
 
-TEST_F(StreamVsRunner, GivenOnlyEkfParamsVariedWhenEvaluatedWithTheMahonyCacheThenEqualsTheFullReplay) {
+TEST_F(StreamVsRunner,
+       GivenOnlyEkfParamsVariedWhenEvaluatedWithTheMahonyCacheThenEqualsTheFullReplay) {
   // GIVEN caches of the stream: with the recorded Mahony parameters, and with others (kp, ki,
   // and the bias-corrected gyro feeding the EKF, whose input then depends on Mahony's integral)
   auto other = recorded();

@@ -3,7 +3,10 @@
 // Euler angles (the Mahony output in MahonyEkf). Measurement noise adapted to the
 // non-gravitational acceleration:
 //   R = R0 * (1 + c * max(0, | |f_S| - g | / g - d)^2)
-// with c = r_accel_gain and d = r_accel_deadzone (docs/fusion.md).
+// with c = r_accel_gain and d = r_accel_deadzone (docs/fusion.md), and further by the disturbance
+// signals of the measurement's source: roll and pitch by r_tilt_rejected_scale while its
+// accelerometer correction is rejected, yaw by r_heading_rejected_scale while its field is
+// disturbed (the measurement then carries only integrated gyro on those angles).
 //
 // Near pitch +-90 deg (tan, sec of eq 21/23 blow up): when |pitch| of the state or of the
 // measurement exceeds gimbal_pitch_rad, the prediction is skipped and the state takes the
@@ -25,6 +28,8 @@ struct EulerEkfParams {
   Vec3<T> r0_rad2 = Vec3<T>::Constant(T(1e-4));  // base measurement noise per angle [rad^2]
   T r_accel_gain = T(400);                       // c in the adaptive-R formula [-]
   T r_accel_deadzone = T(0.02);                  // d: tolerated | |f| - g | / g [-]
+  T r_tilt_rejected_scale = T(10);     // factor on R of roll and pitch, tilt uncorrected [-]
+  T r_heading_rejected_scale = T(10);  // factor on R of yaw, heading uncorrected [-]
   T gravity_mps2 = T(9.80665);                   // g [m/s^2]
   Vec3<T> p0_rad2 = Vec3<T>::Constant(T(0.03));  // initial covariance per angle [rad^2]
   T gimbal_pitch_rad = T(87.0 * 3.14159265358979323846 / 180.0);  // see header comment [rad]
@@ -217,8 +222,10 @@ class EulerEkf {
   }
 
   // One full step: the first call initialises from z; near gimbal lock x = z, P = R; otherwise
-  // predict with omega_S then correct with z, R = R0 * rScale(f_S).
-  void update(const Vec3<T>& omega_S, const Vec3<T>& z_rad, const Vec3<T>& f_S, T dt_s) {
+  // predict with omega_S then correct with z, R = R0 * rScale(f_S), times the rejected-scales
+  // while the measurement's tilt / heading went uncorrected.
+  void update(const Vec3<T>& omega_S, const Vec3<T>& z_rad, const Vec3<T>& f_S, T dt_s,
+              bool tilt_rejected = false, bool heading_rejected = false) {
     if (!state_.initialised) {
       initialise(z_rad);
       last_r_scale_ = T(1);
@@ -226,7 +233,12 @@ class EulerEkf {
     }
     const T r_scale = rScale(f_S);
     last_r_scale_ = r_scale;
-    const Vec3<T> r = params_.r0_rad2 * r_scale;
+    Vec3<T> r = params_.r0_rad2 * r_scale;
+    if (tilt_rejected) {
+      r.x() *= params_.r_tilt_rejected_scale;
+      r.y() *= params_.r_tilt_rejected_scale;
+    }
+    if (heading_rejected) r.z() *= params_.r_heading_rejected_scale;
     if (nearGimbal(state_.x_rad) || nearGimbal(z_rad)) {
       state_.x_rad = z_rad;
       state_.P_rad2 = r.asDiagonal();

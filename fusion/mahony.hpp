@@ -10,6 +10,13 @@
 // The widely copied Mahony C code adds twoKp * halfe with halfe = e / 2 (it works on half vectors),
 // so its "twoKp"/"twoKi" are 2 * our kp / ki: our kp = twoKp / 2, our ki = twoKi / 2.
 //
+// Robustness (fusion/robust_gates.hpp, docs/fusion.md "Robust fusion"): the gyro bias learned at
+// rest is subtracted first; the accelerometer's correction is rejected while its direction is far
+// from the predicted gravity, with a recovery that bounds the rejection; the magnetometer's is
+// rejected while the field's norm or dip is disturbed, weighted by mag_gain_ratio and bounded in
+// rate, so the heading is re-acquired slowly after a disturbance. paperMahonyParams() switches all
+// of it off: the paper's filter.
+//
 // Frames: world ENU. Gravity reference +z (up: a level, resting accelerometer reads +g on z);
 // the horizontal magnetic reference points to magnetic north, i.e. +y (geographic north) turned
 // by the declination towards east (+x).
@@ -17,6 +24,7 @@
 
 #include "fusion/portable_math.hpp"
 #include "fusion/quaternion.hpp"
+#include "fusion/robust_gates.hpp"
 #include "fusion/scalar.hpp"
 #include "fusion/sensor_gates.hpp"
 
@@ -24,16 +32,24 @@ namespace armtwin::fusion {
 
 template <typename T>
 struct MahonyParams {
-  T kp = T(1);                          // proportional gain [rad/s per unit error]
-  T ki = T(0.1);                        // integral gain [rad/s^2 per unit error]
+  T kp = T(0.5);                        // proportional gain [rad/s per unit error]
+  T ki = T(0);                          // integral gain [rad/s^2 per unit error]
   T integral_limit_rad_s = T(0.1745);   // anti-windup: |ki * integral(e)| per axis [rad/s]
   bool use_magnetometer = true;         // false: always 6-axis
-  T accel_min_mps2 = T(0.5 * 9.80665);  // accel used only if |f_S| in [min, max] [m/s^2]
-  T accel_max_mps2 = T(1.5 * 9.80665);  // [m/s^2]
+  T accel_min_mps2 = T(0.1 * 9.80665);  // accel used only if |f_S| in [min, max] [m/s^2]
+  T accel_max_mps2 = T(2.0 * 9.80665);  // [m/s^2]
   T mag_min_uT = T(20);                 // magnetometer used only if |m_S| in [min, max] [uT]
   T mag_max_uT = T(80);                 // [uT]
   T mag_max_age_s = T(0.05);            // a magnetometer sample older than this is not used [s]
   T declination_rad = T(0);             // magnetic declination, positive east [rad]
+  // The magnetometer's correction: e_m weighted by this against the accelerometer's [-] (1: the
+  // paper's single gain), its proportional rate kp * ratio * |e_m| bounded by mag_rate_max_rad_s
+  // [rad/s] (0: unbounded).
+  T mag_gain_ratio = T(0.5);
+  T mag_rate_max_rad_s = T(0.035);
+  RestBiasParams<T> rest{};
+  AccelRejectionParams<T> accel_rejection{};
+  MagDisturbanceParams<T> mag_disturbance{};
 };
 
 template <typename T>
@@ -42,6 +58,9 @@ struct MahonyState {
   Vec3<T> integral_e = Vec3<T>::Zero();  // integral of e dt [unit error * s]
   bool initialised = false;              // false until the first valid accelerometer sample
   T mag_age_s = T(1e9);                  // time since the last fresh magnetometer sample [s]
+  RestBiasState<T> rest{};
+  AccelRejectionState<T> accel_rejection{};
+  MagDisturbanceState<T> mag_disturbance{};
 };
 
 // Derived from Params and the nominal sample period by setup().
@@ -53,6 +72,7 @@ struct MahonyCoefficients {
   T cos_decl = T(1);
   T integral_bound = T(0);  // integral_limit_rad_s / ki (ki > 0): the bound on each axis of the
                             // integral itself [unit error * s]
+  T accel_cos_tol = T(-1);  // cos(accel_rejection.angle_tol_rad); -1: no angle test
 };
 
 template <typename T>
@@ -73,6 +93,8 @@ class Mahony {
     coeffs_.mag.setup(params.mag_min_uT, params.mag_max_uT);
     pm::sinCos(params.declination_rad, coeffs_.sin_decl, coeffs_.cos_decl);
     coeffs_.integral_bound = params.ki > T(0) ? params.integral_limit_rad_s / params.ki : T(0);
+    coeffs_.accel_cos_tol =
+        params.accel_rejection.enabled ? pm::cos(params.accel_rejection.angle_tol_rad) : T(-1);
   }
 
   void reset() { state_ = State{}; }
@@ -102,38 +124,73 @@ class Mahony {
   void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
               bool m_fresh = true) {
     ageMagnetometer(state_.mag_age_s, m_fresh, dt_s);
-    const bool accel_ok = coeffs_.accel.contains(f_S);
-    const bool mag_ok = params_.use_magnetometer && state_.mag_age_s <= params_.mag_max_age_s &&
-                        coeffs_.mag.contains(m_S);
-    last_accel_used_ = accel_ok;
-    last_mag_used_ = mag_ok;
+    const bool accel_plausible = coeffs_.accel.contains(f_S);
+    const bool mag_plausible = params_.use_magnetometer &&
+                               state_.mag_age_s <= params_.mag_max_age_s && coeffs_.mag.contains(m_S);
+    last_accel_used_ = false;
+    last_mag_used_ = false;
+    last_accel_rejected_ = false;
+    last_mag_rejected_ = false;
     if (!state_.initialised) {
-      initialise(f_S, m_S, mag_ok);
+      initialise(f_S, m_S, mag_plausible);
+      last_accel_used_ = accel_plausible;
+      last_mag_used_ = mag_plausible;
       last_error_ = Vec3<T>::Zero();
       return;
+    }
+    Vec3<T> omega_b_S = omega_S;
+    if (params_.rest.enabled) {
+      last_at_rest_ = RestBias<T>::update(params_.rest, state_.rest, omega_S, f_S, dt_s);
+      omega_b_S = omega_S - state_.rest.bias_S;
     }
     const Quat<T>& q = state_.q_WS;
     const Mat3<T> r_WS = toRotationMatrix(q);  // one evaluation for all three rotations below
     Vec3<T> e = Vec3<T>::Zero();
-    if (accel_ok) {
+    const T f2 = f_S.squaredNorm();
+    const bool accel_candidate =
+        accel_plausible ||
+        (params_.accel_rejection.enabled && state_.accel_rejection.recovering && f2 > T(0));
+    if (accel_candidate) {
       // Eq 11: world up seen in S, [2(q1q3 - q0q2), 2(q2q3 + q0q1), 1 - 2(q1^2 + q2^2)] (the
       // third row of R(q_WS)); eqs 12-14: e_g = v_meas x v_pred.
       const Vec3<T> v_pred = r_WS.row(2).transpose();
-      const Vec3<T> v_meas = f_S * (T(1) / pm::sqrt(f_S.squaredNorm()));
-      e += cross(v_meas, v_pred);
+      const Vec3<T> v_meas = f_S * (T(1) / pm::sqrt(f2));
+      bool use = accel_plausible;
+      if (params_.accel_rejection.enabled) {
+        const bool far = !accel_plausible || v_meas.dot(v_pred) < coeffs_.accel_cos_tol;
+        use = AccelRejection<T>::update(params_.accel_rejection, state_.accel_rejection, far, dt_s);
+      }
+      if (use) e += cross(v_meas, v_pred);
+      last_accel_used_ = use;
+      last_accel_rejected_ = !use;
+    } else if (params_.accel_rejection.enabled && f2 > T(0)) {
+      AccelRejection<T>::update(params_.accel_rejection, state_.accel_rejection, true, dt_s);
+      last_accel_rejected_ = true;
     }
-    if (mag_ok) {
+    if (mag_plausible) {
       // Measured direction to W; keep its horizontal magnitude and vertical component, place the
       // horizontal part on magnetic north, rotate back to S and compare. The two products are
       // written out in the order of Eigen's 3x3 * vector, a0 + (a1 + a2).
-      const Vec3<T> m_meas = m_S * (T(1) / pm::sqrt(m_S.squaredNorm()));
+      const T m2 = m_S.squaredNorm();
+      const T inv_m = T(1) / pm::sqrt(m2);
+      const Vec3<T> m_meas = m_S * inv_m;
       const Vec3<T> h_W = mulRow(r_WS, m_meas);
-      const T b_h = pm::sqrt(h_W.x() * h_W.x() + h_W.y() * h_W.y());
-      const Vec3<T> b_W(b_h * coeffs_.sin_decl, b_h * coeffs_.cos_decl, h_W.z());
-      const Vec3<T> m_pred = mulCol(r_WS, b_W);
-      e += cross(m_meas, m_pred);
+      bool use = true;
+      if (params_.mag_disturbance.enabled) {
+        // The dip in the current attitude: the field's up component (negative in the north).
+        use = MagDisturbance<T>::update(params_.mag_disturbance, state_.mag_disturbance,
+                                        m2 * inv_m, pm::asin(h_W.z()), dt_s);
+      }
+      if (use) {
+        const T b_h = pm::sqrt(h_W.x() * h_W.x() + h_W.y() * h_W.y());
+        const Vec3<T> b_W(b_h * coeffs_.sin_decl, b_h * coeffs_.cos_decl, h_W.z());
+        const Vec3<T> m_pred = mulCol(r_WS, b_W);
+        e += magCorrection(cross(m_meas, m_pred));
+      }
+      last_mag_used_ = use;
+      last_mag_rejected_ = !use;
     }
-    if (params_.ki > T(0) && (accel_ok || mag_ok)) {
+    if (params_.ki > T(0) && (last_accel_used_ || last_mag_used_)) {
       state_.integral_e += e * dt_s;
       // Anti-windup: bound the integral's contribution ki * integral per axis.
       const T lim = coeffs_.integral_bound;
@@ -145,9 +202,16 @@ class Mahony {
         }
       }
     }
-    const Vec3<T> omega_c = omega_S + params_.kp * e + params_.ki * state_.integral_e;
+    const Vec3<T> omega_c = omega_b_S + params_.kp * e + params_.ki * state_.integral_e;
     state_.q_WS = normalized(multiply(q, expRotationVector<T>(omega_c * dt_s)));
     last_error_ = e;
+  }
+
+  // The gyro sample with the rest bias removed and Mahony's integral term added: the rate the
+  // Mahony-EKF's prediction takes when ekf_uses_bias_corrected_gyro [rad/s].
+  Vec3<T> biasCorrectedRate(const Vec3<T>& omega_S) const {
+    const Vec3<T> omega_b_S = params_.rest.enabled ? Vec3<T>(omega_S - state_.rest.bias_S) : omega_S;
+    return omega_b_S + params_.ki * state_.integral_e;
   }
 
   // Same with the nominal period given to setup().
@@ -161,8 +225,23 @@ class Mahony {
   const Vec3<T>& lastError() const { return last_error_; }
   bool lastAccelUsed() const { return last_accel_used_; }
   bool lastMagUsed() const { return last_mag_used_; }
+  // The accelerometer was rejected (AccelRejection) / the field was disturbed (MagDisturbance).
+  bool lastAccelRejected() const { return last_accel_rejected_; }
+  bool lastMagRejected() const { return last_mag_rejected_; }
+  bool lastAtRest() const { return last_at_rest_; }
 
  private:
+  // The magnetometer's share of the error: weighted by mag_gain_ratio, and scaled down so that
+  // its proportional rate kp * |e_m| stays within mag_rate_max_rad_s.
+  Vec3<T> magCorrection(Vec3<T> e_m) const {
+    if (params_.mag_gain_ratio != T(1)) e_m *= params_.mag_gain_ratio;
+    if (params_.mag_rate_max_rad_s > T(0)) {
+      const T rate2 = params_.kp * params_.kp * e_m.squaredNorm();
+      const T max = params_.mag_rate_max_rad_s;
+      if (rate2 > max * max) e_m *= max / pm::sqrt(rate2);
+    }
+    return e_m;
+  }
   // r * v and r^T * v.
   static Vec3<T> mulRow(const Mat3<T>& r, const Vec3<T>& v) {
     return Vec3<T>(r(0, 0) * v.x() + (r(0, 1) * v.y() + r(0, 2) * v.z()),
@@ -180,6 +259,26 @@ class Mahony {
   Vec3<T> last_error_ = Vec3<T>::Zero();
   bool last_accel_used_ = false;
   bool last_mag_used_ = false;
+  bool last_accel_rejected_ = false;
+  bool last_mag_rejected_ = false;
+  bool last_at_rest_ = false;
 };
+
+// The paper's Mahony (section 2.3): one gain for both references, the norm gates only, no rest
+// bias, no disturbance detection.
+template <typename T>
+inline MahonyParams<T> paperMahonyParams() {
+  MahonyParams<T> p;
+  p.kp = T(1);
+  p.ki = T(0.1);
+  p.accel_min_mps2 = T(0.5 * 9.80665);
+  p.accel_max_mps2 = T(1.5 * 9.80665);
+  p.mag_gain_ratio = T(1);
+  p.mag_rate_max_rad_s = T(0);
+  p.rest.enabled = false;
+  p.accel_rejection.enabled = false;
+  p.mag_disturbance.enabled = false;
+  return p;
+}
 
 }  // namespace armtwin::fusion

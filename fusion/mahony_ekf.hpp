@@ -16,9 +16,21 @@ struct MahonyEkfParams {
   MahonyParams<T> mahony{};
   EulerEkfParams<T> ekf{};
   // false (the paper): the EKF predicts with the raw gyro sample. true: with the gyro minus
-  // Mahony's bias estimate, omega_S + ki * integral(e), so a constant bias does not drift x.
-  bool ekf_uses_bias_corrected_gyro = false;
+  // Mahony's bias estimates, Mahony::biasCorrectedRate, so a constant bias does not drift x.
+  bool ekf_uses_bias_corrected_gyro = true;
 };
+
+// The paper's algorithm exactly: its Mahony (paperMahonyParams), the EKF on the raw gyro, R
+// adapted to the specific force only.
+template <typename T>
+inline MahonyEkfParams<T> paperMahonyEkfParams() {
+  MahonyEkfParams<T> p;
+  p.mahony = paperMahonyParams<T>();
+  p.ekf.r_tilt_rejected_scale = T(1);
+  p.ekf.r_heading_rejected_scale = T(1);
+  p.ekf_uses_bias_corrected_gyro = false;
+  return p;
+}
 
 template <typename T>
 struct MahonyEkfState {
@@ -64,11 +76,13 @@ class MahonyEkf {
       return;
     }
     z_rad_ = toVector(toEuler(mahony_.quat_WS()));
+    const bool tilt_rejected = mahony_.lastAccelRejected();
+    const bool heading_rejected = mahony_.lastMagRejected();
     if (params_.ekf_uses_bias_corrected_gyro) {
-      const Vec3<T> omega_c = omega_S + params_.mahony.ki * mahony_.getState().integral_e;
-      ekf_.update(omega_c, z_rad_, f_S, dt_s);
+      ekf_.update(mahony_.biasCorrectedRate(omega_S), z_rad_, f_S, dt_s, tilt_rejected,
+                  heading_rejected);
     } else {
-      ekf_.update(omega_S, z_rad_, f_S, dt_s);
+      ekf_.update(omega_S, z_rad_, f_S, dt_s, tilt_rejected, heading_rejected);
     }
   }
 

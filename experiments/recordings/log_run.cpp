@@ -143,7 +143,7 @@ RmsSplit score_log_estimate(const ImuLog& log, const LogFilter& filter, LogTrace
 }
 
 LogFusionParams broad_benchmark_mahony() {
-  LogFusionParams p;
+  LogFusionParams p = fusion::paperMahonyEkfParams<T>();
   p.mahony.kp = T(0.74);
   p.mahony.ki = T(0.0012);
   p.mahony.accel_min_mps2 = T(1e-3);

@@ -36,8 +36,9 @@ struct LogTrace {
 };
 
 // The benchmark's own best single Mahony setting (kp 0.74, ki 0.0012 in our convention, see
-// fusion/mahony.hpp) with our accelerometer and magnetometer rejection gates opened, since the
-// benchmark's Mahony has none: our Mahony run this way reproduces its published figures.
+// fusion/mahony.hpp) on the paper's form of our Mahony with its norm gates opened, since the
+// benchmark's Mahony has neither gates nor robust parts: run this way it reproduces the published
+// figures.
 LogFusionParams broad_benchmark_mahony();
 
 // Runs the filter from the first row over every row (time steps from the rows' times, the first

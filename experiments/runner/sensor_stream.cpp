@@ -1,5 +1,7 @@
 #include "experiments/runner/sensor_stream.hpp"
 
+#include "fusion/mahony_ekf_fields.hpp"
+
 #include "sim/io/text_io.hpp"
 
 #include "firmware/ports/host/simulated_system.hpp"
@@ -18,7 +20,7 @@ static_assert(std::endian::native == std::endian::little,
               "stream files are little-endian; add byte swapping for this host");
 
 constexpr char kMagic[8] = {'A', 'R', 'M', 'T', 'W', 'S', 'T', 'R'};
-constexpr uint32_t kVersion = 1;
+constexpr uint32_t kVersion = 2;
 
 // Sequential binary writer/reader of plain values.
 class Writer {
@@ -66,61 +68,47 @@ class Reader {
   std::string path_;
 };
 
-void put_params(Writer& w, const fusion::MahonyEkfParams<float>& p) {
-  const auto& m = p.mahony;
-  for (float v : {m.kp, m.ki, m.integral_limit_rad_s, m.accel_min_mps2, m.accel_max_mps2,
-                  m.mag_min_uT, m.mag_max_uT, m.mag_max_age_s, m.declination_rad})
+// Fields are written in the order of fusion/mahony_ekf_fields.hpp: floats as they are, Vec3 and
+// Mat3 element by element, bools as one byte.
+template <typename V>
+void put_field(Writer& w, const V& v) {
+  if constexpr (std::is_same_v<V, bool>) {
+    w.put<uint8_t>(v ? 1 : 0);
+  } else if constexpr (std::is_same_v<V, float>) {
     w.put(v);
-  w.put<uint8_t>(m.use_magnetometer);
-  const auto& k = p.ekf;
-  w.vec3(k.q_rad2_s);
-  w.vec3(k.r0_rad2);
-  for (float v : {k.r_accel_gain, k.r_accel_deadzone, k.gravity_mps2}) w.put(v);
-  w.vec3(k.p0_rad2);
-  w.put(k.gimbal_pitch_rad);
-  w.put<uint8_t>(p.ekf_uses_bias_corrected_gyro);
+  } else {
+    for (int i = 0; i < v.size(); ++i) w.put<float>(v.data()[i]);
+  }
+}
+
+template <typename V>
+void get_field(Reader& r, V& v) {
+  if constexpr (std::is_same_v<V, bool>) {
+    v = r.get<uint8_t>() != 0;
+  } else if constexpr (std::is_same_v<V, float>) {
+    v = r.get<float>();
+  } else {
+    for (int i = 0; i < v.size(); ++i) v.data()[i] = r.get<float>();
+  }
+}
+
+void put_params(Writer& w, const fusion::MahonyEkfParams<float>& p) {
+  fusion::forEachParam(p, [&](const char*, const auto& v, fusion::FieldRole) { put_field(w, v); });
 }
 
 fusion::MahonyEkfParams<float> get_params(Reader& r) {
   fusion::MahonyEkfParams<float> p;
-  auto& m = p.mahony;
-  for (float* v : {&m.kp, &m.ki, &m.integral_limit_rad_s, &m.accel_min_mps2, &m.accel_max_mps2,
-                   &m.mag_min_uT, &m.mag_max_uT, &m.mag_max_age_s, &m.declination_rad})
-    *v = r.get<float>();
-  m.use_magnetometer = r.get<uint8_t>() != 0;
-  auto& k = p.ekf;
-  r.vec3(k.q_rad2_s);
-  r.vec3(k.r0_rad2);
-  for (float* v : {&k.r_accel_gain, &k.r_accel_deadzone, &k.gravity_mps2}) *v = r.get<float>();
-  r.vec3(k.p0_rad2);
-  k.gimbal_pitch_rad = r.get<float>();
-  p.ekf_uses_bias_corrected_gyro = r.get<uint8_t>() != 0;
+  fusion::forEachParam(p, [&](const char*, auto& v, fusion::FieldRole) { get_field(r, v); });
   return p;
 }
 
 void put_state(Writer& w, const fusion::MahonyEkfState<float>& s) {
-  const auto& q = s.mahony.q_WS;
-  for (float v : {q.w, q.x, q.y, q.z}) w.put(v);
-  w.vec3(s.mahony.integral_e);
-  w.put<uint8_t>(s.mahony.initialised);
-  w.put(s.mahony.mag_age_s);
-  w.vec3(s.ekf.x_rad);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) w.put<float>(s.ekf.P_rad2(i, j));
-  w.put<uint8_t>(s.ekf.initialised);
+  fusion::forEachStateField(s, [&](const char*, const auto& v) { put_field(w, v); });
 }
 
 fusion::MahonyEkfState<float> get_state(Reader& r) {
   fusion::MahonyEkfState<float> s;
-  auto& q = s.mahony.q_WS;
-  for (float* v : {&q.w, &q.x, &q.y, &q.z}) *v = r.get<float>();
-  r.vec3(s.mahony.integral_e);
-  s.mahony.initialised = r.get<uint8_t>() != 0;
-  s.mahony.mag_age_s = r.get<float>();
-  r.vec3(s.ekf.x_rad);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) s.ekf.P_rad2(i, j) = r.get<float>();
-  s.ekf.initialised = r.get<uint8_t>() != 0;
+  fusion::forEachStateField(s, [&](const char*, auto& v) { get_field(r, v); });
   return s;
 }
 
@@ -202,7 +190,7 @@ void evaluate_node(const SensorStream& s, int node, const fusion::MahonyEkfParam
         if (m_on[kAfter] && c.ekf_runs) {
           ekf.update(V(c.omega_ekf[0], c.omega_ekf[1], c.omega_ekf[2]),
                      V(c.z_rad[0], c.z_rad[1], c.z_rad[2]), V(tk.f_S[0], tk.f_S[1], tk.f_S[2]),
-                     nd.dt_s);
+                     nd.dt_s, c.tilt_rejected != 0, c.heading_rejected != 0);
           const V& x = ekf.x_rad();
           for (int a = 0; a < 3; ++a) o.rpy[kAfter][a] = x[a];
         }
@@ -248,27 +236,39 @@ void evaluate_node(const SensorStream& s, int node, const fusion::MahonyEkfParam
   }
 }
 
+// Every field of `roles` in a and b agrees bit for bit.
+bool same_fields(const fusion::MahonyEkfParams<float>& a, const fusion::MahonyEkfParams<float>& b,
+                 std::initializer_list<fusion::FieldRole> roles) {
+  std::vector<std::pair<const void*, size_t>> fa;
+  auto collect = [&](std::vector<std::pair<const void*, size_t>>& out) {
+    return [&out, roles](const char*, const auto& v, fusion::FieldRole role) {
+      for (fusion::FieldRole r : roles)
+        if (r == role) out.emplace_back(&v, sizeof v);
+    };
+  };
+  std::vector<std::pair<const void*, size_t>> fb;
+  fusion::forEachParam(a, collect(fa));
+  fusion::forEachParam(b, collect(fb));
+  for (size_t i = 0; i < fa.size(); ++i)
+    if (std::memcmp(fa[i].first, fb[i].first, fa[i].second) != 0) return false;
+  return true;
+}
+
 // The Mahony part of the parameters (everything a MahonyCache depends on), compared bit for bit.
 bool same_mahony(const fusion::MahonyEkfParams<float>& a, const fusion::MahonyEkfParams<float>& b) {
-  using fusion::sameBits;
-  const auto& x = a.mahony;
-  const auto& y = b.mahony;
-  return sameBits(x.kp, y.kp) && sameBits(x.ki, y.ki) &&
-         sameBits(x.integral_limit_rad_s, y.integral_limit_rad_s) && same_mahony_setup(a, b);
+  return same_fields(a, b, {fusion::FieldRole::kMahonyGain, fusion::FieldRole::kMahonySetup});
 }
 
 }  // namespace
 
 bool same_mahony_setup(const fusion::MahonyEkfParams<float>& a,
                        const fusion::MahonyEkfParams<float>& b) {
-  using fusion::sameBits;
-  const auto& x = a.mahony;
-  const auto& y = b.mahony;
-  return x.use_magnetometer == y.use_magnetometer && sameBits(x.accel_min_mps2, y.accel_min_mps2) &&
-         sameBits(x.accel_max_mps2, y.accel_max_mps2) && sameBits(x.mag_min_uT, y.mag_min_uT) &&
-         sameBits(x.mag_max_uT, y.mag_max_uT) && sameBits(x.mag_max_age_s, y.mag_max_age_s) &&
-         sameBits(x.declination_rad, y.declination_rad) &&
-         a.ekf_uses_bias_corrected_gyro == b.ekf_uses_bias_corrected_gyro;
+  return same_fields(a, b, {fusion::FieldRole::kMahonySetup});
+}
+
+bool same_shared_setup(const fusion::MahonyEkfParams<float>& a,
+                       const fusion::MahonyEkfParams<float>& b) {
+  return same_fields(a, b, {fusion::FieldRole::kMahonySetup, fusion::FieldRole::kEkfShared});
 }
 
 SensorStream record_stream(const Scenario& sc, const RunConfig& rc) {
@@ -442,9 +442,10 @@ MahonyCache::MahonyCache(const SensorStream& s,
       V omega_ekf = omega;
       if (c.ekf_runs) {
         z_rad = fusion::toVector(fusion::toEuler(mahony.quat_WS()));
-        if (p.ekf_uses_bias_corrected_gyro)
-          omega_ekf = omega + p.mahony.ki * mahony.getState().integral_e;
+        if (p.ekf_uses_bias_corrected_gyro) omega_ekf = mahony.biasCorrectedRate(omega);
       }
+      c.tilt_rejected = mahony.lastAccelRejected() ? 1 : 0;
+      c.heading_rejected = mahony.lastMagRejected() ? 1 : 0;
       const fusion::Quat<float>& q = mahony.quat_WS();
       for (int a = 0; a < 3; ++a) {
         c.z_rad[a] = z_rad[a];

@@ -71,8 +71,11 @@ using StreamScore = std::array<std::array<NodeScore, 2>, 2>;  // [node][method],
 
 // True if a and b agree bit for bit in every Mahony parameter but the gains (kp, ki,
 // integral_limit_rad_s) and in the EKF's gyro input: what a Mahony run depends on besides its
-// gains.
+// gains (fusion::FieldRole::kMahonySetup).
 bool same_mahony_setup(const fusion::MahonyEkfParams<float>& a,
+                       const fusion::MahonyEkfParams<float>& b);
+// The same and the EKF's shared fields (FieldRole::kEkfShared): what the SIMD lanes share.
+bool same_shared_setup(const fusion::MahonyEkfParams<float>& a,
                        const fusion::MahonyEkfParams<float>& b);
 
 // Mahony's half of a replay, computed once. Mahony's outputs depend on none of the EKF's
@@ -98,6 +101,8 @@ class MahonyCache {
     float omega_ekf[3] = {};  // the gyro sample the EKF predicts with [rad/s]
     float q_WS[4] = {1, 0, 0, 0};  // Mahony's quaternion (w x y z)
     uint8_t ekf_runs = 0;          // 1: Mahony was initialised, so the EKF ran this tick
+    uint8_t tilt_rejected = 0;     // Mahony::lastAccelRejected(), the EKF's R scale on tilt
+    uint8_t heading_rejected = 0;  // Mahony::lastMagRejected(), on yaw
   };
   const std::vector<Tick>& ticks(int node) const { return ticks_[static_cast<size_t>(node)]; }
 

@@ -8,10 +8,12 @@
 namespace armtwin::experiments::tuning {
 namespace {
 
-// The parameters the lanes share (lane_replay.cpp computes them once, from the first set).
-bool same_shared(const fusion::MahonyEkfParams<float>& a, const fusion::MahonyEkfParams<float>& b) {
-  return same_mahony_setup(a, b) && fusion::sameBits(a.ekf.gravity_mps2, b.ekf.gravity_mps2) &&
-         fusion::sameBits(a.ekf.gimbal_pitch_rad, b.ekf.gimbal_pitch_rad);
+// The lanes mirror the paper's Mahony-EKF: none of the robust parts (fusion/robust_gates.hpp,
+// the magnetometer's own weight and rate bound) may be on.
+bool paper_form(const fusion::MahonyEkfParams<float>& p) {
+  const auto& m = p.mahony;
+  return !m.rest.enabled && !m.accel_rejection.enabled && !m.mag_disturbance.enabled &&
+         m.mag_gain_ratio == 1.0f && !(m.mag_rate_max_rad_s > 0.0f);
 }
 
 }  // namespace
@@ -36,8 +38,9 @@ bool lanes_apply(const StreamNode& nd, const fusion::MahonyEkfParams<float>* con
   if (nd.start_tick < 0) return true;  // nothing is replayed
   if (!nd.start_state.mahony.initialised) return false;
   if (opt.method[kAfter] && !nd.start_state.ekf.initialised) return false;
+  if (!paper_form(*params[0])) return false;
   for (int i = 1; i < count; ++i)
-    if (!same_shared(*params[0], *params[i])) return false;
+    if (!same_shared_setup(*params[0], *params[i])) return false;
   return true;
 }
 

@@ -17,7 +17,8 @@ using NodeParams = std::array<fusion::MahonyEkfParams<float>, 2>;
 // one-by-one replay, for comparisons).
 bool lanes_available();
 
-// True if the lanes can replay these parameter sets of one node together: they differ only in
+// True if the lanes can replay these parameter sets of one node together: the paper's form of the
+// filter (no robust part on), and they differ only in
 // kp, ki, integral_limit_rad_s and the EKF's q, r0, r_accel_gain and r_accel_deadzone; the node
 // starts initialised; the options ask for no per-angle (Euler) errors.
 bool lanes_apply(const StreamNode& nd, const fusion::MahonyEkfParams<float>* const* params,

@@ -11,8 +11,10 @@
 
 namespace armtwin::experiments::tuning {
 
-// Reads kp, ki, ekf_q, ekf_r0, r_accel_gain and r_accel_deadzone of `f` (each optional) into p;
-// negative gains and non-positive covariances are errors naming file, line and key.
+// Reads the [fusion] keys of `f` (each optional; docs/fusion.md "Keys") into p: `preset`
+// ("robust", the defaults, or "paper") first, then the gains, gates, robust parts and EKF noise.
+// A value that is not finite, a negative gain, time or tolerance, a non-positive covariance or
+// a band whose minimum exceeds its maximum is an error naming file, line and key.
 void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p);
 
 // A file with one [fusion] table of those keys and nothing else; applies it to p. Throws

@@ -1,5 +1,6 @@
-// Mahony-EKF: the EKF limits against the Mahony output, both outputs consistent, the pitch sweep
-// through 90 deg, and a saved and restored State reproducing a run bit for bit.
+// Mahony-EKF in the paper's form (paperMahonyEkfParams): the EKF limits against the Mahony output,
+// both outputs consistent, the pitch sweep through 90 deg, and a saved and restored State
+// reproducing a run bit for bit.
 #include "fusion/mahony_ekf.hpp"
 
 #include <gtest/gtest.h>
@@ -13,7 +14,7 @@ template <typename T>
 class MahonyEkfTest : public ::testing::Test {
  protected:
   static MahonyEkfParams<T> params() {
-    MahonyEkfParams<T> p;
+    MahonyEkfParams<T> p = paperMahonyEkfParams<T>();
     p.mahony.declination_rad = T(declinationRad());
     return p;
   }

@@ -1,5 +1,6 @@
-// Mahony filter: convergence, exact integration of a constant rotation, bias removal by the
-// integral term, 6-axis fallback, initialisation. Expected values come from Eigen's double
+// Mahony filter in the paper's form (paperMahonyParams; the robust parts are tested in
+// robust_gates_test.cpp): convergence, exact integration of a constant rotation, bias removal by
+// the integral term, 6-axis fallback, initialisation. Expected values come from Eigen's double
 // geometry (axis-angle products), not from our quaternion code.
 #include "fusion/mahony.hpp"
 
@@ -14,7 +15,7 @@ template <typename T>
 class MahonyTest : public ::testing::Test {
  protected:
   static MahonyParams<T> params(double kp, double ki) {
-    MahonyParams<T> p;
+    MahonyParams<T> p = paperMahonyParams<T>();
     p.kp = T(kp);
     p.ki = T(ki);
     p.declination_rad = T(declinationRad());
@@ -102,7 +103,7 @@ TYPED_TEST(MahonyTest, GivenConsistentSensorsWhenTurningAboutVerticalThenTracksC
 template <typename T>
 double biasedRunError(double ki, Vec3<T>* integral_term) {
   const Eigen::Quaterniond truth = truthFromEuler(-25 * kDeg, 10 * kDeg, 120 * kDeg);
-  MahonyParams<T> p;
+  MahonyParams<T> p = paperMahonyParams<T>();
   p.kp = T(1);
   p.ki = T(ki);
   p.declination_rad = T(declinationRad());

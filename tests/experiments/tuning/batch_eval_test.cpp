@@ -53,6 +53,15 @@ std::vector<NodeParams> variants(const NodeParams& base) {
   return out;
 }
 
+// The paper's form of the fusion (what the lanes mirror) with a recorded set's site and
+// magnetometer settings.
+fusion::MahonyEkfParams<float> paper_form(const fusion::MahonyEkfParams<float>& recorded) {
+  fusion::MahonyEkfParams<float> p = fusion::paperMahonyEkfParams<float>();
+  p.mahony.declination_rad = recorded.mahony.declination_rad;
+  p.mahony.use_magnetometer = recorded.mahony.use_magnetometer;
+  return p;
+}
+
 // WHEN each parameter set is scored in lanes and one by one THEN the scores are the same bits.
 void expect_batch_equals_scalar(const SensorStream& s, const std::vector<NodeParams>& params) {
   ASSERT_TRUE(lanes_available()) << "this CPU has no AVX2 (or ARMTWIN_LANES=0): the lanes are "
@@ -94,7 +103,7 @@ TEST(BatchEval, GivenAFirmwareStreamWhenThirteenSetsAreScoredInLanesThenEachEqua
   const Scenario sc = parse_scenario(testing::short_elbow_scenario(23),
                                      "tests/experiments/tuning/short_elbow.toml");
   const SensorStream s = record_stream(sc, load_run_config(sc));
-  const auto params = variants({s.node[0].params, s.node[1].params});
+  const auto params = variants({paper_form(s.node[0].params), paper_form(s.node[1].params)});
   // THEN (in the helper) the lanes give every set's scores bit for bit
   expect_batch_equals_scalar(s, params);
   // And the sets really differ in what they score.
@@ -117,6 +126,7 @@ SensorStream synthetic_stream() {
     StreamNode& nd = s.node[static_cast<size_t>(n)];
     nd.dt_s = 0.001f;
     nd.start_tick = 0;
+    nd.params = fusion::paperMahonyEkfParams<float>();
     fusion::MahonyEkf<float> f(nd.params, nd.dt_s);
     f.update(Vec3<float>::Zero(), Vec3<float>(0, 0, 9.80665f), Vec3<float>(0, 22, -40));
     f.update(Vec3<float>::Zero(), Vec3<float>(0, 0, 9.80665f), Vec3<float>(0, 22, -40));
@@ -203,6 +213,37 @@ TEST(BatchEval, GivenSetsThatDifferInASharedParameterWhenBatchedThenTheyAreScore
     for (int n = 0; n < 2; ++n)
       expect_same(batch[i][n][kAfter].total, one[n][kAfter].total, "set " + std::to_string(i));
   }
+}
+
+TEST(BatchEval, GivenRobustSetsWhenBatchedThenTheLanesDeclineAndEachSetIsScoredExactly) {
+  // GIVEN sets of the robust fusion (the defaults: rest bias, rejections, magnetometer weight),
+  // which the lanes do not mirror, on the stream that takes every branch
+  const SensorStream s = synthetic_stream();
+  NodeParams robust{fusion::MahonyEkfParams<float>{}, fusion::MahonyEkfParams<float>{}};
+  auto params = variants(robust);
+  StreamScoreOptions so;
+  so.euler = false;
+  const fusion::MahonyEkfParams<float>* p[2] = {&params[0][0], &params[1][0]};
+  // WHEN batched THEN the lanes decline, and every set's scores equal its own replay's
+  EXPECT_FALSE(lanes_apply(s.node[0], p, 2, so));
+  const auto batch = evaluate_batch(s, params, so);
+  for (size_t i = 0; i < params.size(); ++i) {
+    const StreamScore one = evaluate_stream(s, params[i], so);
+    for (int n = 0; n < 2; ++n)
+      expect_same(batch[i][n][kAfter].total, one[n][kAfter].total, "set " + std::to_string(i));
+  }
+  // And the robust parts really act on this stream: its free fall and 3 g stretch are rejected.
+  fusion::MahonyEkf<float> f(robust[0], 0.001f);
+  f.setState(s.node[0].start_state);
+  int rejected = 0;
+  for (const auto& tk : s.node[0].ticks) {
+    f.update(Vec3<float>(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]),
+             Vec3<float>(tk.f_S[0], tk.f_S[1], tk.f_S[2]),
+             Vec3<float>(tk.m_S[0], tk.m_S[1], tk.m_S[2]), 0.001f,
+             (tk.flags & StreamTick::kMagFresh) != 0);
+    rejected += f.mahony().lastAccelRejected() ? 1 : 0;
+  }
+  EXPECT_GT(rejected, 100);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include "experiments/gates/gates.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/tuning/batch_eval.hpp"
+#include "experiments/tuning/log_streams.hpp"
 #include "experiments/tuning/tuner.hpp"
 
 #include <chrono>
@@ -12,6 +13,44 @@
 #include <optional>
 
 namespace armtwin::experiments::cli {
+namespace {
+
+// tune-bench --log: batches of `lanes` parameter sets (the defaults with kp, ki, q and r0 scaled
+// per set, as benchmark_batch scales a stream's), each set through the tuner's log evaluation
+// (score_log and its trace's worst sample), on `jobs` threads.
+template <typename Opts>
+int bench_log(const Opts& o) {
+  const ImuLogFormat format = o.format.empty() ? broad_format() : load_imu_log_format(o.format);
+  const ImuLog log = tuning::fit_log_duration(read_trial(o.log, &format), o.log_seconds);
+  const LogFusionParams base{};
+  const std::vector<tuning::NodeParams> scaled =
+      tuning::benchmark_batch({base, base}, o.lanes, true);
+  std::vector<LogFusionParams> batch;
+  for (const auto& p : scaled) batch.push_back(p[0]);
+  tuning::ObjectiveSpec objective;
+  std::atomic<int64_t> done{0};
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto until = t0 + std::chrono::duration<double>(o.seconds);
+  tuning::parallel_for(static_cast<size_t>(o.jobs), o.jobs, [&](size_t) {
+    while (std::chrono::steady_clock::now() < until) {
+      for (const auto& p : batch)
+        if (!(tuning::log_metrics(log, p, objective).total_rms_deg >= 0.0))
+          std::abort();  // keep the work observable
+      done += static_cast<int64_t>(batch.size());
+    }
+  });
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "%s: %zu rows, %.1f s at %.0f Hz; %lld evaluations in %.2f s on %d threads = %.0f "
+      "evaluations per minute (score_log, Mahony and EKF, after the EKF, every scored sample, "
+      "batches of %d)\n",
+      o.log.c_str(), log.rows.size(), log.rows.back().t_s - log.rows.front().t_s, log.rate_hz,
+      static_cast<long long>(done.load()), wall, o.jobs,
+      static_cast<double>(done.load()) / wall * 60.0, o.lanes);
+  return 0;
+}
+
+}  // namespace
 
 void register_tune_commands(CLI::App& app,
                             std::function<void(CLI::App*, std::function<int()>)> add) {
@@ -54,9 +93,9 @@ void register_tune_commands(CLI::App& app,
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand(
         "tune",
-        "Tune fusion parameters on recorded streams (coarse grid, then Nelder-Mead): writes "
-        "best.toml ([fusion]), trace.csv, sensitivity.csv/.png, scores.csv (held-out) and a "
-        "journal that makes a rerun resume.");
+        "Tune fusion parameters on recorded streams and logs (coarse grid, then Nelder-Mead): "
+        "writes best.toml ([fusion]), trace.csv, sensitivity.csv/.png, scores.csv (held-out) "
+        "and a journal that makes a rerun resume.");
     sub->add_option("definition", o->def, "Tuning definition (TOML, docs/tuning.md)")
         ->required()
         ->check(CLI::ExistingFile);
@@ -95,7 +134,8 @@ void register_tune_commands(CLI::App& app,
   }
   {
     struct Opts {
-      std::string stream;
+      std::string stream, log, format;
+      double log_seconds = 60.0;
       double seconds = 5.0;
       int jobs = 2;
       int score_every = 1;
@@ -106,10 +146,19 @@ void register_tune_commands(CLI::App& app,
     auto* sub = app.add_subcommand(
         "tune-bench",
         "Fusion-only evaluations per minute of a recorded stream (objective: total RMS after "
-        "the EKF, both nodes) on N threads.");
+        "the EKF, both nodes) or of a recorded log (--log: score_log, as `tune` scores a log "
+        "entry) on N threads.");
     sub->add_option("stream", o->stream, "Stream file (armtwin record-stream)")
-        ->required()
         ->check(CLI::ExistingFile);
+    sub->add_option("--log", o->log,
+                    "Instead of a stream: a log (CSV or BROAD .mat), cut or repeated to "
+                    "--log-seconds")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--format", o->format, "Format file of a CSV --log (default: BROAD's layout)")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--log-seconds", o->log_seconds, "Length of the --log input [s]")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     sub->add_option("--seconds", o->seconds, "How long to measure")->capture_default_str();
     sub->add_option("-j,--jobs", o->jobs, "Threads")->capture_default_str();
     sub->add_option("--score-every", o->score_every, "Score every n-th tick (1: all)")
@@ -124,6 +173,11 @@ void register_tune_commands(CLI::App& app,
         ->check(CLI::Range(1, 8))
         ->capture_default_str();
     add(sub, [o] {
+      if (o->stream.empty() == o->log.empty()) {
+        std::fprintf(stderr, "tune-bench: give a stream file or --log FILE, not both\n");
+        return 2;
+      }
+      if (!o->log.empty()) return bench_log(*o);
       const SensorStream s = load_stream(o->stream);
       const std::array<fusion::MahonyEkfParams<float>, 2> p{s.node[0].params, s.node[1].params};
       std::optional<MahonyCache> cache;

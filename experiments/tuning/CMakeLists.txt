@@ -9,9 +9,11 @@ add_executable(armtwin_fusion_header fusion_header_main.cpp)
 target_link_libraries(armtwin_fusion_header PRIVATE armtwin::experiments_fusion_file armtwin::sim_io)
 
 add_library(armtwin_experiments_tuning ../runner/sensor_stream.cpp tuner.cpp batch_eval.cpp
-  lanes/lane_replay.cpp)
+  log_streams.cpp lanes/lane_replay.cpp)
 add_library(armtwin::experiments_tuning ALIAS armtwin_experiments_tuning)
 target_link_libraries(armtwin_experiments_tuning PUBLIC armtwin::experiments_runner)
+# A definition's `trial = "02"` names a shipped BROAD trial, extracted into <build>/data/broad.
+target_compile_definitions(armtwin_experiments_tuning PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
 find_package(Threads REQUIRED)
 target_link_libraries(armtwin_experiments_tuning PUBLIC Threads::Threads)
 # The SIMD lanes (lanes/lane_replay.cpp) select AVX2 for their own functions by pragma; D8 values

@@ -2,6 +2,7 @@
 
 #include "experiments/tuning/batch_eval.hpp"
 #include "experiments/tuning/fusion_file.hpp"
+#include "experiments/tuning/log_streams.hpp"
 
 #include "sim/io/text_io.hpp"
 
@@ -570,15 +571,52 @@ TuneDefinition load_tune_definition(const std::string& path) {
     r.finish();
     def.params.push_back(p);
   }
-  auto refs = [&](const char* key, std::vector<StreamRef>& out) {
+  auto refs = [&](const char* key, std::vector<StreamRef>& out, std::vector<LogRef>& logs) {
     const auto* arr = root[key].as_array();
     if (!arr) return;
     for (size_t i = 0; i < arr->size(); ++i) {
       const std::string prefix = std::string(key) + "[" + std::to_string(i) + "]";
       const auto* t = arr->get(i)->as_table();
       if (!t) throw ScenarioError(path, line_of(*arr->get(i)), 0, prefix, "expected a table");
-      check_keys(*t, path, prefix, {"scenario", "seeds"});
       TableReader r(*t, path, prefix);
+      const int sources = (t->contains("scenario") ? 1 : 0) + (t->contains("log") ? 1 : 0) +
+                          (t->contains("trial") ? 1 : 0);
+      if (sources == 0)
+        throw ScenarioError(path, line_of(*t), 0, prefix,
+                            "an entry names a scenario, a log or a shipped trial");
+      if (sources > 1) {
+        const char* second = t->contains("scenario") && t->contains("log") ? "log" : "trial";
+        r.fail(second, "an entry names one of scenario, log and trial, not several");
+      }
+      if (!t->contains("scenario")) {
+        check_keys(*t, path, prefix, {"log", "trial", "format", "weight"});
+        LogRef lr;
+        if (t->contains("log")) {
+          lr.path = resolve_path(r.string("log"), path);
+          if (!std::filesystem::is_regular_file(lr.path)) r.fail("log", "no such file: " + lr.path);
+          if (t->contains("format")) {
+            lr.format_path = resolve_path(r.string("format"), path);
+            if (!std::filesystem::is_regular_file(lr.format_path))
+              r.fail("format", "no such file: " + lr.format_path);
+          }
+        } else {
+          if (t->contains("format"))
+            r.fail("format", "a shipped trial is in BROAD's layout; name a log to give a format");
+          try {
+            lr.path = find_trial(r.string("trial"));
+          } catch (const std::exception& e) {
+            r.fail("trial", e.what());
+          }
+        }
+        lr.weight = r.number("weight", 1.0);
+        if (!(lr.weight > 0.0) || !std::isfinite(lr.weight))
+          r.fail("weight", "must be a finite number > 0");
+        lr.name = std::filesystem::path(lr.path).stem().string();
+        r.finish();
+        logs.push_back(lr);
+        continue;
+      }
+      check_keys(*t, path, prefix, {"scenario", "seeds"});
       const std::string sc = resolve_path(r.string("scenario"), path);
       if (!std::filesystem::exists(sc)) r.fail("scenario", "no such file: " + sc);
       std::vector<uint64_t> seeds;
@@ -595,10 +633,10 @@ TuneDefinition load_tune_definition(const std::string& path) {
       for (uint64_t s : seeds) out.push_back({sc, s, true});
     }
   };
-  refs("train", def.train);
-  refs("held_out", def.held_out);
-  if (def.train.empty())
-    throw ScenarioError(path, 1, 0, "train", "at least one [[train]] scenario is required");
+  refs("train", def.train, def.train_logs);
+  refs("held_out", def.held_out, def.held_out_logs);
+  if (def.train.empty() && def.train_logs.empty())
+    throw ScenarioError(path, 1, 0, "train", "at least one [[train]] scenario or log is required");
   def.search.start_u.clear();
   for (const auto& p : def.params)
     def.search.start_u.push_back(p.has_initial ? to_unit(p, p.initial) : 0.5);
@@ -701,22 +739,35 @@ Caches caches_for(const TuneDefinition& def, const std::vector<SensorStream>& st
   return out;
 }
 
-// Per point: the objective (mean over streams) and the mean metrics as extras.
+// Per point: the objective (the weighted mean over the scenario streams, weight 1 each, and the
+// logs) and the weighted mean metrics as extras, the worst their maximum.
 std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
                                         const std::vector<SensorStream>& streams,
-                                        const Caches& caches,
+                                        const Caches& caches, const std::vector<LogStream>& logs,
                                         const std::vector<const std::vector<double>*>& points,
                                         int jobs) {
   const StreamScoreOptions so = score_options(def);
   const size_t ns = streams.size();
+  const size_t nl = logs.size();
   const size_t np = points.size();
   // Packs of up to eight points per stream for the SIMD lanes (batch_eval.hpp), and at least one
   // pack per thread where that leaves four or more points in a pack.
   const size_t threads = thread_count(jobs);
-  const size_t packs = std::max(
-      {size_t{1}, (np + 7) / 8, std::min((threads + ns - 1) / std::max<size_t>(ns, 1), np / 4)});
+  const size_t packs =
+      ns == 0 ? 0
+              : std::max({size_t{1}, (np + 7) / 8,
+                          std::min((threads + ns - 1) / std::max<size_t>(ns, 1), np / 4)});
   std::vector<StreamMetrics> m(np * ns);
-  parallel_for(packs * ns, jobs, [&](size_t k) {
+  std::vector<StreamMetrics> ml(np * nl);
+  std::vector<LogFusionParams> log_params(np);
+  for (size_t p = 0; p < np; ++p) log_params[p] = log_params_at(def, points[p]);
+  // The scenario packs first (the longer tasks), then one task per log and point.
+  parallel_for(packs * ns + np * nl, jobs, [&](size_t k) {
+    if (k >= packs * ns) {
+      const size_t j = k - packs * ns, p = j / nl, l = j % nl;
+      ml[p * nl + l] = log_metrics(logs[l].log, log_params[p], def.objective);
+      return;
+    }
     const size_t pack = k / ns, s = k % ns;
     const size_t begin = pack * np / packs, end = (pack + 1) * np / packs;
     std::vector<NodeParams> params;
@@ -726,18 +777,21 @@ std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
     for (size_t p = begin; p < end; ++p)
       m[p * ns + s] = stream_metrics(scores[p - begin], def.objective);
   });
+  double total_weight = static_cast<double>(ns);
+  for (const auto& l : logs) total_weight += l.weight;
   std::vector<Evaluation> out(points.size());
   for (size_t p = 0; p < points.size(); ++p) {
     StreamMetrics mean;
     double obj = 0.0;
-    for (size_t s = 0; s < ns; ++s) {
-      const StreamMetrics& x = m[p * ns + s];
-      obj += combine(x, def.objective) / static_cast<double>(ns);
-      mean.total_rms_deg += x.total_rms_deg / static_cast<double>(ns);
-      mean.heading_rms_deg += x.heading_rms_deg / static_cast<double>(ns);
-      mean.inclination_rms_deg += x.inclination_rms_deg / static_cast<double>(ns);
+    auto add = [&](const StreamMetrics& x, double w) {
+      obj += w * combine(x, def.objective) / total_weight;
+      mean.total_rms_deg += w * x.total_rms_deg / total_weight;
+      mean.heading_rms_deg += w * x.heading_rms_deg / total_weight;
+      mean.inclination_rms_deg += w * x.inclination_rms_deg / total_weight;
       mean.worst_deg = std::max(mean.worst_deg, x.worst_deg);
-    }
+    };
+    for (size_t s = 0; s < ns; ++s) add(m[p * ns + s], 1.0);
+    for (size_t l = 0; l < nl; ++l) add(ml[p * nl + l], logs[l].weight);
     if (points[p]) out[p].u = *points[p];
     out[p].objective = std::isfinite(obj) ? obj : kBad;
     out[p].extra = {mean.total_rms_deg, mean.heading_rms_deg, mean.inclination_rms_deg,
@@ -786,6 +840,8 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   const auto held = streams_for(def.held_out, stream_dir, opt.jobs, opt.quiet);
   const Caches train_caches = caches_for(def, train, opt.cache_mahony, opt.jobs);
   const Caches held_caches = caches_for(def, held, opt.cache_mahony, opt.jobs);
+  const auto train_logs = load_log_streams(def.train_logs, opt.jobs);
+  const auto held_logs = load_log_streams(def.held_out_logs, opt.jobs);
 
   Journal journal(out + "/journal.tsv");
   journal.load();
@@ -801,7 +857,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   const BatchObjective f = [&](const std::vector<std::vector<double>>& pts) {
     std::vector<const std::vector<double>*> ptrs;
     for (const auto& p : pts) ptrs.push_back(&p);
-    return evaluate_points(def, train, train_caches, ptrs, opt.jobs);
+    return evaluate_points(def, train, train_caches, train_logs, ptrs, opt.jobs);
   };
   const auto write_trace = [&](const SearchResult& r) {
     sim::io::write_file_atomically(out + "/trace.csv", trace_csv(def, r.trace));
@@ -878,14 +934,14 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
 
   // Train and held-out scores, with the streams' own parameters and with the best.
   auto score = [&](const std::vector<SensorStream>& ss, const Caches& cs,
-                   const std::vector<double>* u) {
-    if (ss.empty()) return std::nan("");
-    return evaluate_points(def, ss, cs, {u}, opt.jobs)[0].objective;
+                   const std::vector<LogStream>& ls, const std::vector<double>* u) {
+    if (ss.empty() && ls.empty()) return std::nan("");
+    return evaluate_points(def, ss, cs, ls, {u}, opt.jobs)[0].objective;
   };
-  rep.train_default = score(train, train_caches, nullptr);
+  rep.train_default = score(train, train_caches, train_logs, nullptr);
   rep.train_best = best.objective;
-  rep.held_out_default = score(held, held_caches, nullptr);
-  rep.held_out_best = score(held, held_caches, &best.u);
+  rep.held_out_default = score(held, held_caches, held_logs, nullptr);
+  rep.held_out_best = score(held, held_caches, held_logs, &best.u);
 
   std::string toml = "# armtwin tune " + def.path + ": best of " +
                      std::to_string(rep.result.trace.size()) + " evaluated points\n";
@@ -893,7 +949,10 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
           fmt(rep.train_best) + " (defaults " + fmt(rep.train_default) + "), held-out " +
           fmt(rep.held_out_best) + " (defaults " + fmt(rep.held_out_default) + ")\n";
   toml += "# paste into a scenario's [fusion] table, or pass with --fusion\n[fusion]\n";
-  const auto best_params = params_at(train[0], def, &best.u)[0];
+  // The untuned axes of ekf_q and ekf_r0: the first training scenario's, or with logs alone the
+  // defaults (so `armtwin log --fusion best.toml` runs the parameters scored here).
+  const auto best_params =
+      train.empty() ? log_params_at(def, &best.u) : params_at(train[0], def, &best.u)[0];
   std::set<std::string> written;
   for (const auto& p : def.params) {
     std::string base = p.key.substr(0, p.key.find('.'));
@@ -908,8 +967,8 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   rep.best_file = out + "/best.toml";
   sim::io::write_file_atomically(rep.best_file, toml);
 
-  std::string held_csv = "set,scenario,seed,objective_default,objective_best\n";
-  auto rows = [&](const char* set, const std::vector<SensorStream>& ss, const Caches& cs) {
+  auto rows = [&](const char* set, const std::vector<SensorStream>& ss, const Caches& cs,
+                  const std::vector<LogStream>& ls) {
     for (size_t i = 0; i < ss.size(); ++i) {
       // One stream at a time, with its own cache (made for the stream in `ss`, not for a copy).
       const SensorStream& s = ss[i];
@@ -920,12 +979,29 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
                                  def.objective);
         return std::isfinite(v) ? v : kBad;
       };
-      held_csv += std::string(set) + "," + s.scenario + "," + std::to_string(s.seed) + "," +
-                  fmt(one_score(nullptr)) + "," + fmt(one_score(&best.u)) + "\n";
+      rep.entries.push_back(
+          {set, s.scenario, std::to_string(s.seed), one_score(nullptr), one_score(&best.u)});
+    }
+    std::vector<EntryScore> log_rows(ls.size());
+    parallel_for(ls.size() * 2, opt.jobs, [&](size_t k) {
+      const LogStream& l = ls[k / 2];
+      const double v =
+          combine(log_metrics(l.log, log_params_at(def, k % 2 ? &best.u : nullptr), def.objective),
+                  def.objective);
+      (k % 2 ? log_rows[k / 2].objective_best : log_rows[k / 2].objective_default) = v;
+    });
+    for (size_t i = 0; i < ls.size(); ++i) {
+      log_rows[i].set = set;
+      log_rows[i].name = ls[i].name;
+      rep.entries.push_back(log_rows[i]);
     }
   };
-  rows("train", train, train_caches);
-  rows("held_out", held, held_caches);
+  rows("train", train, train_caches, train_logs);
+  rows("held_out", held, held_caches, held_logs);
+  std::string held_csv = "set,scenario,seed,objective_default,objective_best\n";
+  for (const auto& e : rep.entries)
+    held_csv += e.set + "," + e.name + "," + e.seed + "," + fmt(e.objective_default) + "," +
+                fmt(e.objective_best) + "\n";
   sim::io::write_file_atomically(out + "/scores.csv", held_csv);
   if (!opt.quiet) {
     std::printf("tune %s: %zu points (%d evaluated now), best objective %.6g\n", def.name.c_str(),
@@ -933,11 +1009,15 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
     for (size_t i = 0; i < def.params.size(); ++i)
       std::printf("  %-18s %.6g\n", def.params[i].key.c_str(), rep.best_values[i]);
     std::printf("  train:    %.6g (defaults %.6g)\n", rep.train_best, rep.train_default);
-    if (!held.empty())
+    if (!held.empty() || !held_logs.empty())
       std::printf("  held-out: %.6g (defaults %.6g)%s\n", rep.held_out_best, rep.held_out_default,
                   rep.held_out_best > rep.held_out_default
                       ? "  <- worse than the defaults on held-out data: over-fitting"
                       : "");
+    for (const auto& e : rep.entries)
+      std::printf("    %-8s %-40s %.6g (defaults %.6g)\n", e.set == "train" ? "train" : "held-out",
+                  (e.seed.empty() ? e.name : e.name + " seed " + e.seed).c_str(), e.objective_best,
+                  e.objective_default);
     std::printf("wrote %s, trace.csv, sensitivity.csv/.png, scores.csv, journal.tsv in %s\n",
                 rep.best_file.c_str(), out.c_str());
   }

@@ -127,12 +127,22 @@ struct StreamRef {
   bool seed_given = false;  // false: the scenario's own seed
 };
 
+// A recorded log as a tuning stream ([[train]] / [[held_out]] with `log` or `trial`;
+// experiments/tuning/log_streams.hpp loads and scores it).
+struct LogRef {
+  std::string path;         // the log file (CSV or BROAD .mat), resolved
+  std::string format_path;  // log format file (load_imu_log_format); empty: broad_format()
+  double weight = 1.0;      // its weight in the mean over the set's streams (a scenario's is 1)
+  std::string name;         // the file's stem, for scores.csv and the summary
+};
+
 struct TuneDefinition {
   std::string path, name;
   std::vector<ParamSpec> params;
   ObjectiveSpec objective;
   SearchConfig search;
   std::vector<StreamRef> train, held_out;
+  std::vector<LogRef> train_logs, held_out_logs;
   int sensitivity_points = 11;  // per parameter, across +-sensitivity_span in the unit cube
   double sensitivity_span = 0.2;
 };
@@ -158,10 +168,21 @@ struct TuneOptions {
 // MahonyCache per stream serves every point.
 bool tunes_only_ekf(const TuneDefinition& def);
 
+// One row of scores.csv: a stream's objective with its own (default) and with the best parameters.
+struct EntryScore {
+  std::string set;   // "train" or "held_out"
+  std::string name;  // the scenario's name, or the log file's stem
+  std::string seed;  // the scenario's seed; empty for a log
+  double objective_default = 0, objective_best = 0;
+};
+
 struct TuneReport {
   SearchResult result;
-  std::vector<double> best_values;                 // parameter values of the best point
-  double train_default = 0, train_best = 0;        // objective with the streams' own parameters
+  std::vector<EntryScore> entries;  // train, then held-out; scenarios, then logs
+  std::vector<double> best_values;  // parameter values of the best point
+  // Objective with the streams' own parameters (a log's: fusion::MahonyEkfParams' defaults) and
+  // with the best.
+  double train_default = 0, train_best = 0;
   double held_out_default = 0, held_out_best = 0;  // NaN without held-out streams
   std::string best_file;                           // written TOML
 };

@@ -3,8 +3,11 @@
 // one evaluation per iteration; on an idle machine evaluations/minute on 2 cores is about
 // 2 * 60 s / (CPU time per iteration). The stream is recorded from experiments/scenarios/
 // static.toml (60 s, both nodes) on first use and cached in the working directory.
+// BM_EvaluateLog is the recording case: the tuner's evaluation of a log entry (score_log, the
+// rule of `armtwin log`) on the first 60 s of the shipped BROAD trial 02, batches of 8 sets.
 #include "experiments/runner/sensor_stream.hpp"
 #include "experiments/tuning/batch_eval.hpp"
+#include "experiments/tuning/log_streams.hpp"
 #include "experiments/tuning/tuner.hpp"
 
 #include <benchmark/benchmark.h>
@@ -101,6 +104,34 @@ ARMTWIN_BATCH_BENCH(kAfter, 1, 8);
 ARMTWIN_BATCH_BENCH(kAfter, 10, 8);
 ARMTWIN_BATCH_BENCH(kBefore, 1, 8);
 ARMTWIN_BATCH_BENCH(kAfter, 1, 4);
+
+// The first 60 s of a shipped BROAD trial (about 17,000 rows at 286 Hz), read once.
+const ImuLog& broad_log() {
+  static const ImuLog log = tuning::fit_log_duration(read_trial(tuning::find_trial("02")), 60.0);
+  return log;
+}
+
+// A batch of 8 parameter sets (the defaults with kp, ki, q and r0 scaled per set) through the
+// tuner's log evaluation, one after the other on each thread as `tune` runs its (log, point)
+// tasks. evals_per_min counts every set.
+void BM_EvaluateLog(benchmark::State& st) {
+  const ImuLog& log = broad_log();
+  const armtwin::experiments::LogFusionParams base{};
+  std::vector<armtwin::experiments::LogFusionParams> batch;
+  for (const auto& p : tuning::benchmark_batch({base, base}, 8, true)) batch.push_back(p[0]);
+  const tuning::ObjectiveSpec objective;
+  for (auto _ : st) {
+    for (const auto& p : batch) {
+      auto m = tuning::log_metrics(log, p, objective);
+      benchmark::DoNotOptimize(m);
+    }
+  }
+  st.counters["evals_per_min"] = benchmark::Counter(
+      60.0 * static_cast<double>(batch.size()) * static_cast<double>(st.iterations()),
+      benchmark::Counter::kIsRate);
+  st.SetLabel(std::to_string(log.rows.size()) + " rows");
+}
+BENCHMARK(BM_EvaluateLog)->Unit(benchmark::kMillisecond)->UseRealTime()->Threads(1)->Threads(2);
 
 // Building the cache: one Mahony pass over both nodes of the stream.
 void BM_BuildMahonyCache(benchmark::State& st) {

@@ -25,3 +25,8 @@ target_include_directories(tuning_fusion_file_test BEFORE PRIVATE ${_tuned_dir})
 target_compile_definitions(tuning_fusion_file_test PRIVATE
   TUNED_FUSION_TOML="${CMAKE_CURRENT_SOURCE_DIR}/tuned_fusion.toml"
   ARMTWIN_FUSION_HEADER_TOOL="$<TARGET_FILE:armtwin_fusion_header>")
+# Tuning on recorded logs: needs the shipped BROAD trials the build extracts (experiments/).
+armtwin_add_test(NAME tuning_log_test
+  SOURCES log_streams_test.cpp
+  LIBS armtwin::experiments_tuning
+  LABELS experiments)

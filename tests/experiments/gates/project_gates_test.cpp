@@ -37,6 +37,18 @@ TEST(ProjectGates, GivenTheCurrentFirmwareWhenThePaperGatesRunThenAllPass) {
                           << " (" << r.gate.comparison << " " << r.gate.threshold << ")";
 }
 
+TEST(ProjectGates, GivenThePapersExactAlgorithmWhenThePaperGatesRunThenAllPass) {
+  // GIVEN the paper's algorithm (preset "paper") in place of the firmware's robust default
+  const GatesFile gf = load_gates("experiments/gates/paper.toml");
+  // WHEN its own gates run THEN all pass: the paper's claims hold for the paper's filter
+  const auto results =
+      run_gates(gf, GatesOptions{0, "experiments/gates/paper_algorithm.toml", true});
+  std::fputs(gates_table(results).c_str(), stdout);
+  for (const auto& r : results)
+    EXPECT_TRUE(r.passed) << r.gate.scenario_path << " " << r.gate.metric << " = " << r.value
+                          << " (" << r.gate.comparison << " " << r.gate.threshold << ")";
+}
+
 TEST(ProjectGates, GivenAnEkfThatIgnoresItsMeasurementWhenGatedThenTheStaticDriftGateFails) {
   // ekf_r0 = 1e6 rad^2: the EKF integrates the gyro alone and the residual zero drift shows.
   const auto results =

@@ -201,7 +201,15 @@ void register_tune_commands(CLI::App& app,
       });
       const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const bool lanes = tuning::pack_uses_lanes(o->lanes, cache.has_value());
+      // As evaluate_batch decides: the CPU and the pack size, and whether the sets are ones the
+      // lanes mirror (the paper's form) on both nodes.
+      bool lanes = tuning::pack_uses_lanes(o->lanes, cache.has_value());
+      for (int n = 0; n < 2 && lanes; ++n) {
+        std::vector<const fusion::MahonyEkfParams<float>*> sets;
+        for (const auto& b : batch) sets.push_back(&b[static_cast<size_t>(n)]);
+        lanes = tuning::lanes_apply(s.node[static_cast<size_t>(n)], sets.data(),
+                                    static_cast<int>(sets.size()), so);
+      }
       std::printf(
           "%s: %zu ticks x 2 nodes; %lld evaluations in %.2f s on %d threads = %.0f "
           "evaluations per minute (%s, scoring every %d. tick, batches of %d %s)\n",

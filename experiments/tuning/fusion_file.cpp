@@ -17,6 +17,118 @@ std::string fmt_number(double v) {
 
 }  // namespace
 
+namespace {
+
+using P = fusion::MahonyEkfParams<float>;
+using K = FusionKey::Kind;
+using D = Dimension;
+
+constexpr FusionKey num(const char* name, double min, bool strict, bool mahony,
+                        float* (*field)(P&)) {
+  return {name, K::kNumber, D::kDimensionless, min, strict, mahony, field, nullptr, nullptr};
+}
+constexpr FusionKey qty(const char* name, D d, double min, bool strict, bool mahony,
+                        float* (*field)(P&)) {
+  return {name, K::kQuantity, d, min, strict, mahony, field, nullptr, nullptr};
+}
+constexpr FusionKey flag(const char* name, bool mahony, bool* (*field)(P&)) {
+  return {name, K::kFlag, D::kDimensionless, 0, false, mahony, nullptr, field, nullptr};
+}
+constexpr FusionKey vec(const char* name, fusion::Vec3<float>* (*field)(P&)) {
+  return {name, K::kVector, D::kDimensionless, 0, true, false, nullptr, nullptr, field};
+}
+
+// The order is the reader's: a band's maximum after its minimum, as the checks below expect.
+const FusionKey kKeys[] = {
+    num("kp", 0, false, true, [](P& p) { return &p.mahony.kp; }),
+    num("ki", 0, false, true, [](P& p) { return &p.mahony.ki; }),
+    qty("integral_limit", D::kAngularRate, 0, false, true,
+        [](P& p) { return &p.mahony.integral_limit_rad_s; }),
+    qty("accel_min", D::kAcceleration, 0, false, true,
+        [](P& p) { return &p.mahony.accel_min_mps2; }),
+    qty("accel_max", D::kAcceleration, 0, true, true,
+        [](P& p) { return &p.mahony.accel_max_mps2; }),
+    qty("mag_min", D::kMagneticField, 0, false, true, [](P& p) { return &p.mahony.mag_min_uT; }),
+    qty("mag_max", D::kMagneticField, 0, true, true, [](P& p) { return &p.mahony.mag_max_uT; }),
+    qty("mag_max_age", D::kTime, 0, false, true, [](P& p) { return &p.mahony.mag_max_age_s; }),
+    num("mag_gain_ratio", 0, false, true, [](P& p) { return &p.mahony.mag_gain_ratio; }),
+    qty("mag_rate_max", D::kAngularRate, 0, false, true,
+        [](P& p) { return &p.mahony.mag_rate_max_rad_s; }),
+    flag("rest_bias", true, [](P& p) { return &p.mahony.rest.enabled; }),
+    qty("rest_lp_tau", D::kTime, 0, false, true, [](P& p) { return &p.mahony.rest.lp_tau_s; }),
+    qty("rest_gyro_tol", D::kAngularRate, 0, false, true,
+        [](P& p) { return &p.mahony.rest.gyro_tol_rad_s; }),
+    qty("rest_accel_tol", D::kAcceleration, 0, false, true,
+        [](P& p) { return &p.mahony.rest.accel_tol_mps2; }),
+    qty("rest_rate_max", D::kAngularRate, 0, false, true,
+        [](P& p) { return &p.mahony.rest.rate_max_rad_s; }),
+    qty("rest_time", D::kTime, 0, false, true, [](P& p) { return &p.mahony.rest.min_s; }),
+    qty("rest_bias_tau", D::kTime, 0, false, true, [](P& p) { return &p.mahony.rest.bias_tau_s; }),
+    flag("accel_rejection", true, [](P& p) { return &p.mahony.accel_rejection.enabled; }),
+    qty("accel_rejection_angle", D::kAngle, 0, true, true,
+        [](P& p) { return &p.mahony.accel_rejection.angle_tol_rad; }),
+    qty("accel_recovery_trigger", D::kTime, 0, true, true,
+        [](P& p) { return &p.mahony.accel_rejection.recovery_trigger_s; }),
+    num("accel_recovery_ratio", 0, true, true,
+        [](P& p) { return &p.mahony.accel_rejection.recovery_ratio; }),
+    flag("mag_rejection", true, [](P& p) { return &p.mahony.mag_disturbance.enabled; }),
+    num("mag_norm_tol", 0, true, true, [](P& p) { return &p.mahony.mag_disturbance.norm_tol; }),
+    qty("mag_dip_tol", D::kAngle, 0, true, true,
+        [](P& p) { return &p.mahony.mag_disturbance.dip_tol_rad; }),
+    num("mag_hysteresis", 0, true, true, [](P& p) { return &p.mahony.mag_disturbance.hysteresis; }),
+    qty("mag_undisturbed_time", D::kTime, 0, false, true,
+        [](P& p) { return &p.mahony.mag_disturbance.undisturbed_min_s; }),
+    qty("mag_ref_tau", D::kTime, 0, false, true,
+        [](P& p) { return &p.mahony.mag_disturbance.ref_tau_s; }),
+    qty("mag_new_field_time", D::kTime, 0, false, true,
+        [](P& p) { return &p.mahony.mag_disturbance.new_field_s; }),
+    // The EKF's gyro input depends on Mahony's state, so it is a Mahony-side switch.
+    flag("ekf_bias_corrected_gyro", true, [](P& p) { return &p.ekf_uses_bias_corrected_gyro; }),
+    vec("ekf_q", [](P& p) { return &p.ekf.q_rad2_s; }),
+    vec("ekf_r0", [](P& p) { return &p.ekf.r0_rad2; }),
+    num("r_accel_gain", 0, false, false, [](P& p) { return &p.ekf.r_accel_gain; }),
+    num("r_accel_deadzone", 0, false, false, [](P& p) { return &p.ekf.r_accel_deadzone; }),
+    num("r_tilt_rejected_scale", 0, true, false,
+        [](P& p) { return &p.ekf.r_tilt_rejected_scale; }),
+    num("r_heading_rejected_scale", 0, true, false,
+        [](P& p) { return &p.ekf.r_heading_rejected_scale; }),
+};
+
+std::string fmt_exact(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::span<const FusionKey> fusion_keys() {
+  return kKeys;
+}
+
+const FusionKey* find_fusion_key(const std::string& name) {
+  for (const FusionKey& k : kKeys)
+    if (name == k.name) return &k;
+  return nullptr;
+}
+
+std::string fusion_key_toml(const FusionKey& key, const double* values) {
+  std::string line = std::string(key.name) + " = ";
+  switch (key.kind) {
+    case K::kNumber:
+      return line + fmt_exact(values[0]) + "\n";
+    case K::kQuantity:
+      return line + "\"" + fmt_exact(values[0]) + " " + std::string(si_unit(key.dimension)) +
+             "\"\n";
+    case K::kFlag:
+      return line + (values[0] != 0 ? "true" : "false") + "\n";
+    case K::kVector:
+      return line + "[" + fmt_exact(values[0]) + ", " + fmt_exact(values[1]) + ", " +
+             fmt_exact(values[2]) + "]\n";
+  }
+  return line;
+}
+
 void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
   // The preset first: every other key adjusts it.
   if (f.has("preset")) {
@@ -28,79 +140,39 @@ void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
     p.mahony.declination_rad = declination_rad;
     p.mahony.use_magnetometer = use_magnetometer;
   }
-  auto& m = p.mahony;
-  auto& k = p.ekf;
-  // Every value is finite; `min` is its lowest allowed value (0 for gains, times, tolerances).
-  auto checked = [&](const char* key, double v, double min, bool strict) {
-    if (!std::isfinite(v)) f.fail(key, "must be a finite number");
-    if (strict ? !(v > min) : !(v >= min))
-      f.fail(key, std::string("must be ") + (strict ? "above " : "at least ") + fmt_number(min));
-    return static_cast<float>(v);
-  };
-  auto num = [&](const char* key, float& v, double min = 0.0, bool strict = false) {
-    if (f.has(key)) v = checked(key, f.number(key), min, strict);
-  };
-  auto qty = [&](const char* key, Dimension d, float& v, double min = 0.0, bool strict = false) {
-    if (f.has(key)) v = checked(key, f.quantity(key, d), min, strict);
-  };
-  auto flag = [&](const char* key, bool& v) { v = f.boolean(key, v); };
-  auto vec = [&](const char* key, fusion::Vec3<float>& v) {
-    if (!f.has(key)) return;
-    const Eigen::Vector3d d = f.vector3(key, Dimension::kDimensionless);
-    if (!d.allFinite()) f.fail(key, "must be finite numbers");
-    if ((d.array() <= 0).any()) f.fail(key, "covariances must be positive");
-    v = d.cast<float>();
-  };
+  for (const FusionKey& k : kKeys) {
+    if (!f.has(k.name)) continue;
+    switch (k.kind) {
+      case K::kFlag:
+        *k.flag(p) = f.boolean(k.name);
+        break;
+      case K::kVector: {
+        const Eigen::Vector3d d = f.vector3(k.name, Dimension::kDimensionless);
+        if (!d.allFinite()) f.fail(k.name, "must be finite numbers");
+        if ((d.array() <= 0).any()) f.fail(k.name, "covariances must be positive");
+        *k.vector(p) = d.cast<float>();
+        break;
+      }
+      case K::kNumber:
+      case K::kQuantity: {
+        const double v = k.kind == K::kNumber ? f.number(k.name) : f.quantity(k.name, k.dimension);
+        if (!std::isfinite(v)) f.fail(k.name, "must be a finite number");
+        if (k.strict ? !(v > k.min) : !(v >= k.min))
+          f.fail(k.name, std::string("must be ") + (k.strict ? "above " : "at least ") +
+                             fmt_number(k.min));
+        *k.number(p) = static_cast<float>(v);
+        break;
+      }
+    }
+  }
+  const auto& m = p.mahony;
   auto ordered = [&](const char* key_min, const char* key_max, float lo, float hi) {
-    if (lo > hi) f.fail(f.has(key_min) ? key_min : key_max,
-                        std::string(key_min) + " exceeds " + key_max);
+    if (lo > hi)
+      f.fail(f.has(key_min) ? key_min : key_max, std::string(key_min) + " exceeds " + key_max);
   };
-
-  num("kp", m.kp);
-  num("ki", m.ki);
-  qty("integral_limit", Dimension::kAngularRate, m.integral_limit_rad_s);
-  qty("accel_min", Dimension::kAcceleration, m.accel_min_mps2);
-  qty("accel_max", Dimension::kAcceleration, m.accel_max_mps2, 0.0, true);
   ordered("accel_min", "accel_max", m.accel_min_mps2, m.accel_max_mps2);
-  qty("mag_min", Dimension::kMagneticField, m.mag_min_uT);
-  qty("mag_max", Dimension::kMagneticField, m.mag_max_uT, 0.0, true);
   ordered("mag_min", "mag_max", m.mag_min_uT, m.mag_max_uT);
-  qty("mag_max_age", Dimension::kTime, m.mag_max_age_s);
-  num("mag_gain_ratio", m.mag_gain_ratio);
-  qty("mag_rate_max", Dimension::kAngularRate, m.mag_rate_max_rad_s);
-
-  auto& r = m.rest;
-  flag("rest_bias", r.enabled);
-  qty("rest_lp_tau", Dimension::kTime, r.lp_tau_s);
-  qty("rest_gyro_tol", Dimension::kAngularRate, r.gyro_tol_rad_s);
-  qty("rest_accel_tol", Dimension::kAcceleration, r.accel_tol_mps2);
-  qty("rest_rate_max", Dimension::kAngularRate, r.rate_max_rad_s);
-  qty("rest_time", Dimension::kTime, r.min_s);
-  qty("rest_bias_tau", Dimension::kTime, r.bias_tau_s);
-
-  auto& ar = m.accel_rejection;
-  flag("accel_rejection", ar.enabled);
-  qty("accel_rejection_angle", Dimension::kAngle, ar.angle_tol_rad, 0.0, true);
-  qty("accel_recovery_trigger", Dimension::kTime, ar.recovery_trigger_s, 0.0, true);
-  num("accel_recovery_ratio", ar.recovery_ratio, 0.0, true);
-
-  auto& md = m.mag_disturbance;
-  flag("mag_rejection", md.enabled);
-  num("mag_norm_tol", md.norm_tol, 0.0, true);
-  qty("mag_dip_tol", Dimension::kAngle, md.dip_tol_rad, 0.0, true);
-  num("mag_hysteresis", md.hysteresis, 0.0, true);
-  if (md.hysteresis > 1.0f) f.fail("mag_hysteresis", "must be at most 1");
-  qty("mag_undisturbed_time", Dimension::kTime, md.undisturbed_min_s);
-  qty("mag_ref_tau", Dimension::kTime, md.ref_tau_s);
-  qty("mag_new_field_time", Dimension::kTime, md.new_field_s);
-
-  flag("ekf_bias_corrected_gyro", p.ekf_uses_bias_corrected_gyro);
-  vec("ekf_q", k.q_rad2_s);
-  vec("ekf_r0", k.r0_rad2);
-  num("r_accel_gain", k.r_accel_gain);
-  num("r_accel_deadzone", k.r_accel_deadzone);
-  num("r_tilt_rejected_scale", k.r_tilt_rejected_scale, 0.0, true);
-  num("r_heading_rejected_scale", k.r_heading_rejected_scale, 0.0, true);
+  if (m.mag_disturbance.hysteresis > 1.0f) f.fail("mag_hysteresis", "must be at most 1");
 }
 
 void read_fusion_file(const std::string& path, fusion::MahonyEkfParams<float>& p) {

@@ -7,9 +7,34 @@
 #include "experiments/scenario/toml_reader.hpp"
 #include "fusion/mahony_ekf.hpp"
 
+#include <span>
 #include <string>
 
 namespace armtwin::experiments::tuning {
+
+// One [fusion] key of the Mahony-EKF: its name, its kind and unit, its lowest allowed value, the
+// field it sets, and whether it changes Mahony (a Mahony cache serves only EKF keys). The reader,
+// the tuner's parameter keys and best.toml's writer all go through this one table.
+struct FusionKey {
+  enum class Kind { kNumber, kQuantity, kFlag, kVector };
+  const char* name;
+  Kind kind;
+  Dimension dimension;  // of a kQuantity (read with a unit, written in the SI unit)
+  double min;           // lowest allowed value (every kVector element must exceed 0)
+  bool strict;          // true: the value must exceed min
+  bool mahony;          // true: a Mahony parameter, false: the EKF's
+  float* (*number)(fusion::MahonyEkfParams<float>&);  // kNumber, kQuantity
+  bool* (*flag)(fusion::MahonyEkfParams<float>&);     // kFlag
+  fusion::Vec3<float>* (*vector)(fusion::MahonyEkfParams<float>&);  // kVector: per angle
+};
+
+// Every key but `preset` (which the reader applies first) and the scenario-only ones.
+std::span<const FusionKey> fusion_keys();
+const FusionKey* find_fusion_key(const std::string& name);  // null if none
+
+// The key's line of a [fusion] table for a numeric value in SI units (a quantity as
+// "<value> <unit>"), e.g. `mag_dip_tol = "0.2617994 rad"`; a kVector takes three values.
+std::string fusion_key_toml(const FusionKey& key, const double* values);
 
 // Reads the [fusion] keys of `f` (each optional; docs/fusion.md "Keys") into p: `preset`
 // ("robust", the defaults, or "paper") first, then the gains, gates, robust parts and EKF noise.

@@ -43,18 +43,19 @@ int axis_of(const std::string& suffix) {
   return -1;
 }
 
-// Splits "ekf_q.pitch" into base and axis (-1: all three).
-bool split_key(const std::string& key, std::string& base, int& axis) {
+// Splits "ekf_q.pitch" into its [fusion] key and axis (-1: all three). A tunable key is a number,
+// a quantity (tuned in its SI unit) or, per angle or all three, a vector of fusion_keys().
+const FusionKey* split_key(const std::string& key, std::string& base, int& axis) {
   const auto dot = key.find('.');
   base = key.substr(0, dot);
   axis = -1;
+  const FusionKey* k = find_fusion_key(base);
+  if (!k || k->kind == FusionKey::Kind::kFlag) return nullptr;
   if (dot != std::string::npos) {
     axis = axis_of(key.substr(dot + 1));
-    if (axis < 0) return false;
-    if (base != "ekf_q" && base != "ekf_r0") return false;
+    if (axis < 0 || k->kind != FusionKey::Kind::kVector) return nullptr;
   }
-  return base == "kp" || base == "ki" || base == "r_accel_gain" || base == "r_accel_deadzone" ||
-         base == "ekf_q" || base == "ekf_r0";
+  return k;
 }
 
 int line_of(const toml::node& n) {
@@ -88,45 +89,40 @@ std::string resolve_path(const std::string& p, const std::string& relative_to_fi
 bool is_param_key(const std::string& key) {
   std::string base;
   int axis;
-  return split_key(key, base, axis);
+  return split_key(key, base, axis) != nullptr;
 }
 
 void apply_param(fusion::MahonyEkfParams<float>& p, const std::string& key, double value) {
   std::string base;
   int axis;
-  if (!split_key(key, base, axis)) throw std::invalid_argument("unknown fusion parameter " + key);
+  const FusionKey* k = split_key(key, base, axis);
+  if (!k) throw std::invalid_argument("unknown fusion parameter " + key);
   const float v = static_cast<float>(value);
-  if (base == "kp") p.mahony.kp = v;
-  if (base == "ki") p.mahony.ki = v;
-  if (base == "r_accel_gain") p.ekf.r_accel_gain = v;
-  if (base == "r_accel_deadzone") p.ekf.r_accel_deadzone = v;
-  auto set3 = [&](fusion::Vec3<float>& x) {
-    if (axis < 0)
-      x = fusion::Vec3<float>::Constant(v);
-    else
-      x[axis] = v;
-  };
-  if (base == "ekf_q") set3(p.ekf.q_rad2_s);
-  if (base == "ekf_r0") set3(p.ekf.r0_rad2);
+  if (k->kind != FusionKey::Kind::kVector) {
+    *k->number(p) = v;
+  } else if (axis < 0) {
+    *k->vector(p) = fusion::Vec3<float>::Constant(v);
+  } else {
+    (*k->vector(p))[axis] = v;
+  }
 }
 
 double get_param(const fusion::MahonyEkfParams<float>& p, const std::string& key) {
   std::string base;
   int axis;
-  if (!split_key(key, base, axis)) throw std::invalid_argument("unknown fusion parameter " + key);
-  if (base == "kp") return p.mahony.kp;
-  if (base == "ki") return p.mahony.ki;
-  if (base == "r_accel_gain") return p.ekf.r_accel_gain;
-  if (base == "r_accel_deadzone") return p.ekf.r_accel_deadzone;
-  const auto& x = base == "ekf_q" ? p.ekf.q_rad2_s : p.ekf.r0_rad2;
-  return x[std::max(axis, 0)];
+  const FusionKey* k = split_key(key, base, axis);
+  if (!k) throw std::invalid_argument("unknown fusion parameter " + key);
+  fusion::MahonyEkfParams<float> q = p;  // the table's accessors take a mutable set
+  if (k->kind != FusionKey::Kind::kVector) return *k->number(q);
+  return (*k->vector(q))[std::max(axis, 0)];
 }
 
 bool tunes_only_ekf(const TuneDefinition& def) {
   for (const auto& p : def.params) {
     std::string base;
     int axis;
-    if (!split_key(p.key, base, axis) || base == "kp" || base == "ki") return false;
+    const FusionKey* k = split_key(p.key, base, axis);
+    if (!k || k->mahony) return false;
   }
   return true;
 }
@@ -553,8 +549,9 @@ TuneDefinition load_tune_definition(const std::string& path) {
     p.key = r.string("key");
     if (!is_param_key(p.key))
       r.fail("key", "\"" + p.key +
-                        "\" is not one of kp, ki, ekf_q, ekf_r0 (optionally .roll/.pitch/.yaw), "
-                        "r_accel_gain, r_accel_deadzone");
+                        "\" is not a numeric [fusion] key (docs/fusion.md: e.g. kp, ki, "
+                        "mag_gain_ratio, accel_rejection_angle, ekf_q and ekf_r0 optionally "
+                        ".roll/.pitch/.yaw)");
     p.min = r.number("min");
     p.max = r.number("max");
     p.log = r.boolean("log", false);
@@ -955,14 +952,18 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
       train.empty() ? log_params_at(def, &best.u) : params_at(train[0], def, &best.u)[0];
   std::set<std::string> written;
   for (const auto& p : def.params) {
-    std::string base = p.key.substr(0, p.key.find('.'));
-    if (!written.insert(base).second) continue;
-    if (base == "ekf_q" || base == "ekf_r0") {
-      const auto& v = base == "ekf_q" ? best_params.ekf.q_rad2_s : best_params.ekf.r0_rad2;
-      toml += base + " = [" + fmt(v[0]) + ", " + fmt(v[1]) + ", " + fmt(v[2]) + "]\n";
+    std::string base;
+    int axis;
+    const FusionKey* k = split_key(p.key, base, axis);
+    if (!k || !written.insert(base).second) continue;
+    fusion::MahonyEkfParams<float> bp = best_params;
+    double v[3] = {0, 0, 0};
+    if (k->kind == FusionKey::Kind::kVector) {
+      for (int i = 0; i < 3; ++i) v[i] = (*k->vector(bp))[i];
     } else {
-      toml += base + " = " + fmt(get_param(best_params, base)) + "\n";
+      v[0] = *k->number(bp);
     }
+    toml += fusion_key_toml(*k, v);
   }
   rep.best_file = out + "/best.toml";
   sim::io::write_file_atomically(rep.best_file, toml);

@@ -106,6 +106,30 @@ TEST(FusionFile, GivenThePaperPresetWhenReadThenThePapersAlgorithmWithTheSiteKep
   EXPECT_EQ(all_fields(q), all_fields(d));
 }
 
+TEST(FusionFile, GivenEveryNumericKeyWhenWrittenAsBestTomlWritesItThenReadBackToTheSameBits) {
+  // GIVEN each number, quantity and vector key of the table at a value off its default
+  for (const FusionKey& k : fusion_keys()) {
+    if (k.kind == FusionKey::Kind::kFlag) continue;
+    Params p{};
+    // (a band's maximum above the defaults' minimum, which stays in the file's set)
+    const bool band_max = std::string(k.name).find("_max") != std::string::npos &&
+                          k.dimension != Dimension::kTime && k.dimension != Dimension::kAngularRate;
+    const float v = (band_max ? 100.1234567f : 0.1234567f) + static_cast<float>(k.min);
+    double values[3] = {v, 2 * v, 3 * v};
+    if (k.kind == FusionKey::Kind::kVector) {
+      *k.vector(p) = fusion::Vec3<float>(v, 2 * v, 3 * v);
+    } else {
+      *k.number(p) = v;
+    }
+    // WHEN its best.toml line (SI unit for a quantity) is read back by the reader
+    const std::string line = fusion_key_toml(k, values);
+    Params back{};
+    read_fusion_file(write_temp("key.toml", "[fusion]\n" + line), back);
+    // THEN the whole set is the same bits
+    EXPECT_EQ(all_fields(back), all_fields(p)) << line;
+  }
+}
+
 TEST(FusionFile, GivenNoFileWhenTheHeaderIsWrittenThenItSetsNothing) {
   const std::string h = fusion_params_header(Params{}, "");
   EXPECT_EQ(h.find(" p."), std::string::npos) << h;

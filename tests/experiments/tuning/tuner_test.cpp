@@ -183,5 +183,29 @@ TEST(Params, GivenLogScaleWhenMappedThenEndsAndMidpointAreTheGeometricOnes) {
   EXPECT_THROW(apply_param(p, "ekf_r0.up", 1.0), std::invalid_argument);
 }
 
+TEST(Params, GivenRobustKeysWhenTunedThenTheyReachTheirFieldsInSiUnits) {
+  // GIVEN keys of fusion_file's table: a number, a quantity, a per-angle vector, and two that
+  // cannot be tuned (a switch, and a name the table does not have)
+  EXPECT_TRUE(is_param_key("mag_gain_ratio"));
+  EXPECT_TRUE(is_param_key("accel_rejection_angle"));
+  EXPECT_TRUE(is_param_key("ekf_q.yaw"));
+  EXPECT_FALSE(is_param_key("rest_bias"));
+  EXPECT_FALSE(is_param_key("kd"));
+  EXPECT_FALSE(is_param_key("kp.roll"));
+  // WHEN values are applied THEN each sets its own field (the angle in rad, as the search runs)
+  fusion::MahonyEkfParams<float> p;
+  apply_param(p, "mag_gain_ratio", 0.3);
+  apply_param(p, "accel_rejection_angle", 0.4);
+  EXPECT_EQ(p.mahony.mag_gain_ratio, 0.3f);
+  EXPECT_EQ(p.mahony.accel_rejection.angle_tol_rad, 0.4f);
+  EXPECT_EQ(get_param(p, "accel_rejection_angle"), static_cast<double>(0.4f));
+  // AND a Mahony key forbids the EKF-only cache, an EKF key does not
+  TuneDefinition mahony_def, ekf_def;
+  mahony_def.params = {ParamSpec{"mag_dip_tol", 0.1, 0.5, false}};
+  ekf_def.params = {ParamSpec{"r_heading_rejected_scale", 1, 100, true}};
+  EXPECT_FALSE(tunes_only_ekf(mahony_def));
+  EXPECT_TRUE(tunes_only_ekf(ekf_def));
+}
+
 }  // namespace
 }  // namespace armtwin::experiments::tuning

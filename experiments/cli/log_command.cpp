@@ -183,7 +183,8 @@ void register_log_commands(CLI::App& app,
     auto json = std::make_shared<std::string>();
     auto* sub = app.add_subcommand(
         "broad",
-        "Score the firmware's fusion and our VQF on the six shipped BROAD trials (real IMU data "
+        "Score the firmware's fusion (robust default and the paper's algorithm), Madgwick and our "
+        "VQF on the six shipped BROAD trials (real IMU data "
         "with optical truth, CC BY 4.0, Laidig et al. 2021) beside the benchmark's reference "
         "figures.");
     sub->add_option("--data", *dir, "Directory with the trials' CSV files")->capture_default_str();
@@ -191,27 +192,48 @@ void register_log_commands(CLI::App& app,
     add(sub, [dir, json] {
       nlohmann::json all;
       std::printf("BROAD trials, RMS error in degrees: total / heading / inclination\n");
-      std::printf("%-6s %-24s %-24s %-24s %-24s %-24s %-24s\n", "trial", "ours: Mahony (default)",
-                  "ours: Mahony-EKF", "ours: Mahony as benchmark", "ref: Mahony .74/.0012",
-                  "ours: VQF", "ref: VQF");
+      // Columns: the firmware's robust default (Mahony alone and with the EKF), the paper's
+      // algorithm, the benchmark's Mahony setting beside its published figure, Madgwick, VQF
+      // beside its published figure.
+      const char* heads[] = {"ours: Mahony (default)", "ours: Mahony-EKF", "ours: paper's M-EKF",
+                             "ours: Mahony as bench.", "ref: Mahony .74/.0012", "ours: Madgwick",
+                             "ours: VQF", "ref: VQF"};
+      constexpr int kColumns = 8;
+      std::printf("%-6s", "trial");
+      for (const char* h : heads) std::printf(" %-24s", h);
+      std::printf("\n");
+      std::vector<RmsSplit> columns[kColumns];
       for (const auto& ref : kBroad) {
         const std::string path = *dir + "/" + ref.file;
         const ImuLog log = read_trial(path);
         const LogScore ours = score_log(log, LogFusionParams{});
+        const LogScore paper = score_log(log, fusion::paperMahonyEkfParams<fusion::Scalar>());
         const LogScore theirs = score_log(log, broad_benchmark_mahony());
-        LogFilter vqf;
+        LogFilter vqf, madgwick;
         vqf.algorithm = LogAlgorithm::kVqf;
+        madgwick.algorithm = LogAlgorithm::kMadgwick;
         const RmsSplit our_vqf = score_log_estimate(log, vqf);
+        const RmsSplit our_madgwick = score_log_estimate(log, madgwick);
+        const RmsSplit row[kColumns] = {ours.before,   ours.after,   paper.after, theirs.before,
+                                        ref.mahony_074, our_madgwick, our_vqf,     ref.vqf};
         const std::string trial = std::string(ref.file).substr(0, 2);
-        std::printf("%-6s %-24s %-24s %-24s %-24s %-24s %-24s\n", trial.c_str(),
-                    fmt(ours.before).c_str(), fmt(ours.after).c_str(), fmt(theirs.before).c_str(),
-                    fmt(ref.mahony_074).c_str(), fmt(our_vqf).c_str(), fmt(ref.vqf).c_str());
+        std::printf("%-6s", trial.c_str());
+        for (int c = 0; c < kColumns; ++c) {
+          std::printf(" %-24s", fmt(row[c]).c_str());
+          columns[c].push_back(row[c]);
+        }
+        std::printf("\n");
         all[ref.file] = {{"default_params", to_json(ours)},
+                         {"paper_algorithm", to_json(paper)},
                          {"mahony_kp0.74_ki0.0012", to_json(theirs)},
+                         {"madgwick", to_json(our_madgwick)},
                          {"vqf", to_json(our_vqf)},
                          {"reference_mahony_kp0.74_ki0.0012", to_json(ref.mahony_074)},
                          {"reference_vqf", to_json(ref.vqf)}};
       }
+      std::printf("%-6s", "mean");
+      for (int c = 0; c < kColumns; ++c) std::printf(" %-24s", fmt(mean_of(columns[c])).c_str());
+      std::printf("\n");
       if (!json->empty()) sim::io::write_file_atomically(*json, all.dump(2) + "\n");
       return 0;
     });

@@ -1,5 +1,6 @@
 // Gates files, their errors, the table and the exit codes of `armtwin gates`, on a short run.
 #include "experiments/gates/gates.hpp"
+#include "tests/support/test_files.hpp"
 
 #include "experiments/cli/tune_command.hpp"
 #include "experiments/scenario/scenario.hpp"
@@ -16,19 +17,12 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// One directory per test: ctest runs the tests of this file in parallel processes.
 std::string dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto d = std::filesystem::temp_directory_path() / "armtwin_gates_test" /
-                 (std::string(info->test_suite_name()) + "." + info->name());
-  std::filesystem::create_directories(d);
-  return d.string();
+  return ::armtwin::test::test_dir("gates_test").string();
 }
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string p = dir() + "/" + name;
-  std::ofstream(p) << text;
-  return p;
+  return ::armtwin::test::write_test_file("gates_test", name, text);
 }
 
 // 2.6 s at rest; scored after the level start.

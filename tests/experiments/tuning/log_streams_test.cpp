@@ -2,6 +2,7 @@
 // trial, their errors (file, line, key), and a tune whose log scores are score_log's, the code
 // `armtwin log` runs, computed here directly from the written best.toml.
 #include "experiments/tuning/log_streams.hpp"
+#include "tests/support/test_files.hpp"
 
 #include "experiments/recordings/log_run.hpp"
 #include "experiments/scenario/toml_reader.hpp"
@@ -18,26 +19,16 @@
 namespace armtwin::experiments::tuning {
 namespace {
 
-// One directory per test: ctest runs the tests of this file in parallel processes.
 std::string dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto d = std::filesystem::temp_directory_path() / "armtwin_log_streams_test" /
-                 (std::string(info->test_suite_name()) + "." + info->name());
-  std::filesystem::create_directories(d);
-  return d.string();
+  return ::armtwin::test::test_dir("log_streams_test").string();
 }
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string p = dir() + "/" + name;
-  std::ofstream(p) << text;
-  return p;
+  return ::armtwin::test::write_test_file("log_streams_test", name, text);
 }
 
 std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return ::armtwin::test::read_test_file(p);
 }
 
 // The header and the first `rows` rows of shipped trial 02 (its reference and movement flag

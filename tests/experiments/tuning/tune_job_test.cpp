@@ -1,6 +1,7 @@
 // The whole tuning job on a short recorded scenario: shards merged give exactly the unsharded
 // files, a rerun resumes from the journal, and best.toml is a [fusion] table the runner reads.
 #include "experiments/tuning/tuner.hpp"
+#include "tests/support/test_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,24 +14,15 @@ namespace {
 
 // One directory per test: ctest runs the tests of this file in parallel processes.
 std::string dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto d = std::filesystem::temp_directory_path() / "armtwin_tune_job_test" /
-                 (std::string(info->test_suite_name()) + "." + info->name());
-  return d.string();
+  return ::armtwin::test::test_dir("tune_job_test").string();
 }
 
 std::string write(const std::string& name, const std::string& text) {
-  std::filesystem::create_directories(dir());
-  const std::string p = dir() + "/" + name;
-  std::ofstream(p) << text;
-  return p;
+  return ::armtwin::test::write_test_file("tune_job_test", name, text);
 }
 
 std::string slurp(const std::string& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return ::armtwin::test::read_test_file(p);
 }
 
 TuneDefinition definition() {

@@ -1,6 +1,7 @@
 // The search on constructed problems whose optimum is known in closed form; reproducibility,
 // resuming from the journal, and shards merging to the unsharded result.
 #include "experiments/tuning/tuner.hpp"
+#include "tests/support/test_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -46,13 +47,8 @@ SearchConfig config() {
   return c;
 }
 
-// One directory per test: ctest runs the tests of this file in parallel processes.
 std::string temp_path(const std::string& name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() / "armtwin_tuning_test" /
-                   (std::string(info->test_suite_name()) + "." + info->name());
-  std::filesystem::create_directories(dir);
-  const auto p = dir / name;
+  const auto p = ::armtwin::test::test_dir("tuning_test") / name;
   std::filesystem::remove(p);
   return p.string();
 }

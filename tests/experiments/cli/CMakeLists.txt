@@ -92,3 +92,24 @@ foreach(bad "--kp;nan" "--kp;-5" "--ki;inf")
   set_tests_properties("Cli.GivenLogWithGain${opt}${val}ThenExit2NamingIt" PROPERTIES
                        LABELS "experiments;cli")
 endforeach()
+
+# armtwin broad: every filter side by side on the six trials; the JSON holds each trial's robust
+# default, the paper's algorithm, Madgwick and VQF, and the paper's algorithm fails trial 15
+# (77 deg, docs/fusion.md) where the robust default stays under 10 deg.
+set(broad_json ${CMAKE_CURRENT_BINARY_DIR}/broad.json)
+add_test(NAME Cli.GivenTheShippedTrialsWhenBroadRunsThenEveryFilterIsScoredSideBySide
+         COMMAND sh -c "set -e; \"$0\" broad --data \"$1\" --json \"$2\" | tee \"$2.txt\"; grep -q '^mean ' \"$2.txt\"; /usr/bin/python3 -c 'import json,sys; j=json.load(open(sys.argv[1])); assert len(j) == 6; t=j[\"15_undisturbed_fast_translation_A.csv\"]; assert t[\"paper_algorithm\"][\"after_correction_mahony_ekf\"][\"total_rms_deg\"] > 50; assert t[\"default_params\"][\"after_correction_mahony_ekf\"][\"total_rms_deg\"] < 10; assert all(k in v for v in j.values() for k in (\"madgwick\", \"vqf\", \"paper_algorithm\"))' \"$2\""
+                 $<TARGET_FILE:armtwin> ${CMAKE_BINARY_DIR}/data/broad ${broad_json}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Cli.GivenTheShippedTrialsWhenBroadRunsThenEveryFilterIsScoredSideBySide PROPERTIES
+                     LABELS "experiments;cli")
+
+# A fusion file no filter can run with: exit 2 naming the file, line and key, before any log runs.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_fusion.toml "[fusion]\nkp = 0.5\nmag_dip_tol = \"-3 deg\"\n")
+add_test(NAME Cli.GivenLogWithANegativeToleranceInItsFusionFileThenExit2NamingFileLineAndKey
+         COMMAND sh -c "out=$(\"$0\" log \"$1\" --fusion \"$2\" 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -q -- \"bad_fusion.toml:3:15: key 'fusion.mag_dip_tol': must be above 0\""
+                 $<TARGET_FILE:armtwin> ${CMAKE_BINARY_DIR}/data/broad/02_undisturbed_slow_rotation_B.csv
+                 ${CMAKE_CURRENT_BINARY_DIR}/bad_fusion.toml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Cli.GivenLogWithANegativeToleranceInItsFusionFileThenExit2NamingFileLineAndKey PROPERTIES
+                     LABELS "experiments;cli")

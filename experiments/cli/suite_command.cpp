@@ -9,7 +9,7 @@ int run_suite_and_print(const suite::SuiteOptions& options) {
   try {
     const suite::SuiteResult r = suite::run_suite(options);
     std::printf("suite: %zu runs, %.1f s (runs %.1f s, plots %.1f s, stills %.1f s)\n",
-                r.runs.size(), r.wall_s, r.runs_s, r.plots_s, r.stills_s);
+                r.runs.size() + r.algorithm_runs.size(), r.wall_s, r.runs_s, r.plots_s, r.stills_s);
     for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
     std::printf("wrote %s (tables: %s/tables/tables.md, figures: %s)\n", r.report_html.c_str(),
                 r.out_dir.c_str(), r.summary_json.c_str());
@@ -30,6 +30,11 @@ void register_suite_command(CLI::App& app,
       "its values beside ours, PNG plots and an HTML report (<out>/index.html).");
   sub->add_option("--experiments", o->experiments,
                   "Comma-separated experiment ids (default: all of the suite file)")
+      ->delimiter(',');
+  sub->add_option("--algorithms", o->algorithms,
+                  "Also run the chosen experiments with each of these filters and tabulate them "
+                  "side by side: comma-separated mahony_ekf, paper, mahony, madgwick, vqf "
+                  "(default: the suite file's [suite] algorithms; none: no comparison)")
       ->delimiter(',');
   sub->add_option("--seeds", o->seeds, "Monte Carlo draws per run (default: the suite file's)")
       ->check(CLI::PositiveNumber);

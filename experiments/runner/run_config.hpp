@@ -21,6 +21,10 @@ struct RunConfig {
 //             ekf_q (rad^2/s, three numbers), ekf_r0 (rad^2), r_accel_gain, r_accel_deadzone,
 //             calibration (static period, time), level_calibration (the node lies level at
 //             power-up: its horizontal specific force is taken as accelerometer offset);
+//             algorithm ("mahony_ekf", "mahony", "madgwick", "vqf": the filter the nodes run;
+//             declination and use_magnetometer hold for each), madgwick_beta (angular rate),
+//             madgwick_zeta (rad/s^2), vqf_tau_acc, vqf_tau_mag (times),
+//             vqf_motion_bias_estimation, vqf_rest_bias_estimation, vqf_mag_disturbance_rejection;
 //   [scoring]: window = ["10 s", "15 s"], settle_band (angle).
 RunConfig load_run_config(const Scenario& sc);
 

@@ -162,6 +162,7 @@ nlohmann::json RunResult::to_json() const {
   nlohmann::json j;
   j["scenario"] = name;
   j["seed"] = seed;
+  j["algorithm"] = algorithm;
   j["duration_s"] = duration_s;
   j["scored_samples"] = scored_samples;
   j["window_s"] = {std::isfinite(window.t_begin_s) ? window.t_begin_s : 0.0,
@@ -220,6 +221,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   RunResult r;
   r.name = sc.name;
   r.seed = sc.seed;
+  r.algorithm = firmware::node::fusion_algorithm_name(rc.system.node[0].firmware.algorithm);
   r.window = rc.window;
   const auto& names = gen.joint_names();
   auto index_of = [&](const char* j) {

@@ -15,7 +15,8 @@
 
 namespace armtwin::experiments {
 
-enum Method { kBefore = 0, kAfter = 1 };  // Mahony alone; Mahony-EKF
+// Mahony alone; Mahony-EKF (another [fusion] algorithm: its estimate in both).
+enum Method { kBefore = 0, kAfter = 1 };
 inline constexpr const char* kMethodKeys[2] = {"before", "after"};
 inline constexpr const char* kNodeKeys[2] = {"upper_arm", "forearm"};
 inline constexpr const char* kAngleKeys[3] = {"roll", "pitch", "yaw"};
@@ -39,6 +40,9 @@ struct RigMove {
 struct RunResult {
   std::string name;
   uint64_t seed = 0;
+  // The filter both nodes ran ([fusion] algorithm): with "mahony_ekf" before/after are Mahony
+  // and the Mahony-EKF, with any other both methods hold that filter's estimate.
+  std::string algorithm = "mahony_ekf";
   double duration_s = 0.0;
   int64_t scored_samples = 0;
   Window window;

@@ -272,6 +272,19 @@ bool same_shared_setup(const fusion::MahonyEkfParams<float>& a,
 }
 
 SensorStream record_stream(const Scenario& sc, const RunConfig& rc) {
+  // The stream holds the Mahony-EKF's parameters and state only: tuning it for a scenario that
+  // runs another filter would tune the wrong one.
+  for (const auto& n : rc.system.node) {
+    if (n.firmware.algorithm == firmware::node::FusionAlgorithm::kMahonyEkf) continue;
+    const toml::node* key = sc.source.at_path("fusion.algorithm").node();
+    const int line = key ? static_cast<int>(key->source().begin.line) : 0;
+    const int column = key ? static_cast<int>(key->source().begin.column) : 0;
+    throw ScenarioError(sc.path, line, column, "fusion.algorithm",
+                        "scenario '" + sc.name + "' runs " +
+                            firmware::node::fusion_algorithm_name(n.firmware.algorithm) +
+                            ", but a sensor stream (armtwin tune) records and replays only the "
+                            "Mahony-EKF (algorithm = \"mahony_ekf\")");
+  }
   sim::TruthGenerator gen(sc.truth);
   firmware::host::SimulatedSystem system(rc.system);
   SensorStream out;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <utility>
 
 namespace armtwin::experiments {
 namespace {
@@ -347,11 +348,13 @@ sim::world::DisturbanceParams read_disturbances(const toml::table& table, TableR
   return p;
 }
 
-Scenario read(const toml::table& root_table, const std::string& path) {
+Scenario read(toml::table root_table, const std::string& path) {
   Scenario sc;
   sc.path = path;
-  sc.source = root_table;
-  TableReader root(root_table, path, "");
+  // Moved, not copied: a copied toml++ node drops its source position, and the later stages'
+  // errors name the line of a key in sc.source.
+  sc.source = std::move(root_table);
+  TableReader root(sc.source, path, "");
   const std::filesystem::path base = std::filesystem::path(path).parent_path();
 
   auto meta = root.sub("scenario");
@@ -421,7 +424,7 @@ Scenario read(const toml::table& root_table, const std::string& path) {
     motion->fail("", e.what());
   }
   if (auto d = root.sub("disturbances"))
-    sc.disturbances = read_disturbances(*root_table["disturbances"].as_table(), *d);
+    sc.disturbances = read_disturbances(*sc.source["disturbances"].as_table(), *d);
   // The stages after the truth (sensors, fusion, scoring) read their own tables; until then they
   // are accepted here and checked by their loaders.
   for (const char* later : {"sensors", "fusion", "scoring"}) (void)root.sub(later);
@@ -440,7 +443,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& path) {
                         static_cast<int>(e.source().begin.column), "",
                         std::string(e.description()));
   }
-  return read(t, path);
+  return read(std::move(t), path);
 }
 
 Scenario load_scenario(const std::string& path) {

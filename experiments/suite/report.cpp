@@ -138,6 +138,12 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       exp_series_plots[k].push_back(stem + "_errors.png");
     }
   }
+  if (in.algorithms) {
+    const Table& t = *in.algorithms;
+    sim::io::write_file_atomically(out + "/tables/" + t.id + ".md", t.markdown());
+    sim::io::write_file_atomically(out + "/tables/" + t.id + ".csv", t.csv());
+    all_md += "## " + t.title + "\n\n" + t.markdown() + "\n";
+  }
   sim::io::write_file_atomically(out + "/tables/tables.md", all_md);
 
   const auto t_plots = std::chrono::steady_clock::now();
@@ -213,6 +219,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     h << "<li><a href=\"#" << html_escape(e.id) << "\">" << html_escape(e.title)
       << "</a>: " << html_escape(tabs[k].headline) << "</li>\n";
   }
+  if (in.algorithms) h << "<li><a href=\"#algorithms\">Algorithms side by side</a></li>\n";
   if (!notes.empty()) h << "<li><a href=\"#notes\">Notes and gaps</a></li>\n";
   h << "</ul>\n";
   for (size_t k = 0; k < tabs.size(); ++k) {
@@ -269,6 +276,29 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
                               {"seed_index", r.seed_index},
                               {"seed", r.seed}});
     summary["experiments"].push_back(ej);
+  }
+  if (in.algorithms) {
+    const Table& t = *in.algorithms;
+    h << "<h2 id=\"algorithms\">Algorithms side by side</h2>\n" << t.html();
+    nlohmann::json aj;
+    aj["table"] = t.json();
+    aj["runs"] = nlohmann::json::array();
+    h << "<details><summary>Runs</summary><ul>\n";
+    if (in.algorithm_runs)
+      for (const auto& r : *in.algorithm_runs) {
+        const Experiment& e = def.experiments[r.experiment];
+        h << "<li><code>" << html_escape(r.dir) << "</code> (seed " << r.seed << "): <a href=\""
+          << html_escape(r.dir) << "/scenario.toml\">scenario.toml</a>, <a href=\""
+          << html_escape(r.dir) << "/metrics.json\">metrics.json</a></li>\n";
+        aj["runs"].push_back({{"dir", r.dir},
+                              {"algorithm", r.algorithm},
+                              {"experiment", e.id},
+                              {"point", e.points[r.point].label},
+                              {"seed_index", r.seed_index},
+                              {"seed", r.seed}});
+      }
+    h << "</ul></details>\n";
+    summary["algorithms"] = aj;
   }
   if (!notes.empty()) {
     h << "<h2 id=\"notes\">Notes and gaps</h2>\n<ul>\n";

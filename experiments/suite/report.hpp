@@ -25,6 +25,8 @@ struct ReportInputs {
   std::vector<size_t> chosen;  // experiment indices, in order
   const std::vector<RunRecord>* runs = nullptr;
   const std::vector<ExperimentTables>* tables = nullptr;  // one per chosen experiment
+  const Table* algorithms = nullptr;  // the side-by-side table (algorithm_table), if any
+  const std::vector<RunRecord>* algorithm_runs = nullptr;  // its runs
   std::string out_dir, revision, python;
   int seeds = 1;
   int plot_processes = 2;      // python processes drawing in parallel

@@ -51,10 +51,22 @@ struct Experiment {
   std::array<std::array<std::vector<double>, 3>, 2> paper;
 };
 
+// The filters a side-by-side comparison can run: the [fusion] algorithm names, and "paper", the
+// Mahony-EKF with preset = "paper" (fusion::paperMahonyEkfParams, keeping the scenario's
+// declination and magnetometer switch).
+inline const std::vector<std::string>& comparable_algorithms() {
+  static const std::vector<std::string> names = {"mahony_ekf", "paper", "mahony", "madgwick",
+                                                 "vqf"};
+  return names;
+}
+
 struct SuiteDefinition {
   std::string path;
   int seeds = 5, short_seeds = 2;
   double still_time_s = -1.0;  // < 0: the end of the run
+  // [suite] algorithms: each chosen experiment's scenarios run again once per name (see
+  // comparable_algorithms) for the side-by-side table; empty: no comparison.
+  std::vector<std::string> algorithms;
   std::vector<Experiment> experiments;
 };
 
@@ -76,11 +88,16 @@ struct SuiteOptions {
   bool stills = true;  // one render per experiment (sim/render)
   std::string python = "python3";
   std::string revision;  // empty: project_revision()
+  // Side by side: these algorithms instead of the definition's [suite] algorithms (empty: the
+  // definition's; {"none"}: no comparison).
+  std::vector<std::string> algorithms;
 };
 
 // One generated run and its scores.
 struct RunRecord {
   size_t experiment = 0, point = 0;
+  std::string algorithm;  // a comparison run's algorithm; empty: the scenario's own (the paper's
+                          // tables)
   int seed_index = 0;
   uint64_t seed = 0;
   std::string dir;  // relative to the output directory
@@ -91,12 +108,13 @@ struct RunRecord {
 
 struct SuiteResult {
   std::string out_dir;
-  std::string report_html;   // <out>/index.html
-  std::string summary_json;  // <out>/summary.json
-  std::vector<RunRecord> runs;
-  nlohmann::json summary;          // what summary.json holds (no wall times: deterministic)
-  std::vector<std::string> notes;  // gaps and warnings, also in the report
-  double wall_s = 0.0;             // the whole suite
+  std::string report_html;                // <out>/index.html
+  std::string summary_json;               // <out>/summary.json
+  std::vector<RunRecord> runs;            // the scenarios as defined (the paper's tables)
+  std::vector<RunRecord> algorithm_runs;  // the side-by-side runs, one set per algorithm
+  nlohmann::json summary;                 // what summary.json holds (no wall times: deterministic)
+  std::vector<std::string> notes;         // gaps and warnings, also in the report
+  double wall_s = 0.0;                    // the whole suite
   double runs_s = 0.0, plots_s = 0.0, stills_s = 0.0;  // its stages
 };
 
@@ -105,8 +123,10 @@ struct SuiteResult {
 SuiteResult run_suite(const SuiteOptions& options);
 
 // The scenario TOML text of one run (base file + overrides + seed), as written into its
-// directory. Exposed for tests.
+// directory; a non-empty `algorithm` (one of comparable_algorithms()) then sets [fusion]
+// algorithm (and preset = "paper" for "paper"). Exposed for tests.
 std::string generate_scenario_text(const SuiteDefinition& def, size_t experiment, size_t point,
-                                   int seed_index, bool short_run);
+                                   int seed_index, bool short_run,
+                                   const std::string& algorithm = "");
 
 }  // namespace armtwin::experiments::suite

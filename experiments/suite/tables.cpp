@@ -597,4 +597,45 @@ ExperimentTables make_tables(const SuiteDefinition& def, size_t ei,
   return out;
 }
 
+Table algorithm_table(const SuiteDefinition& def, const std::vector<size_t>& chosen,
+                      const std::vector<std::string>& algorithms,
+                      const std::vector<RunRecord>& runs) {
+  Table t;
+  t.id = "algorithms";
+  t.title = "Algorithms side by side: RMS attitude error [deg]";
+  t.caption =
+      "The same scenarios and seeds run with each filter on both nodes ([fusion] algorithm; "
+      "paper = the Mahony-EKF with preset \"paper\"). RMS over the scoring window of the "
+      "estimate after correction (the Mahony-EKF's EKF output; any other filter's own "
+      "estimate): total rotation error and its heading and inclination parts (BROAD split).";
+  t.columns = {"experiment", "point", "algorithm"};
+  const char* parts[3] = {"total", "heading", "inclination"};
+  for (int n = 0; n < 2; ++n)
+    for (const char* p : parts) t.columns.push_back(std::string(node_name(n)) + " " + p);
+  for (size_t ei : chosen) {
+    const Experiment& e = def.experiments[ei];
+    for (size_t pi = 0; pi < e.points.size(); ++pi)
+      for (const std::string& a : algorithms) {
+        std::vector<const RunRecord*> rs;
+        for (const auto& r : runs)
+          if (r.experiment == ei && r.point == pi && r.algorithm == a) rs.push_back(&r);
+        std::vector<Cell> row = {Cell::of_text(e.title), Cell::of_text(e.points[pi].label),
+                                 Cell::of_text(a)};
+        for (int n = 0; n < 2; ++n) {
+          const auto& at = [n](const RunRecord& r) -> const NodeScore& {
+            return r.result.node[n][kAfter];
+          };
+          row.push_back(Cell::of_values(
+              collect(rs, [&](const RunRecord& r) { return at(r).total.rms() * kRadToDeg; })));
+          row.push_back(Cell::of_values(
+              collect(rs, [&](const RunRecord& r) { return at(r).heading.rms() * kRadToDeg; })));
+          row.push_back(Cell::of_values(collect(
+              rs, [&](const RunRecord& r) { return at(r).inclination.rms() * kRadToDeg; })));
+        }
+        t.rows.push_back(std::move(row));
+      }
+  }
+  return t;
+}
+
 }  // namespace armtwin::experiments::suite

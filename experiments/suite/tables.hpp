@@ -66,6 +66,13 @@ struct ExperimentTables {
 ExperimentTables make_tables(const SuiteDefinition& def, size_t experiment,
                              const std::vector<RunRecord>& runs, std::vector<std::string>& notes);
 
+// The side-by-side table: one row per chosen experiment point and algorithm (in the order of
+// `algorithms`), the RMS total, heading and inclination errors of the estimate after correction
+// (the chosen filter's) per node, mean ± std over the seeds [deg]. `runs`: the comparison runs.
+Table algorithm_table(const SuiteDefinition& def, const std::vector<size_t>& chosen,
+                      const std::vector<std::string>& algorithms,
+                      const std::vector<RunRecord>& runs);
+
 std::string html_escape(const std::string& s);
 
 }  // namespace armtwin::experiments::suite

@@ -8,16 +8,34 @@ NodeCore::NodeCore(hal::Spi& spi, hal::I2c& i2c, hal::Clock& clock, const NodePa
     : params_(params),
       imu_(spi, clock, params.imu),
       mag_(i2c, clock, params.mag),
-      fusion_(params.fusion, params.dt_s) {}
+      fusion_(params.fusion, params.dt_s),
+      mahony_(params.fusion.mahony, params.dt_s),
+      madgwick_(params.madgwick, params.dt_s),
+      vqf_(params.vqf, params.dt_s, magnetometer_period_s(params)) {
+  out_.algorithm = params.algorithm;
+}
+
+void NodeCore::setup_filters(bool use_mag) {
+  auto p = params_.fusion;
+  auto g = params_.madgwick;
+  auto v = params_.vqf;
+  if (!use_mag) {
+    p.mahony.use_magnetometer = false;
+    g.use_magnetometer = false;
+    v.use_magnetometer = false;
+  }
+  fusion_.setup(p, params_.dt_s);
+  mahony_.setup(p.mahony, params_.dt_s);
+  madgwick_.setup(g, params_.dt_s);
+  vqf_.setup(v, params_.dt_s, magnetometer_period_s(params_));
+}
 
 Status NodeCore::power_up() {
   imu_status_ = imu_.init();
   mag_status_ = mag_.init();
   if (mag_status_ != Status::kOk) {
-    // Never silently use a missing or wrong magnetometer: run 6-axis.
-    auto p = params_.fusion;
-    p.mahony.use_magnetometer = false;
-    fusion_.setup(p, params_.dt_s);
+    // Never silently use a missing or wrong magnetometer: whichever filter runs, 6-axis.
+    setup_filters(false);
   }
   calib_n_ = 0;
   calib_mag_n_ = 0;
@@ -62,6 +80,11 @@ void NodeCore::update() {
     sample_.omega_S[i] = imu_raw_.omega_S[i] - gyro_bias_[i];
     sample_.f_S[i] = imu_raw_.f_S[i] - accel_offset_[i];
   }
+  // The other filters out of line, so the Mahony-EKF's path stays as it is.
+  if (params_.algorithm != FusionAlgorithm::kMahonyEkf) {
+    update_other_filter();
+    return;
+  }
   using V = fusion::Vec3<Real>;
   fusion_.update(V(sample_.omega_S[0], sample_.omega_S[1], sample_.omega_S[2]),
                  V(sample_.f_S[0], sample_.f_S[1], sample_.f_S[2]),
@@ -80,6 +103,53 @@ void NodeCore::update() {
   out_.q_mahony_WS[2] = q.y;
   out_.q_mahony_WS[3] = q.z;
   out_.mag_used = fusion_.mahony().lastMagUsed();
+  out_.updated = true;
+}
+
+void NodeCore::update_other_filter() {
+  using V = fusion::Vec3<Real>;
+  const V omega_S(sample_.omega_S[0], sample_.omega_S[1], sample_.omega_S[2]);
+  const V f_S(sample_.f_S[0], sample_.f_S[1], sample_.f_S[2]);
+  const V m_S(sample_.m_S[0], sample_.m_S[1], sample_.m_S[2]);
+  switch (params_.algorithm) {
+    case FusionAlgorithm::kMahonyEkf:
+      return;  // update() runs it
+    case FusionAlgorithm::kMahony: {
+      mahony_.update(omega_S, f_S, m_S, params_.dt_s, sample_.m_fresh);
+      const auto e = mahony_.euler();
+      set_output(e, e, mahony_.quat_WS(), mahony_.lastMagUsed());
+      return;
+    }
+    case FusionAlgorithm::kMadgwick: {
+      madgwick_.update(omega_S, f_S, m_S, params_.dt_s, sample_.m_fresh);
+      const auto e = madgwick_.euler();
+      set_output(e, e, madgwick_.quat_WS(), madgwick_.lastMagUsed());
+      return;
+    }
+    case FusionAlgorithm::kVqf: {
+      vqf_.update(omega_S, f_S, m_S, params_.dt_s, sample_.m_fresh);
+      const auto q = vqf_.quat_WS();
+      const auto e = fusion::toEuler(q);
+      set_output(e, e, q, sample_.m_fresh && vqf_.params().use_magnetometer);
+      return;
+    }
+  }
+}
+
+void NodeCore::set_output(const fusion::EulerAngles<Real>& before,
+                          const fusion::EulerAngles<Real>& after, const fusion::Quat<Real>& q_WS,
+                          bool mag_used) {
+  out_.rpy_mahony[0] = before.roll_rad;
+  out_.rpy_mahony[1] = before.pitch_rad;
+  out_.rpy_mahony[2] = before.yaw_rad;
+  out_.rpy_ekf[0] = after.roll_rad;
+  out_.rpy_ekf[1] = after.pitch_rad;
+  out_.rpy_ekf[2] = after.yaw_rad;
+  out_.q_mahony_WS[0] = q_WS.w;
+  out_.q_mahony_WS[1] = q_WS.x;
+  out_.q_mahony_WS[2] = q_WS.y;
+  out_.q_mahony_WS[3] = q_WS.z;
+  out_.mag_used = mag_used;
   out_.updated = true;
 }
 
@@ -104,8 +174,27 @@ void NodeCore::finish_calibration() {
   }
   // Level start: the first fusion update with the static means initialises Mahony's attitude
   // from gravity and the field (yaw = 0 without a magnetometer) and the EKF from Mahony.
-  fusion_.reset();
-  fusion_.update(fusion::Vec3<Real>::Zero(), f_mean, m_mean, params_.dt_s, calib_mag_n_ > 0);
+  // Madgwick initialises the same way; VQF starts its low-pass filters on these means.
+  const auto zero = fusion::Vec3<Real>::Zero();
+  const bool m_have = calib_mag_n_ > 0;
+  switch (params_.algorithm) {
+    case FusionAlgorithm::kMahonyEkf:
+      fusion_.reset();
+      fusion_.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+      break;
+    case FusionAlgorithm::kMahony:
+      mahony_.reset();
+      mahony_.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+      break;
+    case FusionAlgorithm::kMadgwick:
+      madgwick_.reset();
+      madgwick_.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+      break;
+    case FusionAlgorithm::kVqf:
+      vqf_.reset();
+      vqf_.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+      break;
+  }
   phase_ = NodePhase::kRunning;
 }
 

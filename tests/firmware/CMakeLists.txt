@@ -13,6 +13,11 @@ if(ARMTWIN_FIRMWARE_HAS_NODE)
                    SOURCES node/joint_angles_test.cpp
                    LIBS armtwin::firmware)
 endif()
+if(TARGET armtwin::firmware_host AND ARMTWIN_FIRMWARE_HAS_NODE)
+  armtwin_add_test(NAME firmware_node_core_test
+                   SOURCES node/node_core_test.cpp
+                   LIBS armtwin::firmware_host)
+endif()
 if(TARGET armtwin::firmware_host)
   armtwin_add_test(NAME firmware_system_test
                    SOURCES ports/host/simulated_system_test.cpp

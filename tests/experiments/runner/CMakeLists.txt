@@ -4,3 +4,6 @@ armtwin_add_test(NAME experiments_runner_test
 armtwin_add_test(NAME experiments_runner_disturbances_test
   SOURCES runner_disturbances_test.cpp
   LIBS armtwin::experiments_runner)
+armtwin_add_test(NAME experiments_runner_algorithm_test
+  SOURCES run_algorithm_test.cpp
+  LIBS armtwin::experiments_runner armtwin::experiments_tuning)

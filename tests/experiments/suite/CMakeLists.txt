@@ -9,3 +9,8 @@ armtwin_add_test(NAME experiments_suite_test
 target_compile_definitions(experiments_suite_test PRIVATE
   ARMTWIN_SUITE_DRIVER="$<TARGET_FILE:suite_driver>")
 add_dependencies(experiments_suite_test suite_driver)
+
+armtwin_add_test(NAME experiments_suite_algorithms_test
+  SOURCES suite_algorithms_test.cpp
+  LIBS armtwin::experiments_suite
+  LABELS experiments)

@@ -22,12 +22,12 @@ struct LogOptions {
   bool no_mag = false, quiet = false;
 };
 
-// The Mahony-EKF's parameters: the defaults, then --fusion's [fusion] table, then --kp / --ki
-// where given on the command line.
+// The filter and its parameters: the defaults, then --fusion's [fusion] table (which may choose
+// the algorithm), then --algorithm, --kp and --ki where given on the command line.
 LogFilter filter_from(const LogOptions& o, const CLI::App& sub) {
   LogFilter f;
-  f.algorithm = parse_algorithm(o.algorithm);
-  if (!o.fusion.empty()) tuning::read_fusion_file(o.fusion, f.mahony_ekf);
+  if (!o.fusion.empty()) tuning::read_filter_file(o.fusion, f);
+  if (o.fusion.empty() || sub.count("--algorithm") > 0) f.algorithm = parse_algorithm(o.algorithm);
   if (sub.count("--kp") > 0) f.mahony_ekf.mahony.kp = static_cast<fusion::Scalar>(o.kp);
   if (sub.count("--ki") > 0) f.mahony_ekf.mahony.ki = static_cast<fusion::Scalar>(o.ki);
   if (!(f.mahony_ekf.mahony.kp >= 0.0f) || !std::isfinite(f.mahony_ekf.mahony.kp))
@@ -126,7 +126,8 @@ void register_log_commands(CLI::App& app,
                     "mahony_ekf (the firmware's output), mahony (before the EKF), madgwick or vqf")
         ->capture_default_str();
     sub->add_option("--fusion", o->fusion,
-                    "A [fusion] table (best.toml, a scenario's keys) for the Mahony-EKF's gains");
+                    "A [fusion] table (best.toml, a scenario's keys): the algorithm and the "
+                    "filters' parameters (docs/fusion.md)");
     sub->add_option("--kp", o->kp, "Mahony proportional gain [rad/s per unit error]")
         ->capture_default_str();
     sub->add_option("--ki", o->ki, "Mahony integral gain [rad/s^2 per unit error]")

@@ -231,7 +231,7 @@ std::vector<FilterSetting> table_filters(const std::string& tuned_file) {
   f.push_back({"firmware_defaults", "firmware defaults (Mahony-EKF)", LogFilter{}});
   if (!tuned_file.empty()) {
     LogFilter tuned;
-    tuning::read_fusion_file(tuned_file, tuned.mahony_ekf);
+    tuning::read_filter_file(tuned_file, tuned);  // any filter: the file may set `algorithm`
     f.push_back({"tuned", "tuned: " + fs::path(tuned_file).filename().string(), tuned});
   }
   LogFilter vqf;

@@ -95,25 +95,15 @@ RmsSplit score_rows(const ImuLog& log, Filter& filter, Started started, double d
 }  // namespace
 
 const char* algorithm_name(LogAlgorithm a) {
-  switch (a) {
-    case LogAlgorithm::kMahonyEkf:
-      return "mahony_ekf";
-    case LogAlgorithm::kMahony:
-      return "mahony";
-    case LogAlgorithm::kMadgwick:
-      return "madgwick";
-    case LogAlgorithm::kVqf:
-      return "vqf";
-  }
-  return "mahony_ekf";
+  return fusion::algorithmName(a);
 }
 
 LogAlgorithm parse_algorithm(const std::string& name) {
-  for (LogAlgorithm a : {LogAlgorithm::kMahonyEkf, LogAlgorithm::kMahony, LogAlgorithm::kMadgwick,
-                         LogAlgorithm::kVqf})
-    if (name == algorithm_name(a)) return a;
-  throw std::runtime_error("algorithm '" + name +
-                           "': expected mahony_ekf, mahony, madgwick or vqf");
+  LogAlgorithm a = LogAlgorithm::kMahonyEkf;
+  if (!fusion::parseAlgorithm(name.c_str(), a))
+    throw std::runtime_error("algorithm '" + name +
+                             "': expected mahony_ekf, mahony, madgwick or vqf");
+  return a;
 }
 
 RmsSplit score_log_estimate(const ImuLog& log, const LogFilter& filter, LogTrace* trace) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "experiments/recordings/imu_log.hpp"
+#include "fusion/algorithm.hpp"
 #include "fusion/madgwick.hpp"
 #include "fusion/mahony_ekf.hpp"
 #include "fusion/vqf.hpp"
@@ -50,18 +51,13 @@ LogScore score_log(const ImuLog& log, const LogFusionParams& params, LogTrace* t
                    const std::string& series_csv = "");
 
 // Any filter of fusion/ on a log: the firmware's Mahony-EKF (after the EKF), its Mahony alone
-// (before the EKF), Madgwick or VQF, each with its own parameters.
-enum class LogAlgorithm { kMahonyEkf, kMahony, kMadgwick, kVqf };
+// (before the EKF), Madgwick or VQF, each with its own parameters (fusion/algorithm.hpp).
+using LogAlgorithm = fusion::Algorithm;
 const char* algorithm_name(LogAlgorithm a);  // "mahony_ekf", "mahony", "madgwick", "vqf"
 // The algorithm of a name; throws naming the accepted ones.
 LogAlgorithm parse_algorithm(const std::string& name);
 
-struct LogFilter {
-  LogAlgorithm algorithm = LogAlgorithm::kMahonyEkf;
-  LogFusionParams mahony_ekf{};  // kMahonyEkf and kMahony
-  fusion::MadgwickParams<fusion::Scalar> madgwick{};
-  fusion::VqfParams<fusion::Scalar> vqf{};
-};
+using LogFilter = fusion::FilterSettings<fusion::Scalar>;
 
 // The chosen filter's own output over the log, run and scored as score_log runs and scores the
 // Mahony-EKF (the same rows, steps and rule); `trace` as in score_log, the estimate's errors in

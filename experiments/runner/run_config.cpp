@@ -14,50 +14,6 @@ namespace {
 
 constexpr const char* kNodeKeys[2] = {"upper_arm", "forearm"};
 
-using firmware::node::FusionAlgorithm;
-
-constexpr FusionAlgorithm kAlgorithms[] = {FusionAlgorithm::kMahonyEkf, FusionAlgorithm::kMahony,
-                                           FusionAlgorithm::kMadgwick, FusionAlgorithm::kVqf};
-
-// The [fusion] keys beyond the Mahony-EKF's: which filter runs and the other filters' own
-// parameters. The site's declination and the magnetometer switch, already read into the
-// Mahony-EKF's parameters, hold for every filter.
-void read_filter_choice(TableReader& f, firmware::node::NodeParams& fw) {
-  if (f.has("algorithm")) {
-    std::vector<std::string> names;
-    for (FusionAlgorithm a : kAlgorithms)
-      names.emplace_back(firmware::node::fusion_algorithm_name(a));
-    const std::string name = f.choice("algorithm", names);
-    for (FusionAlgorithm a : kAlgorithms)
-      if (name == firmware::node::fusion_algorithm_name(a)) fw.algorithm = a;
-  }
-  const auto& m = fw.fusion.mahony;
-  auto& g = fw.madgwick;
-  auto& v = fw.vqf;
-  g.declination_rad = m.declination_rad;
-  v.declination_rad = m.declination_rad;
-  g.use_magnetometer = m.use_magnetometer;
-  v.use_magnetometer = m.use_magnetometer;
-  // A finite value, at least 0 (strict: above 0).
-  auto checked = [&](const char* key, double x, bool strict) {
-    if (!std::isfinite(x)) f.fail(key, "must be a finite number");
-    if (strict ? !(x > 0.0) : !(x >= 0.0))
-      f.fail(key, strict ? "must be above 0" : "must not be negative");
-    return static_cast<float>(x);
-  };
-  auto qty = [&](const char* key, Dimension d, float& x, bool strict) {
-    if (f.has(key)) x = checked(key, f.quantity(key, d), strict);
-  };
-  qty("madgwick_beta", Dimension::kAngularRate, g.beta_rad_s, false);
-  if (f.has("madgwick_zeta"))
-    g.zeta_rad_s2 = checked("madgwick_zeta", f.number("madgwick_zeta"), false);
-  qty("vqf_tau_acc", Dimension::kTime, v.tau_acc_s, true);
-  qty("vqf_tau_mag", Dimension::kTime, v.tau_mag_s, true);
-  v.motion_bias_est = f.boolean("vqf_motion_bias_estimation", v.motion_bias_est);
-  v.rest_bias_est = f.boolean("vqf_rest_bias_estimation", v.rest_bias_est);
-  v.mag_dist_rejection = f.boolean("vqf_mag_disturbance_rejection", v.mag_dist_rejection);
-}
-
 }  // namespace
 
 double field_declination_rad(const Eigen::Vector3d& m_W_uT) {
@@ -125,12 +81,18 @@ RunConfig load_run_config(const Scenario& sc) {
   fw.madgwick.declination_rad = fw.fusion.mahony.declination_rad;
   fw.vqf.declination_rad = fw.fusion.mahony.declination_rad;
   if (auto f = root.sub("fusion")) {
-    auto& m = fw.fusion.mahony;
-    tuning::read_fusion_gains(*f, fw.fusion);
+    // Every filter's keys, then the site's declination and magnetometer switch for all of them.
+    tuning::FilterSettings fs{fw.algorithm, fw.fusion, fw.madgwick, fw.vqf};
+    tuning::read_filter_settings(*f, fs);
+    auto& m = fs.mahony_ekf.mahony;
     m.declination_rad =
         static_cast<float>(f->quantity("declination", Dimension::kAngle, m.declination_rad));
     m.use_magnetometer = f->boolean("use_magnetometer", m.use_magnetometer);
-    read_filter_choice(*f, fw);
+    tuning::share_site(fs);
+    fw.algorithm = fs.algorithm;
+    fw.fusion = fs.mahony_ekf;
+    fw.madgwick = fs.madgwick;
+    fw.vqf = fs.vqf;
     const double calib = f->quantity("calibration", Dimension::kTime, fw.calibration_ticks * 1e-3);
     if (calib < 0) f->fail("calibration", "must not be negative");
     fw.calibration_ticks = static_cast<uint32_t>(std::lround(calib * 1e3));

@@ -221,7 +221,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   RunResult r;
   r.name = sc.name;
   r.seed = sc.seed;
-  r.algorithm = firmware::node::fusion_algorithm_name(rc.system.node[0].firmware.algorithm);
+  r.algorithm = fusion::algorithmName(rc.system.node[0].firmware.algorithm);
   r.window = rc.window;
   const auto& names = gen.joint_names();
   auto index_of = [&](const char* j) {

@@ -281,7 +281,7 @@ SensorStream record_stream(const Scenario& sc, const RunConfig& rc) {
     const int column = key ? static_cast<int>(key->source().begin.column) : 0;
     throw ScenarioError(sc.path, line, column, "fusion.algorithm",
                         "scenario '" + sc.name + "' runs " +
-                            firmware::node::fusion_algorithm_name(n.firmware.algorithm) +
+                            fusion::algorithmName(n.firmware.algorithm) +
                             ", but a sensor stream (armtwin tune) records and replays only the "
                             "Mahony-EKF (algorithm = \"mahony_ekf\")");
   }

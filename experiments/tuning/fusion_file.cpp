@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 namespace armtwin::experiments::tuning {
 namespace {
@@ -175,7 +176,77 @@ void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
   if (m.mag_disturbance.hysteresis > 1.0f) f.fail("mag_hysteresis", "must be at most 1");
 }
 
-void read_fusion_file(const std::string& path, fusion::MahonyEkfParams<float>& p) {
+namespace {
+
+using S = FilterSettings;
+constexpr FilterKey other_num(const char* name, D d, double min, bool strict, float* (*field)(S&)) {
+  return {name, d == D::kDimensionless ? K::kNumber : K::kQuantity, d, min, strict, field, nullptr};
+}
+constexpr FilterKey other_flag(const char* name, bool* (*field)(S&)) {
+  return {name, K::kFlag, D::kDimensionless, 0, false, nullptr, field};
+}
+
+const FilterKey kFilterKeys[] = {
+    other_num("madgwick_beta", D::kAngularRate, 0, false,
+              [](S& s) { return &s.madgwick.beta_rad_s; }),
+    other_num("madgwick_zeta", D::kDimensionless, 0, false,
+              [](S& s) { return &s.madgwick.zeta_rad_s2; }),
+    other_num("vqf_tau_acc", D::kTime, 0, true, [](S& s) { return &s.vqf.tau_acc_s; }),
+    other_num("vqf_tau_mag", D::kTime, 0, true, [](S& s) { return &s.vqf.tau_mag_s; }),
+    other_flag("vqf_motion_bias_estimation", [](S& s) { return &s.vqf.motion_bias_est; }),
+    other_flag("vqf_rest_bias_estimation", [](S& s) { return &s.vqf.rest_bias_est; }),
+    other_flag("vqf_mag_disturbance_rejection", [](S& s) { return &s.vqf.mag_dist_rejection; }),
+};
+
+}  // namespace
+
+std::span<const FilterKey> filter_keys() {
+  return kFilterKeys;
+}
+
+const FilterKey* find_filter_key(const std::string& name) {
+  for (const FilterKey& k : kFilterKeys)
+    if (name == k.name) return &k;
+  return nullptr;
+}
+
+void share_site(FilterSettings& s) {
+  const auto& m = s.mahony_ekf.mahony;
+  s.madgwick.declination_rad = m.declination_rad;
+  s.vqf.declination_rad = m.declination_rad;
+  s.madgwick.use_magnetometer = m.use_magnetometer;
+  s.vqf.use_magnetometer = m.use_magnetometer;
+}
+
+void read_filter_settings(TableReader& f, FilterSettings& s) {
+  read_fusion_gains(f, s.mahony_ekf);
+  if (f.has("algorithm")) {
+    std::vector<std::string> names;
+    for (fusion::Algorithm a : fusion::kAlgorithms) names.emplace_back(fusion::algorithmName(a));
+    const std::string name = f.choice("algorithm", names);
+    fusion::parseAlgorithm(name.c_str(), s.algorithm);
+  }
+  for (const FilterKey& k : kFilterKeys) {
+    if (!f.has(k.name)) continue;
+    if (k.kind == K::kFlag) {
+      *k.flag(s) = f.boolean(k.name);
+      continue;
+    }
+    const double v = k.kind == K::kNumber ? f.number(k.name) : f.quantity(k.name, k.dimension);
+    if (!std::isfinite(v)) f.fail(k.name, "must be a finite number");
+    if (k.strict ? !(v > k.min) : !(v >= k.min))
+      f.fail(k.name,
+             std::string("must be ") + (k.strict ? "above " : "at least ") + fmt_number(k.min));
+    *k.number(s) = static_cast<float>(v);
+  }
+  share_site(s);
+}
+
+namespace {
+
+// The one [fusion] table of a fusion file, its reader positioned on it.
+template <typename Read>
+void read_fusion_table(const std::string& path, Read&& read) {
   const toml::table root = parse_toml_file(path);
   for (const auto& [k, v] : root)
     if (k.str() != "fusion")
@@ -184,8 +255,18 @@ void read_fusion_file(const std::string& path, fusion::MahonyEkfParams<float>& p
   const auto* t = root["fusion"].as_table();
   if (!t) throw ScenarioError(path, 1, 0, "fusion", "missing [fusion] table");
   TableReader f(*t, path, "fusion");
-  read_fusion_gains(f, p);
+  read(f);
   f.finish();
+}
+
+}  // namespace
+
+void read_filter_file(const std::string& path, FilterSettings& s) {
+  read_fusion_table(path, [&](TableReader& f) { read_filter_settings(f, s); });
+}
+
+void read_fusion_file(const std::string& path, fusion::MahonyEkfParams<float>& p) {
+  read_fusion_table(path, [&](TableReader& f) { read_fusion_gains(f, p); });
 }
 
 namespace {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "experiments/scenario/toml_reader.hpp"
+#include "fusion/algorithm.hpp"
 #include "fusion/mahony_ekf.hpp"
 
 #include <span>
@@ -45,6 +46,30 @@ void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p);
 // A file with one [fusion] table of those keys and nothing else; applies it to p. Throws
 // ScenarioError naming file, line and key.
 void read_fusion_file(const std::string& path, fusion::MahonyEkfParams<float>& p);
+
+// The keys of the other filters of fusion/ (Madgwick, VQF), as FusionKey is the Mahony-EKF's.
+using FilterSettings = fusion::FilterSettings<float>;
+struct FilterKey {
+  const char* name;
+  FusionKey::Kind kind;  // kNumber, kQuantity or kFlag
+  Dimension dimension;
+  double min;
+  bool strict;
+  float* (*number)(FilterSettings&);
+  bool* (*flag)(FilterSettings&);
+};
+std::span<const FilterKey> filter_keys();
+const FilterKey* find_filter_key(const std::string& name);  // null if none
+
+// A whole [fusion] table: the Mahony-EKF's keys into s.mahony_ekf (read_fusion_gains), then
+// `algorithm` ("mahony_ekf", "mahony", "madgwick", "vqf") and the other filters' keys. The
+// site's declination and the magnetometer switch of s.mahony_ekf hold for every filter, so a
+// caller sets them there (before or after).
+void read_filter_settings(TableReader& f, FilterSettings& s);
+// A file with one [fusion] table of those keys and nothing else.
+void read_filter_file(const std::string& path, FilterSettings& s);
+// The Mahony-EKF's declination and magnetometer switch copied to the other filters.
+void share_site(FilterSettings& s);
 
 // Header text defining armtwin::firmware::node::build_fusion_params(): the defaults of
 // fusion::MahonyEkfParams with the values of `p` that differ from them, as exact hex-float

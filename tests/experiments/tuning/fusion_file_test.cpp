@@ -130,6 +130,43 @@ TEST(FusionFile, GivenEveryNumericKeyWhenWrittenAsBestTomlWritesItThenReadBackTo
   }
 }
 
+TEST(FusionFile, GivenAnotherAlgorithmWhenReadThenItAndItsKeysAreSetAndTheSiteShared) {
+  // GIVEN a file choosing VQF with its own time constants, and a Madgwick gain
+  FilterSettings s{};
+  s.mahony_ekf.mahony.declination_rad = -0.076f;
+  s.mahony_ekf.mahony.use_magnetometer = false;
+  read_filter_file(write_temp("vqf.toml", "[fusion]\nalgorithm = \"vqf\"\nvqf_tau_acc = \"2.5 s\"\n"
+                                          "vqf_tau_mag = \"12 s\"\nvqf_rest_bias_estimation = false\n"
+                                          "madgwick_beta = \"3 deg/s\"\n"),
+                   s);
+  // THEN the algorithm and each key are set, and the site's declination and magnetometer switch
+  // hold for every filter
+  EXPECT_EQ(s.algorithm, fusion::Algorithm::kVqf);
+  EXPECT_EQ(s.vqf.tau_acc_s, 2.5f);
+  EXPECT_EQ(s.vqf.tau_mag_s, 12.0f);
+  EXPECT_FALSE(s.vqf.rest_bias_est);
+  EXPECT_FLOAT_EQ(s.madgwick.beta_rad_s, static_cast<float>(3 * M_PI / 180));
+  EXPECT_EQ(s.vqf.declination_rad, -0.076f);
+  EXPECT_EQ(s.madgwick.declination_rad, -0.076f);
+  EXPECT_FALSE(s.vqf.use_magnetometer);
+  EXPECT_FALSE(s.madgwick.use_magnetometer);
+  // AND an unknown algorithm or a bad value names the file, line and key
+  const std::pair<const char*, const char*> bad[] = {
+      {"[fusion]\nkp = 0.5\nalgorithm = \"kalman\"\n", ":3:13: key 'fusion.algorithm'"},
+      {"[fusion]\nvqf_tau_acc = \"0 s\"\n", ":2:15: key 'fusion.vqf_tau_acc'"},
+      {"[fusion]\nmadgwick_beta = \"-1 deg/s\"\n", ":2:17: key 'fusion.madgwick_beta'"},
+  };
+  for (const auto& [text, expect] : bad) {
+    FilterSettings t{};
+    try {
+      read_filter_file(write_temp("bad_filter.toml", text), t);
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(expect), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(FusionFile, GivenNoFileWhenTheHeaderIsWrittenThenItSetsNothing) {
   const std::string h = fusion_params_header(Params{}, "");
   EXPECT_EQ(h.find(" p."), std::string::npos) << h;

@@ -178,15 +178,15 @@ TEST_P(NodeCoreAlgorithm, GivenAnAlgorithmWhenTheNodeRunsThenItsOutputIsThatFilt
   const FusionAlgorithm a = GetParam();
   for (sim::Node n : {sim::Node::kUpperArm, sim::Node::kForearm}) {
     const RunCheck r = run_node(a, false, n);
-    EXPECT_GT(r.updates, 2500) << fusion_algorithm_name(a);
-    EXPECT_EQ(r.mismatches, 0) << fusion_algorithm_name(a);
-    EXPECT_GT(r.mag_used, 0) << fusion_algorithm_name(a);
+    EXPECT_GT(r.updates, 2500) << fusion::algorithmName(a);
+    EXPECT_EQ(r.mismatches, 0) << fusion::algorithmName(a);
+    EXPECT_GT(r.mag_used, 0) << fusion::algorithmName(a);
     // The chips' accelerometer offsets tilt every level start by the same few degrees: each
     // filter's start inclination agrees with the Mahony-EKF's (the same mean specific force).
     const RunCheck ekf = run_node(FusionAlgorithm::kMahonyEkf, false, n);
-    EXPECT_NEAR(r.start_tilt_rad, ekf.start_tilt_rad, 0.01 * kDeg) << fusion_algorithm_name(a);
-    EXPECT_LT(r.start_tilt_rad, 5.0 * kDeg) << fusion_algorithm_name(a);
-    EXPECT_LT(r.worst_tilt_rad, 8.0 * kDeg) << fusion_algorithm_name(a);
+    EXPECT_NEAR(r.start_tilt_rad, ekf.start_tilt_rad, 0.01 * kDeg) << fusion::algorithmName(a);
+    EXPECT_LT(r.start_tilt_rad, 5.0 * kDeg) << fusion::algorithmName(a);
+    EXPECT_LT(r.worst_tilt_rad, 8.0 * kDeg) << fusion::algorithmName(a);
   }
 }
 
@@ -198,13 +198,13 @@ TEST_P(NodeCoreAlgorithm, GivenAnAlgorithmWhenTheNodeRunsThenItsOutputIsThatFilt
 TEST_P(NodeCoreAlgorithm, GivenAFailedMagnetometerWhenTheNodeRunsThenTheFilterRunsSixAxis) {
   const FusionAlgorithm a = GetParam();
   const RunCheck master = run_node(a, true, sim::Node::kUpperArm);
-  EXPECT_GT(master.updates, 2500) << fusion_algorithm_name(a);
-  EXPECT_EQ(master.mismatches, 0) << fusion_algorithm_name(a);
-  EXPECT_EQ(master.mag_used, 0) << fusion_algorithm_name(a);
-  EXPECT_LT(master.start_tilt_rad, 5.0 * kDeg) << fusion_algorithm_name(a);
+  EXPECT_GT(master.updates, 2500) << fusion::algorithmName(a);
+  EXPECT_EQ(master.mismatches, 0) << fusion::algorithmName(a);
+  EXPECT_EQ(master.mag_used, 0) << fusion::algorithmName(a);
+  EXPECT_LT(master.start_tilt_rad, 5.0 * kDeg) << fusion::algorithmName(a);
   const RunCheck slave = run_node(a, true, sim::Node::kForearm);
-  EXPECT_EQ(slave.mismatches, 0) << fusion_algorithm_name(a);
-  EXPECT_GT(slave.mag_used, 0) << fusion_algorithm_name(a);
+  EXPECT_EQ(slave.mismatches, 0) << fusion::algorithmName(a);
+  EXPECT_GT(slave.mag_used, 0) << fusion::algorithmName(a);
 
   host::SimulatedSystemParams p;
   for (auto& nd : p.node) nd.firmware.algorithm = a;
@@ -248,17 +248,25 @@ TEST(NodeCore, GivenVqfWithAShortHeadingTimeConstantWhenRunThenItMatchesTheMagne
 
 INSTANTIATE_TEST_SUITE_P(AllFilters, NodeCoreAlgorithm, ::testing::ValuesIn(kAll),
                          [](const ::testing::TestParamInfo<FusionAlgorithm>& info) {
-                           return std::string(fusion_algorithm_name(info.param));
+                           return std::string(fusion::algorithmName(info.param));
                          });
 
 // GIVEN each algorithm
-// WHEN its name is asked for
-// THEN it is the scenario key's value, each one distinct
+// WHEN its name is asked for and parsed back
+// THEN it is the scenario key's value, and the node's default is the Mahony-EKF
 TEST(NodeCore, GivenEachAlgorithmWhenNamedThenTheNamesAreTheScenarioValues) {
-  EXPECT_STREQ(fusion_algorithm_name(FusionAlgorithm::kMahonyEkf), "mahony_ekf");
-  EXPECT_STREQ(fusion_algorithm_name(FusionAlgorithm::kMahony), "mahony");
-  EXPECT_STREQ(fusion_algorithm_name(FusionAlgorithm::kMadgwick), "madgwick");
-  EXPECT_STREQ(fusion_algorithm_name(FusionAlgorithm::kVqf), "vqf");
+  EXPECT_STREQ(fusion::algorithmName(FusionAlgorithm::kMahonyEkf), "mahony_ekf");
+  EXPECT_STREQ(fusion::algorithmName(FusionAlgorithm::kMahony), "mahony");
+  EXPECT_STREQ(fusion::algorithmName(FusionAlgorithm::kMadgwick), "madgwick");
+  EXPECT_STREQ(fusion::algorithmName(FusionAlgorithm::kVqf), "vqf");
+  for (FusionAlgorithm a : fusion::kAlgorithms) {
+    FusionAlgorithm back = FusionAlgorithm::kMahonyEkf;
+    EXPECT_TRUE(fusion::parseAlgorithm(fusion::algorithmName(a), back));
+    EXPECT_EQ(back, a);
+  }
+  FusionAlgorithm unchanged = FusionAlgorithm::kVqf;
+  EXPECT_FALSE(fusion::parseAlgorithm("kalman", unchanged));
+  EXPECT_EQ(unchanged, FusionAlgorithm::kVqf);
   EXPECT_EQ(NodeParams{}.algorithm, FusionAlgorithm::kMahonyEkf);
 }
 

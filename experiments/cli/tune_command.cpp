@@ -25,8 +25,8 @@ int bench_log(const Opts& o) {
   const LogFusionParams base{};
   const std::vector<tuning::NodeParams> scaled =
       tuning::benchmark_batch({base, base}, o.lanes, true);
-  std::vector<LogFusionParams> batch;
-  for (const auto& p : scaled) batch.push_back(p[0]);
+  std::vector<LogFilter> batch(scaled.size());
+  for (size_t i = 0; i < scaled.size(); ++i) batch[i].mahony_ekf = scaled[i][0];
   tuning::ObjectiveSpec objective;
   std::atomic<int64_t> done{0};
   const auto t0 = std::chrono::steady_clock::now();

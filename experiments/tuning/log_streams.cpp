@@ -30,20 +30,26 @@ std::vector<LogStream> load_log_streams(const std::vector<LogRef>& refs, int job
   return out;
 }
 
-LogFusionParams log_params_at(const TuneDefinition& def, const std::vector<double>* u) {
-  LogFusionParams p{};
+LogFilter log_params_at(const TuneDefinition& def, const std::vector<double>* u) {
+  LogFilter f{};
+  f.algorithm = def.algorithm;
   if (u)
     for (size_t i = 0; i < def.params.size(); ++i)
-      apply_param(p, def.params[i].key, to_value(def.params[i], (*u)[i]));
-  return p;
+      apply_filter_param(f, def.params[i].key, to_value(def.params[i], (*u)[i]));
+  return f;
 }
 
-StreamMetrics log_metrics(const ImuLog& log, const LogFusionParams& params,
-                          const ObjectiveSpec& o) {
+StreamMetrics log_metrics(const ImuLog& log, const LogFilter& filter, const ObjectiveSpec& o) {
   LogTrace trace;
-  const LogScore s = score_log(log, params, &trace);
-  const bool after = o.method == kAfter;
-  const RmsSplit& r = after ? s.after : s.before;
+  RmsSplit r;
+  bool after = true;
+  if (filter.algorithm == fusion::Algorithm::kMahonyEkf) {
+    const LogScore s = score_log(log, filter.mahony_ekf, &trace);
+    after = o.method == kAfter;
+    r = after ? s.after : s.before;
+  } else {
+    r = score_log_estimate(log, filter, &trace);
+  }
   StreamMetrics m;
   m.total_rms_deg = r.total_deg;
   m.heading_rms_deg = r.heading_deg;

@@ -24,16 +24,17 @@ struct LogStream {
 LogStream load_log_stream(const LogRef& ref);
 std::vector<LogStream> load_log_streams(const std::vector<LogRef>& refs, int jobs);
 
-// The parameters a log is scored with at point u of the unit cube: the defaults of
-// fusion::MahonyEkfParams (what `armtwin log` runs without --fusion) with each tuned key set to
-// its value at u; u null: the defaults alone.
-LogFusionParams log_params_at(const TuneDefinition& def, const std::vector<double>* u);
+// The filter a log is scored with at point u of the unit cube: the definition's algorithm at the
+// defaults of fusion/ (what `armtwin log` runs without --fusion) with each tuned key set to its
+// value at u; u null: the defaults alone.
+LogFilter log_params_at(const TuneDefinition& def, const std::vector<double>* u);
 
 // The objective's components on a log: score_log's RMS total / heading / inclination errors
 // [deg] "after" the EKF (LogScore::after) or "before" it (LogScore::before), and worst_deg, the
 // largest total error of any scored sample of score_log's LogTrace. The objective's nodes and
 // score_every do not apply: a log has one IMU, and every scored sample counts.
-StreamMetrics log_metrics(const ImuLog& log, const LogFusionParams& params, const ObjectiveSpec& o);
+// Another filter than the Mahony-EKF has one output: "before" and "after" both take it.
+StreamMetrics log_metrics(const ImuLog& log, const LogFilter& filter, const ObjectiveSpec& o);
 
 // The directory the build extracts the shipped BROAD trials into (<build>/data/broad).
 std::string shipped_broad_dir();

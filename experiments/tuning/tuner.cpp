@@ -117,6 +117,27 @@ double get_param(const fusion::MahonyEkfParams<float>& p, const std::string& key
   return (*k->vector(q))[std::max(axis, 0)];
 }
 
+bool is_filter_param_key(const std::string& key) {
+  const FilterKey* k = find_filter_key(key);
+  return k && k->kind != FusionKey::Kind::kFlag;
+}
+
+void apply_filter_param(fusion::FilterSettings<float>& s, const std::string& key, double value) {
+  if (const FilterKey* k = find_filter_key(key); k && k->number) {
+    *k->number(s) = static_cast<float>(value);
+    return;
+  }
+  apply_param(s.mahony_ekf, key, value);
+}
+
+double get_filter_param(const fusion::FilterSettings<float>& s, const std::string& key) {
+  if (const FilterKey* k = find_filter_key(key); k && k->number) {
+    fusion::FilterSettings<float> c = s;  // the table's accessors take a mutable set
+    return *k->number(c);
+  }
+  return get_param(s.mahony_ekf, key);
+}
+
 bool tunes_only_ekf(const TuneDefinition& def) {
   for (const auto& p : def.params) {
     std::string base;
@@ -490,6 +511,7 @@ TuneDefinition load_tune_definition(const std::string& path) {
   def.path = path;
   def.name = std::filesystem::path(path).stem().string();
   check_keys(root, path, "", {"tune", "objective", "search", "param", "train", "held_out"});
+  int algorithm_line = 1;
   if (const auto* t = root["tune"].as_table()) {
     TableReader r(*t, path, "tune");
     def.name = r.string("name", def.name);
@@ -497,6 +519,12 @@ TuneDefinition load_tune_definition(const std::string& path) {
     def.sensitivity_points = static_cast<int>(r.integer("sensitivity_points", 11));
     def.sensitivity_span = r.number("sensitivity_span", 0.2);
     if (def.sensitivity_points < 3) r.fail("sensitivity_points", "must be at least 3");
+    if (r.has("algorithm")) {
+      algorithm_line = line_of(*t->get("algorithm"));
+      std::vector<std::string> names;
+      for (fusion::Algorithm a : fusion::kAlgorithms) names.emplace_back(fusion::algorithmName(a));
+      fusion::parseAlgorithm(r.choice("algorithm", names).c_str(), def.algorithm);
+    }
     r.finish();
   }
   if (const auto* t = root["objective"].as_table()) {
@@ -547,11 +575,24 @@ TuneDefinition load_tune_definition(const std::string& path) {
     TableReader r(*t, path, prefix);
     ParamSpec p;
     p.key = r.string("key");
-    if (!is_param_key(p.key))
+    // The tuned filter's keys: the Mahony-EKF's (its Mahony alone takes them too), or
+    // Madgwick's and VQF's own.
+    const bool mahony_family = def.algorithm == fusion::Algorithm::kMahonyEkf ||
+                               def.algorithm == fusion::Algorithm::kMahony;
+    const std::string prefix_of_filter = def.algorithm == fusion::Algorithm::kMadgwick ? "madgwick_"
+                                         : def.algorithm == fusion::Algorithm::kVqf    ? "vqf_"
+                                                                                       : "";
+    if (mahony_family && !is_param_key(p.key))
       r.fail("key", "\"" + p.key +
                         "\" is not a numeric [fusion] key (docs/fusion.md: e.g. kp, ki, "
                         "mag_gain_ratio, accel_rejection_angle, ekf_q and ekf_r0 optionally "
                         ".roll/.pitch/.yaw)");
+    if (!mahony_family &&
+        !(is_filter_param_key(p.key) && p.key.rfind(prefix_of_filter, 0) == 0))
+      r.fail("key", "\"" + p.key + "\" is not a numeric key of " +
+                        fusion::algorithmName(def.algorithm) + " (e.g. " + prefix_of_filter +
+                        (def.algorithm == fusion::Algorithm::kMadgwick ? "beta" : "tau_acc") +
+                        "; docs/fusion.md)");
     p.min = r.number("min");
     p.max = r.number("max");
     p.log = r.boolean("log", false);
@@ -634,6 +675,10 @@ TuneDefinition load_tune_definition(const std::string& path) {
   refs("held_out", def.held_out, def.held_out_logs);
   if (def.train.empty() && def.train_logs.empty())
     throw ScenarioError(path, 1, 0, "train", "at least one [[train]] scenario or log is required");
+  if (def.algorithm != fusion::Algorithm::kMahonyEkf && (!def.train.empty() || !def.held_out.empty()))
+    throw ScenarioError(path, algorithm_line, 0, "tune.algorithm",
+                        std::string(fusion::algorithmName(def.algorithm)) +
+                            " is tuned on logs only: simulated streams replay the Mahony-EKF");
   def.search.start_u.clear();
   for (const auto& p : def.params)
     def.search.start_u.push_back(p.has_initial ? to_unit(p, p.initial) : 0.5);
@@ -756,7 +801,7 @@ std::vector<Evaluation> evaluate_points(const TuneDefinition& def,
                           std::min((threads + ns - 1) / std::max<size_t>(ns, 1), np / 4)});
   std::vector<StreamMetrics> m(np * ns);
   std::vector<StreamMetrics> ml(np * nl);
-  std::vector<LogFusionParams> log_params(np);
+  std::vector<LogFilter> log_params(np);
   for (size_t p = 0; p < np; ++p) log_params[p] = log_params_at(def, points[p]);
   // The scenario packs first (the longer tasks), then one task per log and point.
   parallel_for(packs * ns + np * nl, jobs, [&](size_t k) {
@@ -942,16 +987,30 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
 
   std::string toml = "# armtwin tune " + def.path + ": best of " +
                      std::to_string(rep.result.trace.size()) + " evaluated points\n";
-  toml += "# objective (" + std::string(kMethodKeys[def.objective.method]) + " the EKF): train " +
+  const std::string output = def.algorithm == fusion::Algorithm::kMahonyEkf
+                                 ? std::string(kMethodKeys[def.objective.method]) + " the EKF"
+                                 : std::string(fusion::algorithmName(def.algorithm)) + "'s estimate";
+  toml += "# objective (" + output + "): train " +
           fmt(rep.train_best) + " (defaults " + fmt(rep.train_default) + "), held-out " +
           fmt(rep.held_out_best) + " (defaults " + fmt(rep.held_out_default) + ")\n";
   toml += "# paste into a scenario's [fusion] table, or pass with --fusion\n[fusion]\n";
   // The untuned axes of ekf_q and ekf_r0: the first training scenario's, or with logs alone the
   // defaults (so `armtwin log --fusion best.toml` runs the parameters scored here).
-  const auto best_params =
-      train.empty() ? log_params_at(def, &best.u) : params_at(train[0], def, &best.u)[0];
+  fusion::FilterSettings<float> best_settings = log_params_at(def, &best.u);
+  if (!train.empty()) best_settings.mahony_ekf = params_at(train[0], def, &best.u)[0];
+  const auto& best_params = best_settings.mahony_ekf;
+  if (def.algorithm != fusion::Algorithm::kMahonyEkf)
+    toml += std::string("algorithm = \"") + fusion::algorithmName(def.algorithm) + "\"\n";
   std::set<std::string> written;
   for (const auto& p : def.params) {
+    if (const FilterKey* fk = find_filter_key(p.key)) {
+      if (!written.insert(p.key).second) continue;
+      const double v[3] = {get_filter_param(best_settings, p.key), 0, 0};
+      toml += fusion_key_toml(FusionKey{fk->name, fk->kind, fk->dimension, 0, false, false,
+                                        nullptr, nullptr, nullptr},
+                              v);
+      continue;
+    }
     std::string base;
     int axis;
     const FusionKey* k = split_key(p.key, base, axis);

@@ -5,6 +5,7 @@
 
 #include "experiments/runner/run_config.hpp"
 #include "experiments/runner/sensor_stream.hpp"
+#include "fusion/algorithm.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -31,6 +32,12 @@ struct ParamSpec {
 void apply_param(fusion::MahonyEkfParams<float>& p, const std::string& key, double value);
 double get_param(const fusion::MahonyEkfParams<float>& p, const std::string& key);
 bool is_param_key(const std::string& key);
+// A key of another filter (Madgwick, VQF: fusion_file's filter_keys()) that can be tuned: a number
+// or quantity, tuned in its SI unit.
+bool is_filter_param_key(const std::string& key);
+// Sets `key` in s: a Mahony-EKF key (apply_param on s.mahony_ekf) or another filter's.
+void apply_filter_param(fusion::FilterSettings<float>& s, const std::string& key, double value);
+double get_filter_param(const fusion::FilterSettings<float>& s, const std::string& key);
 
 // Unit cube [0,1]^d <-> parameter values (linear or logarithmic per dimension).
 double to_value(const ParamSpec& s, double u);
@@ -143,6 +150,9 @@ struct TuneDefinition {
   SearchConfig search;
   std::vector<StreamRef> train, held_out;
   std::vector<LogRef> train_logs, held_out_logs;
+  // [tune] algorithm: the filter tuned. Simulated streams replay the Mahony-EKF only, so another
+  // filter is tuned on logs alone.
+  fusion::Algorithm algorithm = fusion::Algorithm::kMahonyEkf;
   int sensitivity_points = 11;  // per parameter, across +-sensitivity_span in the unit cube
   double sensitivity_span = 0.2;
 };

@@ -229,6 +229,66 @@ log = "held_cut.csv"
   EXPECT_NE(slurp(rep.best_file).find(row), std::string::npos) << slurp(rep.best_file);
 }
 
+// GIVEN a definition tuning VQF's time constants on a cut of trial 02, one held out
+// WHEN tuned
+// THEN best.toml chooses VQF with the best values, and armtwin log's own scoring of VQF with that
+//      file (read_filter_file, score_log_estimate) gives the reported figures bit for bit
+TEST(TuneLogJob, GivenVqfOnACutTrial_WhenTuned_ThenBestTomlReproducesTheFiguresWithVqf) {
+  const std::string train_log = cut_of_trial_02("train_cut.csv", 14000);
+  const std::string held_log = cut_of_trial_02("held_cut.csv", 13000);
+  const std::string def = write("def.toml", R"(
+[tune]
+algorithm = "vqf"
+sensitivity_points = 3
+[search]
+grid = 3
+max_evals = 10
+[[param]]
+key = "vqf_tau_acc"
+min = 0.5
+max = 10.0
+log = true
+[[param]]
+key = "vqf_tau_mag"
+min = 2.0
+max = 40.0
+log = true
+[[train]]
+log = "train_cut.csv"
+[[held_out]]
+log = "held_cut.csv"
+)");
+  const TuneReport rep = run_tune(load_tune_definition(def), quiet_options());
+  EXPECT_LE(rep.train_best, rep.train_default);
+  LogFilter from_file{};
+  read_filter_file(rep.best_file, from_file);
+  EXPECT_EQ(from_file.algorithm, fusion::Algorithm::kVqf);
+  EXPECT_NE(from_file.vqf.tau_acc_s, LogFilter{}.vqf.tau_acc_s);
+  LogFilter defaults{};
+  defaults.algorithm = fusion::Algorithm::kVqf;
+  EXPECT_EQ(rep.train_best, score_log_estimate(read_trial(train_log), from_file).total_deg);
+  EXPECT_EQ(rep.train_default, score_log_estimate(read_trial(train_log), defaults).total_deg);
+  EXPECT_EQ(rep.held_out_best, score_log_estimate(read_trial(held_log), from_file).total_deg);
+}
+
+// GIVEN a definition for Madgwick with a Mahony key, and one for VQF with a simulated scenario
+// WHEN loaded
+// THEN each is refused naming the key: the filter's own keys only, and logs only
+TEST(TuneLogDefinition, GivenAnotherFilter_WhenItsKeysOrStreamsDoNotFit_ThenErrorNamesTheKey) {
+  write("cut.csv", "t_s\n");
+  write("sc.toml", "");
+  const ScenarioError wrong_key = load_error(write(
+      "def.toml", "[tune]\nalgorithm = \"madgwick\"\n[[param]]\nkey = \"kp\"\nmin = 0.1\n"
+                  "max = 5.0\n[[train]]\nlog = \"cut.csv\"\n"));
+  EXPECT_EQ(wrong_key.key(), "param[0].key") << wrong_key.what();
+  EXPECT_EQ(wrong_key.line(), 4) << wrong_key.what();
+  const ScenarioError simulated = load_error(write(
+      "def2.toml", "[tune]\nalgorithm = \"vqf\"\n[[param]]\nkey = \"vqf_tau_acc\"\nmin = 0.5\n"
+                   "max = 5.0\n[[train]]\nscenario = \"sc.toml\"\n"));
+  EXPECT_EQ(simulated.key(), "tune.algorithm") << simulated.what();
+  EXPECT_EQ(simulated.line(), 2) << simulated.what();
+}
+
 // GIVEN two training logs weighted 1 and 3, an objective of total, heading and worst errors
 //       before the EKF (Mahony alone)
 // WHEN the defaults and the best are scored

@@ -117,8 +117,11 @@ const ImuLog& broad_log() {
 void BM_EvaluateLog(benchmark::State& st) {
   const ImuLog& log = broad_log();
   const armtwin::experiments::LogFusionParams base{};
-  std::vector<armtwin::experiments::LogFusionParams> batch;
-  for (const auto& p : tuning::benchmark_batch({base, base}, 8, true)) batch.push_back(p[0]);
+  std::vector<armtwin::experiments::LogFilter> batch;
+  for (const auto& p : tuning::benchmark_batch({base, base}, 8, true)) {
+    batch.emplace_back();
+    batch.back().mahony_ekf = p[0];
+  }
   const tuning::ObjectiveSpec objective;
   for (auto _ : st) {
     for (const auto& p : batch) {

@@ -9,7 +9,7 @@ int run_suite_and_print(const suite::SuiteOptions& options) {
   try {
     const suite::SuiteResult r = suite::run_suite(options);
     std::printf("suite: %zu runs, %.1f s (runs %.1f s, plots %.1f s, stills %.1f s)\n",
-                r.runs.size() + r.algorithm_runs.size(), r.wall_s, r.runs_s, r.plots_s, r.stills_s);
+                r.runs_executed, r.wall_s, r.runs_s, r.plots_s, r.stills_s);
     for (const auto& n : r.notes) std::printf("  note: %s\n", n.c_str());
     std::printf("wrote %s (tables: %s/tables/tables.md, figures: %s)\n", r.report_html.c_str(),
                 r.out_dir.c_str(), r.summary_json.c_str());

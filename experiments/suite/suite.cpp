@@ -390,17 +390,34 @@ SuiteResult run_suite(const SuiteOptions& opt) {
   struct Job {
     RunRecord rec;
     std::string scenario_path;
+    bool runs_mahony_ekf = false;  // its scenario's nodes run the Mahony-EKF
   };
   std::vector<Job> jobs;
   // The runs as defined (algorithm ""), then one set per side-by-side algorithm under
   // algorithms/<name>/.
+  // A "mahony_ekf" run whose run as defined already runs the Mahony-EKF would repeat it: that
+  // run's record is reused.
   std::vector<std::string> sets = {""};
   sets.insert(sets.end(), algorithms.begin(), algorithms.end());
+  std::vector<size_t> reused;  // indices into jobs of defined runs that serve as "mahony_ekf"
   for (const std::string& algorithm : sets)
     for (size_t ei : chosen) {
       const Experiment& e = def.experiments[ei];
       for (size_t pi = 0; pi < e.points.size(); ++pi)
         for (int s = 0; s < seeds; ++s) {
+          if (algorithm == "mahony_ekf") {
+            // The chosen scenario is the defined one with fusion.algorithm = "mahony_ekf", so
+            // where the defined run already runs the Mahony-EKF the two are the same run.
+            bool served = false;
+            for (size_t k = 0; k < jobs.size() && !served; ++k)
+              if (jobs[k].rec.algorithm.empty() && jobs[k].rec.experiment == ei &&
+                  jobs[k].rec.point == pi && jobs[k].rec.seed_index == s &&
+                  jobs[k].runs_mahony_ekf) {
+                reused.push_back(k);
+                served = true;
+              }
+            if (served) continue;
+          }
           Job j;
           j.rec.experiment = ei;
           j.rec.point = pi;
@@ -416,7 +433,8 @@ SuiteResult run_suite(const SuiteOptions& opt) {
               j.scenario_path, generate_scenario_text(def, ei, pi, s, opt.short_run, algorithm));
           // Validate now: errors name the generated file and the key.
           const Scenario sc = load_scenario(j.scenario_path);
-          (void)load_run_config(sc);
+          j.runs_mahony_ekf = load_run_config(sc).system.node[0].firmware.algorithm ==
+                              fusion::Algorithm::kMahonyEkf;
           j.rec.seed = sc.seed;
           jobs.push_back(std::move(j));
         }
@@ -478,6 +496,12 @@ SuiteResult run_suite(const SuiteOptions& opt) {
   for (auto& t : pool) t.join();
   if (progress) std::fputc('\n', stderr);
   if (!first_error.empty()) throw SuiteError("run failed: " + first_error);
+  res.runs_executed = jobs.size();
+  for (size_t k : reused) {
+    RunRecord r = jobs[k].rec;
+    r.algorithm = "mahony_ekf";
+    res.algorithm_runs.push_back(std::move(r));
+  }
   for (auto& j : jobs)
     (j.rec.algorithm.empty() ? res.runs : res.algorithm_runs).push_back(std::move(j.rec));
   res.runs_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -112,6 +112,8 @@ struct SuiteResult {
   std::string summary_json;               // <out>/summary.json
   std::vector<RunRecord> runs;            // the scenarios as defined (the paper's tables)
   std::vector<RunRecord> algorithm_runs;  // the side-by-side runs, one set per algorithm
+  size_t runs_executed = 0;  // scenarios run (a "mahony_ekf" set served by the runs as defined
+                             // is not run again)
   nlohmann::json summary;                 // what summary.json holds (no wall times: deterministic)
   std::vector<std::string> notes;         // gaps and warnings, also in the report
   double wall_s = 0.0;                    // the whole suite

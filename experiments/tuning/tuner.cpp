@@ -595,6 +595,8 @@ TuneDefinition load_tune_definition(const std::string& path) {
                         "; docs/fusion.md)");
     p.min = r.number("min");
     p.max = r.number("max");
+    if (!std::isfinite(p.min)) r.fail("min", "must be a finite number");
+    if (!std::isfinite(p.max)) r.fail("max", "must be a finite number");
     p.log = r.boolean("log", false);
     if (!(p.max > p.min)) r.fail("max", "must be greater than min");
     if (p.log && !(p.min > 0)) r.fail("min", "a log-scaled parameter needs min > 0");

@@ -274,6 +274,14 @@ log = "held_cut.csv"
 // GIVEN a definition for Madgwick with a Mahony key, and one for VQF with a simulated scenario
 // WHEN loaded
 // THEN each is refused naming the key: the filter's own keys only, and logs only
+TEST(TuneLogDefinition, GivenAnInfiniteBound_WhenLoaded_ThenErrorNamesTheKeyAndLine) {
+  write("cut.csv", "t_s\n");
+  const ScenarioError e = load_error(
+      write("def.toml", "[[param]]\nkey = \"kp\"\nmin = 0.1\nmax = inf\n[[train]]\nlog = \"cut.csv\"\n"));
+  EXPECT_EQ(e.key(), "param[0].max") << e.what();
+  EXPECT_EQ(e.line(), 4) << e.what();
+}
+
 TEST(TuneLogDefinition, GivenAnotherFilter_WhenItsKeysOrStreamsDoNotFit_ThenErrorNamesTheKey) {
   write("cut.csv", "t_s\n");
   write("sc.toml", "");

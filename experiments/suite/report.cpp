@@ -138,11 +138,11 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       exp_series_plots[k].push_back(stem + "_errors.png");
     }
   }
-  if (in.algorithms) {
-    const Table& t = *in.algorithms;
-    sim::io::write_file_atomically(out + "/tables/" + t.id + ".md", t.markdown());
-    sim::io::write_file_atomically(out + "/tables/" + t.id + ".csv", t.csv());
-    all_md += "## " + t.title + "\n\n" + t.markdown() + "\n";
+  for (const Table* t : {in.algorithms, in.recordings}) {
+    if (!t) continue;
+    sim::io::write_file_atomically(out + "/tables/" + t->id + ".md", t->markdown());
+    sim::io::write_file_atomically(out + "/tables/" + t->id + ".csv", t->csv());
+    all_md += "## " + t->title + "\n\n" + t->markdown() + "\n";
   }
   sim::io::write_file_atomically(out + "/tables/tables.md", all_md);
 
@@ -220,6 +220,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       << "</a>: " << html_escape(tabs[k].headline) << "</li>\n";
   }
   if (in.algorithms) h << "<li><a href=\"#algorithms\">Algorithms side by side</a></li>\n";
+  if (in.recordings)
+    h << "<li><a href=\"#recordings\">Algorithms side by side on recordings</a></li>\n";
   if (!notes.empty()) h << "<li><a href=\"#notes\">Notes and gaps</a></li>\n";
   h << "</ul>\n";
   for (size_t k = 0; k < tabs.size(); ++k) {
@@ -299,6 +301,11 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       }
     h << "</ul></details>\n";
     summary["algorithms"] = aj;
+  }
+  if (in.recordings) {
+    h << "<h2 id=\"recordings\">Algorithms side by side on recordings</h2>\n"
+      << in.recordings->html();
+    summary["recordings"] = in.recordings->json();
   }
   if (!notes.empty()) {
     h << "<h2 id=\"notes\">Notes and gaps</h2>\n<ul>\n";

@@ -26,6 +26,7 @@ struct ReportInputs {
   const std::vector<RunRecord>* runs = nullptr;
   const std::vector<ExperimentTables>* tables = nullptr;  // one per chosen experiment
   const Table* algorithms = nullptr;  // the side-by-side table (algorithm_table), if any
+  const Table* recordings = nullptr;  // the same algorithms on recordings (recordings_table)
   const std::vector<RunRecord>* algorithm_runs = nullptr;  // its runs
   std::string out_dir, revision, python;
   int seeds = 1;

@@ -510,11 +510,22 @@ SuiteResult run_suite(const SuiteOptions& opt) {
   std::vector<ExperimentTables> tabs;
   for (size_t ei : chosen) tabs.push_back(make_tables(def, ei, res.runs, res.notes));
   std::optional<Table> side_by_side;
-  if (!algorithms.empty())
+  std::optional<Table> on_recordings;
+  if (!algorithms.empty()) {
     side_by_side = algorithm_table(def, chosen, algorithms, res.algorithm_runs);
+    const std::string dir = opt.recordings_dir.empty()
+                                ? std::string(ARMTWIN_BINARY_DIR) + "/data/broad"
+                                : opt.recordings_dir;
+    if (fs::is_directory(dir)) {
+      on_recordings = recordings_table(algorithms, dir);
+    } else {
+      res.notes.push_back("no recordings table: " + dir + " is not a directory of trials");
+    }
+  }
   ReportInputs ri;
   ri.def = &def;
   ri.algorithms = side_by_side ? &*side_by_side : nullptr;
+  ri.recordings = on_recordings ? &*on_recordings : nullptr;
   ri.algorithm_runs = &res.algorithm_runs;
   ri.chosen = chosen;
   ri.runs = &res.runs;

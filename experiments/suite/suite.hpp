@@ -91,6 +91,9 @@ struct SuiteOptions {
   // Side by side: these algorithms instead of the definition's [suite] algorithms (empty: the
   // definition's; {"none"}: no comparison).
   std::vector<std::string> algorithms;
+  // Recorded trials the side-by-side algorithms also run on (BROAD CSV or MAT files with a
+  // reference), a table of the report; empty: the shipped trials of the build.
+  std::string recordings_dir;
 };
 
 // One generated run and its scores.

@@ -1,5 +1,7 @@
 #include "experiments/suite/tables.hpp"
 
+#include "experiments/recordings/log_run.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -635,6 +637,50 @@ Table algorithm_table(const SuiteDefinition& def, const std::vector<size_t>& cho
         t.rows.push_back(std::move(row));
       }
   }
+  return t;
+}
+
+Table recordings_table(const std::vector<std::string>& algorithms, const std::string& dir) {
+  Table t;
+  t.id = "recordings";
+  t.title = "Algorithms side by side on recordings: RMS attitude error [deg]";
+  // The folder's name only: the report reads the same on every machine.
+  t.caption = "The same filters on the recorded trials in " +
+              std::filesystem::path(dir).lexically_normal().filename().string() +
+              "/ (real IMU data, optical reference), run from the first sample and scored with "
+              "the BROAD rule as `armtwin log` does: total rotation error and its heading and "
+              "inclination parts of each filter's estimate (the Mahony-EKF's after correction).";
+  t.columns = {"trial"};
+  const char* parts[3] = {"total", "heading", "inclination"};
+  for (const auto& a : algorithms)
+    for (const char* p : parts) t.columns.push_back(a + " " + p);
+  std::vector<std::vector<double>> sums(algorithms.size() * 3);
+  for (const std::string& path : list_trials(dir)) {
+    const ImuLog log = read_trial(path);
+    std::vector<Cell> row = {Cell::of_text(std::filesystem::path(path).stem().string())};
+    for (size_t i = 0; i < algorithms.size(); ++i) {
+      LogFilter f;
+      if (algorithms[i] == "paper") {
+        f.mahony_ekf = fusion::paperMahonyEkfParams<fusion::Scalar>();
+      } else {
+        f.algorithm = parse_algorithm(algorithms[i]);
+      }
+      const RmsSplit r = score_log_estimate(log, f);
+      const double v[3] = {r.total_deg, r.heading_deg, r.inclination_deg};
+      for (int k = 0; k < 3; ++k) {
+        row.push_back(Cell::of_values({v[k]}));
+        sums[i * 3 + static_cast<size_t>(k)].push_back(v[k]);
+      }
+    }
+    t.rows.push_back(std::move(row));
+  }
+  std::vector<Cell> mean = {Cell::of_text("mean")};
+  for (const auto& s : sums) {
+    double m = 0.0;
+    for (double x : s) m += x;
+    mean.push_back(Cell::of_values({s.empty() ? 0.0 : m / static_cast<double>(s.size())}));
+  }
+  t.rows.push_back(std::move(mean));
   return t;
 }
 

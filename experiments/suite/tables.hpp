@@ -66,6 +66,11 @@ struct ExperimentTables {
 ExperimentTables make_tables(const SuiteDefinition& def, size_t experiment,
                              const std::vector<RunRecord>& runs, std::vector<std::string>& notes);
 
+// The side-by-side algorithms on recorded trials (every *.csv / *.mat of `dir`): one row per
+// trial and a mean row, per algorithm the RMS total, heading and inclination error of its
+// estimate against the trial's reference, run and scored as `armtwin log` does [deg].
+Table recordings_table(const std::vector<std::string>& algorithms, const std::string& dir);
+
 // The side-by-side table: one row per chosen experiment point and algorithm (in the order of
 // `algorithms`), the RMS total, heading and inclination errors of the estimate after correction
 // (the chosen filter's) per node, mean ± std over the seeds [deg]. `runs`: the comparison runs.

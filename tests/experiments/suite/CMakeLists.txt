@@ -14,3 +14,4 @@ armtwin_add_test(NAME experiments_suite_algorithms_test
   SOURCES suite_algorithms_test.cpp
   LIBS armtwin::experiments_suite
   LABELS experiments)
+target_compile_definitions(experiments_suite_algorithms_test PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -1,6 +1,7 @@
 // The suite's side-by-side comparison of filters: the [suite] algorithms list and its checks, the
 // scenario each algorithm's run gets, and the table of RMS errors per experiment point and
 // algorithm, whose cells must be the scores of the same scenarios run one by one.
+#include "experiments/recordings/log_run.hpp"
 #include "experiments/runner/run_config.hpp"
 #include "experiments/runner/runner.hpp"
 #include "experiments/suite/suite.hpp"
@@ -186,6 +187,33 @@ TEST(SuiteAlgorithms, GivenThreeAlgorithmsWhenTheSuiteRunsThenTheTableHoldsTheir
   EXPECT_FALSE(
       nlohmann::json::parse(read(fs::path(o.out_dir) / "summary.json")).contains("algorithms"));
   EXPECT_FALSE(fs::exists(fs::path(o.out_dir) / "algorithms"));
+}
+
+// GIVEN a folder holding one shipped trial
+// WHEN the recordings table is made for the Mahony-EKF, the paper's algorithm and VQF
+// THEN each cell is armtwin log's own figure for that filter (score_log, score_log_estimate)
+//      and the mean row of one trial is that trial's row
+TEST(SuiteRecordings, GivenATrialWhenTabulatedThenEachCellIsArmtwinLogsFigure) {
+  const auto dir = std::filesystem::temp_directory_path() / "armtwin_suite_recordings_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string trial =
+      std::string(ARMTWIN_BINARY_DIR) + "/data/broad/24_disturbed_tapping_A.csv";
+  std::filesystem::copy_file(trial, dir / "24_disturbed_tapping_A.csv");
+  const Table t = recordings_table({"mahony_ekf", "paper", "vqf"}, dir.string());
+  ASSERT_EQ(t.rows.size(), 2u);
+  ASSERT_EQ(t.columns.size(), 1u + 3u * 3u);
+  const ImuLog log = read_trial(trial);
+  LogFilter vqf;
+  vqf.algorithm = armtwin::fusion::Algorithm::kVqf;
+  const double expected[3] = {
+      score_log(log, LogFusionParams{}).after.total_deg,
+      score_log(log, armtwin::fusion::paperMahonyEkfParams<armtwin::fusion::Scalar>()).after.total_deg,
+      score_log_estimate(log, vqf).total_deg};
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_DOUBLE_EQ(t.rows[0][1 + 3 * a].mean, expected[a]) << t.columns[1 + 3 * a];
+    EXPECT_DOUBLE_EQ(t.rows[1][1 + 3 * a].mean, expected[a]) << "mean row";
+  }
 }
 
 }  // namespace

@@ -101,6 +101,14 @@ std::string fmt_exact(double v) {
   return buf;
 }
 
+// The entry of a key table named `name`, null if none.
+template <typename Key, size_t N>
+const Key* find_key(const Key (&keys)[N], const std::string& name) {
+  for (const Key& k : keys)
+    if (name == k.name) return &k;
+  return nullptr;
+}
+
 }  // namespace
 
 std::span<const FusionKey> fusion_keys() {
@@ -108,9 +116,7 @@ std::span<const FusionKey> fusion_keys() {
 }
 
 const FusionKey* find_fusion_key(const std::string& name) {
-  for (const FusionKey& k : kKeys)
-    if (name == k.name) return &k;
-  return nullptr;
+  return find_key(kKeys, name);
 }
 
 std::string fusion_key_toml(const FusionKey& key, const double* values) {
@@ -205,9 +211,7 @@ std::span<const FilterKey> filter_keys() {
 }
 
 const FilterKey* find_filter_key(const std::string& name) {
-  for (const FilterKey& k : kFilterKeys)
-    if (name == k.name) return &k;
-  return nullptr;
+  return find_key(kFilterKeys, name);
 }
 
 void share_site(FilterSettings& s) {

@@ -177,22 +177,22 @@ void NodeCore::finish_calibration() {
   // Madgwick initialises the same way; VQF starts its low-pass filters on these means.
   const auto zero = fusion::Vec3<Real>::Zero();
   const bool m_have = calib_mag_n_ > 0;
+  auto start = [&](auto& filter) {
+    filter.reset();
+    filter.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+  };
   switch (params_.algorithm) {
     case FusionAlgorithm::kMahonyEkf:
-      fusion_.reset();
-      fusion_.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+      start(fusion_);
       break;
     case FusionAlgorithm::kMahony:
-      mahony_.reset();
-      mahony_.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+      start(mahony_);
       break;
     case FusionAlgorithm::kMadgwick:
-      madgwick_.reset();
-      madgwick_.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+      start(madgwick_);
       break;
     case FusionAlgorithm::kVqf:
-      vqf_.reset();
-      vqf_.update(zero, f_mean, m_mean, params_.dt_s, m_have);
+      start(vqf_);
       break;
   }
   phase_ = NodePhase::kRunning;

@@ -6,6 +6,7 @@
 #include "experiments/runner/runner.hpp"
 #include "experiments/suite/suite.hpp"
 #include "experiments/suite/tables.hpp"
+#include "tests/support/test_files.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -28,21 +29,19 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return armtwin::test::read_test_file(p.string());
 }
 
+// A fresh directory of this test's own.
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("armtwin_suite_algorithms_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d = armtwin::test::test_dir("suite_algorithms_test") / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
 }
 
 void write(const fs::path& p, const std::string& text) {
-  std::ofstream o(p);
-  o << text;
+  std::ofstream(p) << text;
 }
 
 const std::string kScenarios = std::string(ARMTWIN_SOURCE_DIR) + "/experiments/scenarios";
@@ -194,9 +193,7 @@ TEST(SuiteAlgorithms, GivenThreeAlgorithmsWhenTheSuiteRunsThenTheTableHoldsTheir
 // THEN each cell is armtwin log's own figure for that filter (score_log, score_log_estimate)
 //      and the mean row of one trial is that trial's row
 TEST(SuiteRecordings, GivenATrialWhenTabulatedThenEachCellIsArmtwinLogsFigure) {
-  const auto dir = std::filesystem::temp_directory_path() / "armtwin_suite_recordings_test";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const fs::path dir = temp_dir("trials");
   const std::string trial =
       std::string(ARMTWIN_BINARY_DIR) + "/data/broad/24_disturbed_tapping_A.csv";
   std::filesystem::copy_file(trial, dir / "24_disturbed_tapping_A.csv");

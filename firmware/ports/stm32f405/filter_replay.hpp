@@ -1,20 +1,23 @@
-// Madgwick and VQF on a recorded sensor stream, for the host-vs-target proof of the filters that
-// the node program does not run: the STM32F405 image armtwin_filters (filters_main.cpp) and the
-// host tool armtwin_filters_tool (tests/firmware/ports/filters_tool.cpp) both run
-// run_filter_replay() on the same bytes, so their output streams must be equal byte for byte.
-// Both filters run in float with their default parameters, set up for the stream's nominal period.
+// The filters the node program does not run by default, on a recorded sensor stream, for their
+// host-vs-target proof: the robust Mahony alone, the paper's Mahony-EKF (paperMahonyEkfParams),
+// Madgwick and VQF. The STM32F405 image armtwin_filters (filters_main.cpp) and the host tool
+// armtwin_filters_tool (tests/firmware/ports/filters_tool.cpp) both run run_filter_replay() on
+// the same bytes, so their output streams must be equal byte for byte. Every filter runs in float
+// with its default parameters (the paper's for the Mahony-EKF), set up for the stream's nominal
+// period.
 // All integers little-endian, floats IEEE-754 binary32.
 //
 // Input stream:
-//   header 12 bytes: "ATFI" | u16 version (1) | u16 0 | f32 nominal period dt [s]
+//   header 12 bytes: "ATFI" | u16 version (2) | u16 0 | f32 nominal period dt [s]
 //   per sample, 44 bytes: f32 dt [s] | f32 omega_S[3] [rad/s] | f32 f_S[3] [m/s^2] |
 //                         f32 m_S[3] [uT] | u32 flags (bit 0: m_S is a fresh sample)
 //   the stream ends after the last whole sample
 // Output stream:
-//   header 8 bytes: "ATFO" | u16 version (1) | u16 0
-//   per sample, 32 bytes: f32 q_WS Madgwick (w, x, y, z) | f32 q_WS VQF (w, x, y, z)
+//   header 8 bytes: "ATFO" | u16 version (2) | u16 0
+//   per sample, 64 bytes: f32 q_WS (w, x, y, z) of Mahony | the paper's Mahony-EKF (after the
+//                         EKF) | Madgwick | VQF
 //   trailer 12 bytes: "ATEN" | u32 samples run | u32 error (FilterReplayError)
-// Instruction stream (target only): per sample u32 Madgwick::update() | u32 Vqf::update().
+// Instruction stream (target only): per sample u32 of each filter's update(), in that order.
 #pragma once
 
 #include <cstddef>
@@ -24,22 +27,25 @@
 #include "firmware/record/record_format.hpp"
 #include "firmware/record/replayer.hpp"
 #include "fusion/madgwick.hpp"
+#include "fusion/mahony.hpp"
+#include "fusion/mahony_ekf.hpp"
 #include "fusion/vqf.hpp"
 
 namespace armtwin::firmware::filters {
 
 inline constexpr uint8_t kInMagic[4] = {'A', 'T', 'F', 'I'};
 inline constexpr uint8_t kOutMagic[4] = {'A', 'T', 'F', 'O'};
-inline constexpr uint16_t kVersion = 1;
+inline constexpr uint16_t kVersion = 2;
+inline constexpr int kFilters = 4;  // Mahony, the paper's Mahony-EKF, Madgwick, VQF
 inline constexpr std::size_t kInHeaderBytes = 12;
 inline constexpr std::size_t kInSampleBytes = 44;
 inline constexpr std::size_t kOutHeaderBytes = 8;
-inline constexpr std::size_t kOutSampleBytes = 32;
+inline constexpr std::size_t kOutSampleBytes = 16 * kFilters;
 inline constexpr std::size_t kOutTrailerBytes = 12;
 
 enum class FilterReplayError : uint32_t {
   kOk = 0,
-  kBadHeader = 1,      // not an "ATFI" version-1 stream, or a period that is not positive
+  kBadHeader = 1,      // not an "ATFI" version-2 stream, or a period that is not positive
   kPartialSample = 2,  // the stream ends inside a sample
 };
 
@@ -111,15 +117,13 @@ inline void put_quat(uint8_t* p, const fusion::Quat<float>& q) {
   put_f32(p + 12, q.z);
 }
 // Out of line, so that the counter reads around a call bracket exactly that filter's update.
-[[gnu::noinline]] inline void update(fusion::Madgwick<float>& f, const FilterSample& s) {
-  f.update(s.omega_S, s.f_S, s.m_S, s.dt_s, s.m_fresh);
-}
-[[gnu::noinline]] inline void update(fusion::Vqf<float>& f, const FilterSample& s) {
+template <typename Filter>
+[[gnu::noinline]] void update(Filter& f, const FilterSample& s) {
   f.update(s.omega_S, s.f_S, s.m_S, s.dt_s, s.m_fresh);
 }
 }  // namespace detail
 
-// Runs both filters over `in` and writes their attitudes to `out`; with `instructions` and
+// Runs the four filters over `in` and writes their attitudes to `out`; with `instructions` and
 // `counter`, also the counter's difference across each update (the port's instruction count).
 inline FilterReplayError run_filter_replay(record::ByteSource& in, record::ByteSink& out,
                                            record::ByteSink* instructions,
@@ -139,6 +143,8 @@ inline FilterReplayError run_filter_replay(record::ByteSource& in, record::ByteS
     err = FilterReplayError::kBadHeader;
   } else {
     const float dt_nominal_s = get_f32(h + 8);
+    fusion::Mahony<float> mahony(fusion::MahonyParams<float>{}, dt_nominal_s);
+    fusion::MahonyEkf<float> paper(fusion::paperMahonyEkfParams<float>(), dt_nominal_s);
     fusion::Madgwick<float> madgwick(fusion::MadgwickParams<float>{}, dt_nominal_s);
     fusion::Vqf<float> vqf(fusion::VqfParams<float>{}, dt_nominal_s);
     uint8_t b[kInSampleBytes];
@@ -150,20 +156,26 @@ inline FilterReplayError run_filter_replay(record::ByteSource& in, record::ByteS
         break;
       }
       const FilterSample s = decode_sample(b);
-      const uint32_t c0 = counter ? counter() : 0;
+      uint32_t c[kFilters + 1];
+      c[0] = counter ? counter() : 0;
+      detail::update(mahony, s);
+      c[1] = counter ? counter() : 0;
+      detail::update(paper, s);
+      c[2] = counter ? counter() : 0;
       detail::update(madgwick, s);
-      const uint32_t c1 = counter ? counter() : 0;
+      c[3] = counter ? counter() : 0;
       detail::update(vqf, s);
-      const uint32_t c2 = counter ? counter() : 0;
+      c[4] = counter ? counter() : 0;
       uint8_t r[kOutSampleBytes];
-      detail::put_quat(r, madgwick.quat_WS());
-      detail::put_quat(r + 16, vqf.quat_WS());
+      detail::put_quat(r, mahony.quat_WS());
+      detail::put_quat(r + 16, paper.quatAfter_WS());
+      detail::put_quat(r + 32, madgwick.quat_WS());
+      detail::put_quat(r + 48, vqf.quat_WS());
       out.write(r, sizeof r);
       if (instructions) {
-        uint8_t c[8];
-        record::put_u32(c, c1 - c0);
-        record::put_u32(c + 4, c2 - c1);
-        instructions->write(c, sizeof c);
+        uint8_t d[4 * kFilters];
+        for (int i = 0; i < kFilters; ++i) record::put_u32(d + 4 * i, c[i + 1] - c[i]);
+        instructions->write(d, sizeof d);
       }
       ++samples;
     }

@@ -1,6 +1,7 @@
 // The filters' replay program for QEMU: reads filters_in.bin (filter_replay.hpp) from QEMU's
-// working directory through semihosting, runs Madgwick and VQF on it, and writes filters_out.bin
-// (their attitudes) and filters_icount.bin (instructions per Madgwick and per VQF update).
+// working directory through semihosting, runs the four filters of filter_replay.hpp on it, and
+// writes filters_out.bin (their attitudes) and filters_icount.bin (instructions per update of
+// each).
 #include <cstdint>
 #include <new>
 

@@ -51,8 +51,8 @@ uint32_t fake_counter() {
 }
 
 // GIVEN an encoded stream of 300 samples, WHEN it is replayed, THEN each output record holds
-// exactly the attitudes of a Madgwick and a VQF fed the same samples directly, and the trailer
-// counts 300 samples and no error.
+// exactly the attitudes of a robust Mahony, the paper's Mahony-EKF, a Madgwick and a VQF fed the
+// same samples directly, and the trailer counts 300 samples and no error.
 TEST(FilterReplay, GivenEncodedSamplesWhenReplayedThenOutputsEqualDirectFilterCalls) {
   const std::vector<FilterSample> samples = turning_samples(300);
   const std::vector<uint8_t> in = encode(samples);
@@ -62,17 +62,27 @@ TEST(FilterReplay, GivenEncodedSamplesWhenReplayedThenOutputsEqualDirectFilterCa
   ASSERT_EQ(out.v.size(), kOutHeaderBytes + samples.size() * kOutSampleBytes + kOutTrailerBytes);
   EXPECT_EQ(0, std::memcmp(out.v.data(), "ATFO", 4));
 
+  fusion::Mahony<float> mahony(fusion::MahonyParams<float>{}, kDt);
+  fusion::MahonyEkf<float> paper(fusion::paperMahonyEkfParams<float>(), kDt);
   fusion::Madgwick<float> madgwick(fusion::MadgwickParams<float>{}, kDt);
   fusion::Vqf<float> vqf(fusion::VqfParams<float>{}, kDt);
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const FilterSample& s = samples[k];
+    mahony.update(s.omega_S, s.f_S, s.m_S, s.dt_s, s.m_fresh);
+    paper.update(s.omega_S, s.f_S, s.m_S, s.dt_s, s.m_fresh);
     madgwick.update(s.omega_S, s.f_S, s.m_S, s.dt_s, s.m_fresh);
     vqf.update(s.omega_S, s.f_S, s.m_S, s.dt_s, s.m_fresh);
     const uint8_t* r = out.v.data() + kOutHeaderBytes + k * kOutSampleBytes;
-    const fusion::Quat<float> qm = madgwick.quat_WS();
-    const fusion::Quat<float> qv = vqf.quat_WS();
-    const float want[8] = {qm.w, qm.x, qm.y, qm.z, qv.w, qv.x, qv.y, qv.z};
-    for (int i = 0; i < 8; ++i) {
+    const fusion::Quat<float> q[4] = {mahony.quat_WS(), paper.quatAfter_WS(), madgwick.quat_WS(),
+                                      vqf.quat_WS()};
+    float want[16];
+    for (int f = 0; f < 4; ++f) {
+      want[4 * f] = q[f].w;
+      want[4 * f + 1] = q[f].x;
+      want[4 * f + 2] = q[f].y;
+      want[4 * f + 3] = q[f].z;
+    }
+    for (int i = 0; i < 16; ++i) {
       ASSERT_EQ(get_f32(r + 4 * i), want[i]) << "sample " << k << " field " << i;
     }
   }
@@ -83,16 +93,16 @@ TEST(FilterReplay, GivenEncodedSamplesWhenReplayedThenOutputsEqualDirectFilterCa
 }
 
 // GIVEN a counter that advances by 7 per read, WHEN a stream is replayed with an instruction
-// sink, THEN it holds two differences of 7 per sample (Madgwick, VQF), and the outputs are those
-// of a replay without counting.
-TEST(FilterReplay, GivenACounterWhenReplayedThenTwoCountsPerSampleAndSameOutputs) {
+// sink, THEN it holds four differences of 7 per sample (one per filter), and the outputs are
+// those of a replay without counting.
+TEST(FilterReplay, GivenACounterWhenReplayedThenFourCountsPerSampleAndSameOutputs) {
   const std::vector<uint8_t> in = encode(turning_samples(50));
   VecSource src_a(in), src_b(in);
   VecSink out_a, out_b, counts;
   ASSERT_EQ(run_filter_replay(src_a, out_a, nullptr, nullptr), FilterReplayError::kOk);
   ASSERT_EQ(run_filter_replay(src_b, out_b, &counts, &fake_counter), FilterReplayError::kOk);
   EXPECT_EQ(out_a.v, out_b.v);
-  ASSERT_EQ(counts.v.size(), 50u * 8u);
+  ASSERT_EQ(counts.v.size(), 50u * 16u);
   for (std::size_t i = 0; i < counts.v.size(); i += 4) {
     EXPECT_EQ(record::get_u32(counts.v.data() + i), 7u);
   }
@@ -118,7 +128,7 @@ TEST(FilterReplay, GivenBadHeaderWhenReplayedThenBadHeaderReported) {
   const std::vector<uint8_t> good = encode(turning_samples(2));
   std::vector<std::vector<uint8_t>> bad(4, good);
   bad[0][0] = 'X';
-  bad[1][4] = 2;
+  bad[1][4] = 3;  // a version this build does not read
   put_f32(bad[2].data() + 8, 0.0f);
   bad[3].resize(kInHeaderBytes - 1);
   for (std::size_t i = 0; i < bad.size(); ++i) {

@@ -83,18 +83,21 @@ void print_stats(const char* name, std::vector<uint32_t> c) {
 
 int stats(const std::string& path) {
   const std::vector<uint8_t> d = read_file(path);
-  const std::size_t n = d.size() / 8;
+  constexpr std::size_t kRow = 4 * flt::kFilters;
+  const std::size_t n = d.size() / kRow;
   if (n == 0) {
     std::fprintf(stderr, "%s: no instruction counts\n", path.c_str());
     return 1;
   }
-  std::vector<uint32_t> madgwick(n), vqf(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    madgwick[i] = rec::get_u32(&d[8 * i]);
-    vqf[i] = rec::get_u32(&d[8 * i + 4]);
+  const char* names[flt::kFilters] = {"Mahony (Mahony<float>::update, robust defaults)",
+                                      "the paper's Mahony-EKF (MahonyEkf<float>::update)",
+                                      "Madgwick (Madgwick<float>::update)",
+                                      "VQF (Vqf<float>::update)"};
+  for (int f = 0; f < flt::kFilters; ++f) {
+    std::vector<uint32_t> c(n);
+    for (std::size_t i = 0; i < n; ++i) c[i] = rec::get_u32(&d[kRow * i + 4 * static_cast<std::size_t>(f)]);
+    print_stats(names[f], c);
   }
-  print_stats("Madgwick (Madgwick<float>::update)", madgwick);
-  print_stats("VQF (Vqf<float>::update)", vqf);
   return 0;
 }
 
@@ -112,7 +115,9 @@ int compare(const std::string& a_path, const std::string& b_path) {
   if (i >= flt::kOutHeaderBytes) {
     const std::size_t k = (i - flt::kOutHeaderBytes) / flt::kOutSampleBytes;
     const std::size_t field = ((i - flt::kOutHeaderBytes) % flt::kOutSampleBytes) / 4;
-    std::printf(" (sample %zu, field %zu of q_madgwick[4],q_vqf[4])", k, field);
+    std::printf(" (sample %zu, field %zu of q_mahony[4],q_paper_mahony_ekf[4],q_madgwick[4],"
+                "q_vqf[4])",
+                k, field);
   }
   std::printf("\n");
   return 1;

@@ -89,21 +89,8 @@ void NodeCore::update() {
   fusion_.update(V(sample_.omega_S[0], sample_.omega_S[1], sample_.omega_S[2]),
                  V(sample_.f_S[0], sample_.f_S[1], sample_.f_S[2]),
                  V(sample_.m_S[0], sample_.m_S[1], sample_.m_S[2]), params_.dt_s, sample_.m_fresh);
-  const auto before = fusion_.eulerBefore();
-  const auto after = fusion_.eulerAfter();
-  const auto& q = fusion_.quatBefore_WS();
-  out_.rpy_mahony[0] = before.roll_rad;
-  out_.rpy_mahony[1] = before.pitch_rad;
-  out_.rpy_mahony[2] = before.yaw_rad;
-  out_.rpy_ekf[0] = after.roll_rad;
-  out_.rpy_ekf[1] = after.pitch_rad;
-  out_.rpy_ekf[2] = after.yaw_rad;
-  out_.q_mahony_WS[0] = q.w;
-  out_.q_mahony_WS[1] = q.x;
-  out_.q_mahony_WS[2] = q.y;
-  out_.q_mahony_WS[3] = q.z;
-  out_.mag_used = fusion_.mahony().lastMagUsed();
-  out_.updated = true;
+  set_output(fusion_.eulerBefore(), fusion_.eulerAfter(), fusion_.quatBefore_WS(),
+             fusion_.mahony().lastMagUsed());
 }
 
 void NodeCore::update_other_filter() {

@@ -4,6 +4,8 @@
 // them; the static_asserts below fail the build when a struct grows without its list.
 #pragma once
 
+#include <type_traits>
+
 #include "fusion/mahony_ekf.hpp"
 
 namespace armtwin::fusion {
@@ -61,6 +63,19 @@ void forEachParam(P& p, F&& f) {
   f("ekf.gravity_mps2", k.gravity_mps2, R::kEkfShared);
   f("ekf.p0_rad2", k.p0_rad2, R::kEkfShared);
   f("ekf.gimbal_pitch_rad", k.gimbal_pitch_rad, R::kEkfShared);
+}
+
+// f(path, field of a, the same field of b, role) for every field of two parameter sets: a field
+// of b sits at the offset the same field has in a.
+template <typename T, typename F>
+void forEachParamPair(const MahonyEkfParams<T>& a, const MahonyEkfParams<T>& b, F&& f) {
+  const auto* base_a = reinterpret_cast<const unsigned char*>(&a);
+  const auto* base_b = reinterpret_cast<const unsigned char*>(&b);
+  forEachParam(a, [&](const char* path, const auto& va, FieldRole role) {
+    using V = std::decay_t<decltype(va)>;
+    const auto offset = reinterpret_cast<const unsigned char*>(&va) - base_a;
+    f(path, va, *reinterpret_cast<const V*>(base_b + offset), role);
+  });
 }
 
 // f(path, field) for every field of the state.

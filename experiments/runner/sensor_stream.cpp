@@ -239,19 +239,13 @@ void evaluate_node(const SensorStream& s, int node, const fusion::MahonyEkfParam
 // Every field of `roles` in a and b agrees bit for bit.
 bool same_fields(const fusion::MahonyEkfParams<float>& a, const fusion::MahonyEkfParams<float>& b,
                  std::initializer_list<fusion::FieldRole> roles) {
-  std::vector<std::pair<const void*, size_t>> fa;
-  auto collect = [&](std::vector<std::pair<const void*, size_t>>& out) {
-    return [&out, roles](const char*, const auto& v, fusion::FieldRole role) {
-      for (fusion::FieldRole r : roles)
-        if (r == role) out.emplace_back(&v, sizeof v);
-    };
-  };
-  std::vector<std::pair<const void*, size_t>> fb;
-  fusion::forEachParam(a, collect(fa));
-  fusion::forEachParam(b, collect(fb));
-  for (size_t i = 0; i < fa.size(); ++i)
-    if (std::memcmp(fa[i].first, fb[i].first, fa[i].second) != 0) return false;
-  return true;
+  bool same = true;
+  fusion::forEachParamPair(a, b, [&](const char*, const auto& va, const auto& vb,
+                                     fusion::FieldRole role) {
+    for (fusion::FieldRole r : roles)
+      if (r == role) same = same && std::memcmp(&va, &vb, sizeof va) == 0;
+  });
+  return same;
 }
 
 // The Mahony part of the parameters (everything a MahonyCache depends on), compared bit for bit.

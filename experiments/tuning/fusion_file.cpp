@@ -294,14 +294,9 @@ std::string fusion_params_header(const fusion::MahonyEkfParams<float>& p,
     body += "  p." + field + " = " + hex(v) + ";  // " + num + "\n";
   };
   // Every field of fusion/mahony_ekf_fields.hpp, in its order, where it differs from the default.
-  std::vector<std::pair<std::string, const void*>> defaults;
-  fusion::forEachParam(d, [&](const char* path, const auto& v, fusion::FieldRole) {
-    defaults.emplace_back(path, &v);
-  });
-  size_t i = 0;
-  fusion::forEachParam(p, [&](const char* path, const auto& v, fusion::FieldRole) {
+  fusion::forEachParamPair(p, d, [&](const char* path, const auto& v, const auto& def,
+                                     fusion::FieldRole) {
     using V = std::decay_t<decltype(v)>;
-    const V& def = *static_cast<const V*>(defaults[i++].second);
     if constexpr (std::is_same_v<V, bool>) {
       if (v != def) body += std::string("  p.") + path + " = " + (v ? "true" : "false") + ";\n";
     } else if constexpr (std::is_same_v<V, float>) {

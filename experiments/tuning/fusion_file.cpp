@@ -16,10 +16,6 @@ std::string fmt_number(double v) {
   return buf;
 }
 
-}  // namespace
-
-namespace {
-
 using P = fusion::MahonyEkfParams<float>;
 using K = FusionKey::Kind;
 using D = Dimension;
@@ -109,6 +105,34 @@ const Key* find_key(const Key (&keys)[N], const std::string& name) {
   return nullptr;
 }
 
+// The value of a number or quantity key of either table (SI units): finite, and at least (strict:
+// above) the key's min; else an error naming the key.
+template <typename Key>
+float checked_value(TableReader& f, const Key& k) {
+  const double v = k.kind == K::kNumber ? f.number(k.name) : f.quantity(k.name, k.dimension);
+  if (!std::isfinite(v)) f.fail(k.name, "must be a finite number");
+  if (k.strict ? !(v > k.min) : !(v >= k.min))
+    f.fail(k.name, std::string("must be ") + (k.strict ? "above " : "at least ") +
+                       fmt_number(k.min));
+  return static_cast<float>(v);
+}
+
+std::string key_toml(const char* name, K kind, D dimension, const double* values) {
+  std::string line = std::string(name) + " = ";
+  switch (kind) {
+    case K::kNumber:
+      return line + fmt_exact(values[0]) + "\n";
+    case K::kQuantity:
+      return line + "\"" + fmt_exact(values[0]) + " " + std::string(si_unit(dimension)) + "\"\n";
+    case K::kFlag:
+      return line + (values[0] != 0 ? "true" : "false") + "\n";
+    case K::kVector:
+      return line + "[" + fmt_exact(values[0]) + ", " + fmt_exact(values[1]) + ", " +
+             fmt_exact(values[2]) + "]\n";
+  }
+  return line;
+}
+
 }  // namespace
 
 std::span<const FusionKey> fusion_keys() {
@@ -120,20 +144,20 @@ const FusionKey* find_fusion_key(const std::string& name) {
 }
 
 std::string fusion_key_toml(const FusionKey& key, const double* values) {
-  std::string line = std::string(key.name) + " = ";
-  switch (key.kind) {
-    case K::kNumber:
-      return line + fmt_exact(values[0]) + "\n";
-    case K::kQuantity:
-      return line + "\"" + fmt_exact(values[0]) + " " + std::string(si_unit(key.dimension)) +
-             "\"\n";
-    case K::kFlag:
-      return line + (values[0] != 0 ? "true" : "false") + "\n";
-    case K::kVector:
-      return line + "[" + fmt_exact(values[0]) + ", " + fmt_exact(values[1]) + ", " +
-             fmt_exact(values[2]) + "]\n";
-  }
-  return line;
+  return key_toml(key.name, key.kind, key.dimension, values);
+}
+
+std::string filter_key_toml(const FilterKey& key, double value) {
+  return key_toml(key.name, key.kind, key.dimension, &value);
+}
+
+fusion::Algorithm read_algorithm(TableReader& f, const char* key, fusion::Algorithm fallback) {
+  if (!f.has(key)) return fallback;
+  std::vector<std::string> names;
+  for (fusion::Algorithm a : fusion::kAlgorithms) names.emplace_back(fusion::algorithmName(a));
+  fusion::Algorithm a = fallback;
+  fusion::parseAlgorithm(f.choice(key, names).c_str(), a);
+  return a;
 }
 
 void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
@@ -161,15 +185,9 @@ void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
         break;
       }
       case K::kNumber:
-      case K::kQuantity: {
-        const double v = k.kind == K::kNumber ? f.number(k.name) : f.quantity(k.name, k.dimension);
-        if (!std::isfinite(v)) f.fail(k.name, "must be a finite number");
-        if (k.strict ? !(v > k.min) : !(v >= k.min))
-          f.fail(k.name, std::string("must be ") + (k.strict ? "above " : "at least ") +
-                             fmt_number(k.min));
-        *k.number(p) = static_cast<float>(v);
+      case K::kQuantity:
+        *k.number(p) = checked_value(f, k);
         break;
-      }
     }
   }
   const auto& m = p.mahony;
@@ -224,24 +242,14 @@ void share_site(FilterSettings& s) {
 
 void read_filter_settings(TableReader& f, FilterSettings& s) {
   read_fusion_gains(f, s.mahony_ekf);
-  if (f.has("algorithm")) {
-    std::vector<std::string> names;
-    for (fusion::Algorithm a : fusion::kAlgorithms) names.emplace_back(fusion::algorithmName(a));
-    const std::string name = f.choice("algorithm", names);
-    fusion::parseAlgorithm(name.c_str(), s.algorithm);
-  }
+  s.algorithm = read_algorithm(f, "algorithm", s.algorithm);
   for (const FilterKey& k : kFilterKeys) {
     if (!f.has(k.name)) continue;
     if (k.kind == K::kFlag) {
       *k.flag(s) = f.boolean(k.name);
-      continue;
+    } else {
+      *k.number(s) = checked_value(f, k);
     }
-    const double v = k.kind == K::kNumber ? f.number(k.name) : f.quantity(k.name, k.dimension);
-    if (!std::isfinite(v)) f.fail(k.name, "must be a finite number");
-    if (k.strict ? !(v > k.min) : !(v >= k.min))
-      f.fail(k.name,
-             std::string("must be ") + (k.strict ? "above " : "at least ") + fmt_number(k.min));
-    *k.number(s) = static_cast<float>(v);
   }
   share_site(s);
 }

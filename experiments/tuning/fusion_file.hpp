@@ -60,6 +60,12 @@ struct FilterKey {
 };
 std::span<const FilterKey> filter_keys();
 const FilterKey* find_filter_key(const std::string& name);  // null if none
+// The key's line of a [fusion] table, as fusion_key_toml.
+std::string filter_key_toml(const FilterKey& key, double value);
+
+// The filter named by `key` of `f` ("mahony_ekf", "mahony", "madgwick", "vqf"), `fallback` if the
+// key is absent; another name is an error naming the key and the choices.
+fusion::Algorithm read_algorithm(TableReader& f, const char* key, fusion::Algorithm fallback);
 
 // A whole [fusion] table: the Mahony-EKF's keys into s.mahony_ekf (read_fusion_gains), then
 // `algorithm` ("mahony_ekf", "mahony", "madgwick", "vqf") and the other filters' keys. The

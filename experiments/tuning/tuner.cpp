@@ -519,12 +519,8 @@ TuneDefinition load_tune_definition(const std::string& path) {
     def.sensitivity_points = static_cast<int>(r.integer("sensitivity_points", 11));
     def.sensitivity_span = r.number("sensitivity_span", 0.2);
     if (def.sensitivity_points < 3) r.fail("sensitivity_points", "must be at least 3");
-    if (r.has("algorithm")) {
-      algorithm_line = line_of(*t->get("algorithm"));
-      std::vector<std::string> names;
-      for (fusion::Algorithm a : fusion::kAlgorithms) names.emplace_back(fusion::algorithmName(a));
-      fusion::parseAlgorithm(r.choice("algorithm", names).c_str(), def.algorithm);
-    }
+    if (r.has("algorithm")) algorithm_line = line_of(*t->get("algorithm"));
+    def.algorithm = read_algorithm(r, "algorithm", def.algorithm);
     r.finish();
   }
   if (const auto* t = root["objective"].as_table()) {
@@ -1007,10 +1003,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   for (const auto& p : def.params) {
     if (const FilterKey* fk = find_filter_key(p.key)) {
       if (!written.insert(p.key).second) continue;
-      const double v[3] = {get_filter_param(best_settings, p.key), 0, 0};
-      toml += fusion_key_toml(FusionKey{fk->name, fk->kind, fk->dimension, 0, false, false,
-                                        nullptr, nullptr, nullptr},
-                              v);
+      toml += filter_key_toml(*fk, get_filter_param(best_settings, p.key));
       continue;
     }
     std::string base;

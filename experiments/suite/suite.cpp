@@ -400,23 +400,19 @@ SuiteResult run_suite(const SuiteOptions& opt) {
   std::vector<std::string> sets = {""};
   sets.insert(sets.end(), algorithms.begin(), algorithms.end());
   std::vector<size_t> reused;  // indices into jobs of defined runs that serve as "mahony_ekf"
-  for (const std::string& algorithm : sets)
+  for (const std::string& algorithm : sets) {
+    // Every set visits the runs in the order of the defined set, whose jobs come first: the
+    // defined run of this one is jobs[defined].
+    size_t defined = 0;
     for (size_t ei : chosen) {
       const Experiment& e = def.experiments[ei];
       for (size_t pi = 0; pi < e.points.size(); ++pi)
-        for (int s = 0; s < seeds; ++s) {
-          if (algorithm == "mahony_ekf") {
-            // The chosen scenario is the defined one with fusion.algorithm = "mahony_ekf", so
-            // where the defined run already runs the Mahony-EKF the two are the same run.
-            bool served = false;
-            for (size_t k = 0; k < jobs.size() && !served; ++k)
-              if (jobs[k].rec.algorithm.empty() && jobs[k].rec.experiment == ei &&
-                  jobs[k].rec.point == pi && jobs[k].rec.seed_index == s &&
-                  jobs[k].runs_mahony_ekf) {
-                reused.push_back(k);
-                served = true;
-              }
-            if (served) continue;
+        for (int s = 0; s < seeds; ++s, ++defined) {
+          // The chosen scenario is the defined one with fusion.algorithm = "mahony_ekf", so
+          // where the defined run already runs the Mahony-EKF the two are the same run.
+          if (algorithm == "mahony_ekf" && jobs[defined].runs_mahony_ekf) {
+            reused.push_back(defined);
+            continue;
           }
           Job j;
           j.rec.experiment = ei;
@@ -439,6 +435,7 @@ SuiteResult run_suite(const SuiteOptions& opt) {
           jobs.push_back(std::move(j));
         }
     }
+  }
 
   const int n_threads_for_plots = std::max(
       1,

@@ -67,16 +67,6 @@ nlohmann::json to_json(const LogScore& s) {
           {"after_correction_mahony_ekf", to_json(s.after)}};
 }
 
-RmsSplit mean_of(const std::vector<RmsSplit>& v) {
-  RmsSplit m;
-  for (const auto& r : v) {
-    m.total_deg += r.total_deg / static_cast<double>(v.size());
-    m.heading_deg += r.heading_deg / static_cast<double>(v.size());
-    m.inclination_deg += r.inclination_deg / static_cast<double>(v.size());
-  }
-  return m;
-}
-
 // The BROAD README's figures for the same six trials (RMS total / heading / inclination, deg).
 struct Reference {
   const char* file;

@@ -64,17 +64,6 @@ std::vector<sim::sensors::RestSegment> rest_segments(const ImuLog& log) {
   return out;
 }
 
-RmsSplit mean_of(const std::vector<RmsSplit>& v) {
-  RmsSplit m;
-  for (const auto& r : v) {
-    m.total_deg += r.total_deg;
-    m.heading_deg += r.heading_deg;
-    m.inclination_deg += r.inclination_deg;
-  }
-  const double n = static_cast<double>(v.size());
-  return {m.total_deg / n, m.heading_deg / n, m.inclination_deg / n};
-}
-
 RmsSplit stddev_of(const std::vector<RmsSplit>& v, const RmsSplit& m) {
   if (v.size() < 2) return {};
   RmsSplit s;

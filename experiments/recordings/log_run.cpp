@@ -94,6 +94,18 @@ RmsSplit score_rows(const ImuLog& log, Filter& filter, Started started, double d
 
 }  // namespace
 
+RmsSplit mean_of(const std::vector<RmsSplit>& splits) {
+  if (splits.empty()) return {};
+  RmsSplit m;
+  for (const auto& r : splits) {
+    m.total_deg += r.total_deg;
+    m.heading_deg += r.heading_deg;
+    m.inclination_deg += r.inclination_deg;
+  }
+  const double n = static_cast<double>(splits.size());
+  return {m.total_deg / n, m.heading_deg / n, m.inclination_deg / n};
+}
+
 const char* algorithm_name(LogAlgorithm a) {
   return fusion::algorithmName(a);
 }

@@ -22,6 +22,9 @@ struct RmsSplit {
   double total_deg = 0.0, heading_deg = 0.0, inclination_deg = 0.0;
 };
 
+// The mean of each part over several splits (0 for none).
+RmsSplit mean_of(const std::vector<RmsSplit>& splits);
+
 struct LogScore {
   int64_t samples = 0;  // rows run through the filter
   int64_t scored = 0;   // rows that counted (scored flag set and a reference present)

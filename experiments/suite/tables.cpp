@@ -654,7 +654,7 @@ Table recordings_table(const std::vector<std::string>& algorithms, const std::st
   const char* parts[3] = {"total", "heading", "inclination"};
   for (const auto& a : algorithms)
     for (const char* p : parts) t.columns.push_back(a + " " + p);
-  std::vector<std::vector<double>> sums(algorithms.size() * 3);
+  std::vector<std::vector<RmsSplit>> per_algorithm(algorithms.size());
   for (const std::string& path : list_trials(dir)) {
     const ImuLog log = read_trial(path);
     std::vector<Cell> row = {Cell::of_text(std::filesystem::path(path).stem().string())};
@@ -666,19 +666,17 @@ Table recordings_table(const std::vector<std::string>& algorithms, const std::st
         f.algorithm = parse_algorithm(algorithms[i]);
       }
       const RmsSplit r = score_log_estimate(log, f);
-      const double v[3] = {r.total_deg, r.heading_deg, r.inclination_deg};
-      for (int k = 0; k < 3; ++k) {
-        row.push_back(Cell::of_values({v[k]}));
-        sums[i * 3 + static_cast<size_t>(k)].push_back(v[k]);
-      }
+      for (double v : {r.total_deg, r.heading_deg, r.inclination_deg})
+        row.push_back(Cell::of_values({v}));
+      per_algorithm[i].push_back(r);
     }
     t.rows.push_back(std::move(row));
   }
   std::vector<Cell> mean = {Cell::of_text("mean")};
-  for (const auto& s : sums) {
-    double m = 0.0;
-    for (double x : s) m += x;
-    mean.push_back(Cell::of_values({s.empty() ? 0.0 : m / static_cast<double>(s.size())}));
+  for (const auto& splits : per_algorithm) {
+    const RmsSplit m = mean_of(splits);
+    for (double v : {m.total_deg, m.heading_deg, m.inclination_deg})
+      mean.push_back(Cell::of_values({v}));
   }
   t.rows.push_back(std::move(mean));
   return t;

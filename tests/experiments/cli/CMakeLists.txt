@@ -113,3 +113,14 @@ add_test(NAME Cli.GivenLogWithANegativeToleranceInItsFusionFileThenExit2NamingFi
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Cli.GivenLogWithANegativeToleranceInItsFusionFileThenExit2NamingFileLineAndKey PROPERTIES
                      LABELS "experiments;cli")
+
+# Tables of bad inputs, each run through the real executable (bad_input.hpp): scenario files and
+# `check`/`run`; logs, URDFs, gates and options.
+foreach(t bad_input_scenario_test bad_input_logs_test)
+  armtwin_add_test(NAME ${t} SOURCES ${t}.cpp LABELS experiments cli)
+  add_dependencies(${t} armtwin)
+  target_compile_definitions(${t} PRIVATE
+    ARMTWIN_BAD_INPUT_EXE="$<TARGET_FILE:armtwin>"
+    ARMTWIN_BAD_INPUT_DATA="${CMAKE_BINARY_DIR}/data/broad"
+    ARMTWIN_BAD_INPUT_MODELS="${PROJECT_SOURCE_DIR}/models")
+endforeach()

@@ -13,6 +13,7 @@
 // part to magnetic north, +y turned by the declination towards east (+x).
 #pragma once
 
+#include "fusion/finite_guard.hpp"
 #include "fusion/portable_math.hpp"
 #include "fusion/quaternion.hpp"
 #include "fusion/scalar.hpp"
@@ -120,8 +121,23 @@ class Madgwick {
   // One step. omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s]; m_fresh: m_S is a new sample
   // (a repeated old one ages, and is dropped after mag_max_age_s). Until initialised, the first
   // usable accelerometer sample initialises the attitude (and that step does not integrate).
+  // A non-finite input or result restarts the filter (reset()) and is counted in
+  // guardCounters(); the gyro and dt are probed as inputs because normalized() maps a NaN
+  // attitude to the identity.
   void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
               bool m_fresh = true) {
+    step(omega_S, f_S, m_S, dt_s, m_fresh);
+    const T probe = finiteProbe(omega_S) + dt_s * T(0) + finiteProbe(state_.q_WS) +
+                    finiteProbe(state_.bias_rad_s);
+    if (!probeFinite(probe)) {
+      reset();
+      ++guard_.state_resets;
+    }
+  }
+  const FiniteGuardCounters& guardCounters() const { return guard_; }
+
+ private:
+  void step(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s, bool m_fresh) {
     ageMagnetometer(state_.mag_age_s, m_fresh, dt_s);
     const bool accel_ok = coeffs_.accel.contains(f_S);
     const bool mag_ok = accel_ok && params_.use_magnetometer &&
@@ -169,6 +185,7 @@ class Madgwick {
         Quat<T>{q.w + qd.w * dt_s, q.x + qd.x * dt_s, q.y + qd.y * dt_s, q.z + qd.z * dt_s});
   }
 
+ public:
   // Same with the nominal period given to setup().
   void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S) {
     update(omega_S, f_S, m_S, coeffs_.dt_s, true);
@@ -184,6 +201,7 @@ class Madgwick {
   Params params_{};
   Coefficients coeffs_{};
   State state_{};
+  FiniteGuardCounters guard_{};
   bool last_accel_used_ = false;
   bool last_mag_used_ = false;
 };

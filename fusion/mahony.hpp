@@ -22,6 +22,7 @@
 // by the declination towards east (+x).
 #pragma once
 
+#include "fusion/finite_guard.hpp"
 #include "fusion/portable_math.hpp"
 #include "fusion/quaternion.hpp"
 #include "fusion/robust_gates.hpp"
@@ -121,12 +122,37 @@ class Mahony {
   // One step. omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s]; m_fresh: m_S is a new sample
   // (a repeated old one ages, and is dropped after mag_max_age_s). Until initialised, the first
   // valid accelerometer sample initialises the attitude (and that step does not integrate).
+  // A non-finite input or result restarts the filter (reset(): the next valid accelerometer
+  // sample initialises it again) and is counted in guardCounters().
   void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
               bool m_fresh = true) {
+    updateUnguarded(omega_S, f_S, m_S, dt_s, m_fresh);
+    // The gyro and dt reach q only through normalized(), which maps a NaN to the identity, so
+    // they are probed as inputs; the accelerometer's NaN fails the norm band, an infinity there
+    // gives a NaN error; the magnetometer's fails its band.
+    const T probe = finiteProbe(omega_S) + dt_s * T(0) + stateProbe();
+    if (!probeFinite(probe)) {
+      reset();
+      ++guard_.state_resets;
+    }
+  }
+
+  // The state's probe (finite_guard.hpp): attitude, integral and rest bias.
+  T stateProbe() const {
+    return finiteProbe(state_.q_WS) + finiteProbe(state_.integral_e) +
+           finiteProbe(state_.rest.bias_S);
+  }
+  const FiniteGuardCounters& guardCounters() const { return guard_; }
+
+  // update() without the guard, for a filter that composes Mahony and guards the whole step
+  // (MahonyEkf).
+  void updateUnguarded(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
+                       bool m_fresh = true) {
     ageMagnetometer(state_.mag_age_s, m_fresh, dt_s);
     const bool accel_plausible = coeffs_.accel.contains(f_S);
     const bool mag_plausible = params_.use_magnetometer &&
-                               state_.mag_age_s <= params_.mag_max_age_s && coeffs_.mag.contains(m_S);
+                               state_.mag_age_s <= params_.mag_max_age_s &&
+                               coeffs_.mag.contains(m_S);
     last_accel_used_ = false;
     last_mag_used_ = false;
     last_accel_rejected_ = false;
@@ -178,8 +204,8 @@ class Mahony {
       bool use = true;
       if (params_.mag_disturbance.enabled) {
         // The dip in the current attitude: the field's up component (negative in the north).
-        use = MagDisturbance<T>::update(params_.mag_disturbance, state_.mag_disturbance,
-                                        m2 * inv_m, pm::asin(h_W.z()), dt_s);
+        use = MagDisturbance<T>::update(params_.mag_disturbance, state_.mag_disturbance, m2 * inv_m,
+                                        pm::asin(h_W.z()), dt_s);
       }
       if (use) {
         const T b_h = pm::sqrt(h_W.x() * h_W.x() + h_W.y() * h_W.y());
@@ -210,7 +236,8 @@ class Mahony {
   // The gyro sample with the rest bias removed and Mahony's integral term added: the rate the
   // Mahony-EKF's prediction takes when ekf_uses_bias_corrected_gyro [rad/s].
   Vec3<T> biasCorrectedRate(const Vec3<T>& omega_S) const {
-    const Vec3<T> omega_b_S = params_.rest.enabled ? Vec3<T>(omega_S - state_.rest.bias_S) : omega_S;
+    const Vec3<T> omega_b_S =
+        params_.rest.enabled ? Vec3<T>(omega_S - state_.rest.bias_S) : omega_S;
     return omega_b_S + params_.ki * state_.integral_e;
   }
 
@@ -256,6 +283,7 @@ class Mahony {
   Params params_{};
   Coefficients coeffs_{};
   State state_{};
+  FiniteGuardCounters guard_{};
   Vec3<T> last_error_ = Vec3<T>::Zero();
   bool last_accel_used_ = false;
   bool last_mag_used_ = false;

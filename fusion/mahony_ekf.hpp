@@ -5,6 +5,7 @@
 #pragma once
 
 #include "fusion/euler_ekf.hpp"
+#include "fusion/finite_guard.hpp"
 #include "fusion/mahony.hpp"
 #include "fusion/quaternion.hpp"
 #include "fusion/scalar.hpp"
@@ -69,22 +70,23 @@ class MahonyEkf {
 
   // One node update: omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s], m_fresh as in Mahony.
   // The EKF starts on the step Mahony initialises (x = Mahony's Euler angles, P = P0).
+  // A non-finite result restarts both filters (reset(): Mahony initialises again on the next
+  // valid accelerometer sample, the EKF with it) and is counted in guardCounters(), so every
+  // output stays finite.
   void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
               bool m_fresh = true) {
-    mahony_.update(omega_S, f_S, m_S, dt_s, m_fresh);
-    if (!mahony_.getState().initialised) {
-      return;
-    }
-    z_rad_ = toVector(toEuler(mahony_.quat_WS()));
-    const bool tilt_rejected = mahony_.lastAccelRejected();
-    const bool heading_rejected = mahony_.lastMagRejected();
-    if (params_.ekf_uses_bias_corrected_gyro) {
-      ekf_.update(mahony_.biasCorrectedRate(omega_S), z_rad_, f_S, dt_s, tilt_rejected,
-                  heading_rejected);
-    } else {
-      ekf_.update(omega_S, z_rad_, f_S, dt_s, tilt_rejected, heading_rejected);
+    step(omega_S, f_S, m_S, dt_s, m_fresh);
+    // Mahony's attitude, integral and bias, the EKF's angles: a non-finite input that would
+    // reach the estimate reaches one of them within the step (the gyro through the bias or the
+    // EKF's prediction, an infinite accelerometer through the EKF's R, dt through both); a NaN
+    // accelerometer or magnetometer sample fails its norm band and is not used.
+    const T probe = mahony_.stateProbe() + finiteProbe(ekf_.getState().x_rad);
+    if (!probeFinite(probe)) {
+      reset();
+      ++guard_.state_resets;
     }
   }
+  const FiniteGuardCounters& guardCounters() const { return guard_; }
 
   // Same with the nominal period given to setup().
   void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S) {
@@ -104,7 +106,24 @@ class MahonyEkf {
   const EulerEkf<T>& ekf() const { return ekf_; }
 
  private:
+  void step(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s, bool m_fresh) {
+    mahony_.updateUnguarded(omega_S, f_S, m_S, dt_s, m_fresh);
+    if (!mahony_.getState().initialised) {
+      return;
+    }
+    z_rad_ = toVector(toEuler(mahony_.quat_WS()));
+    const bool tilt_rejected = mahony_.lastAccelRejected();
+    const bool heading_rejected = mahony_.lastMagRejected();
+    if (params_.ekf_uses_bias_corrected_gyro) {
+      ekf_.update(mahony_.biasCorrectedRate(omega_S), z_rad_, f_S, dt_s, tilt_rejected,
+                  heading_rejected);
+    } else {
+      ekf_.update(omega_S, z_rad_, f_S, dt_s, tilt_rejected, heading_rejected);
+    }
+  }
+
   Params params_{};
+  FiniteGuardCounters guard_{};
   Mahony<T> mahony_{};
   EulerEkf<T> ekf_{};
   Vec3<T> z_rad_ = Vec3<T>::Zero();  // last measurement = Mahony's Euler angles

@@ -19,6 +19,7 @@
 // integration, so timing jitter integrates correctly; a different rate needs setup() again.
 #pragma once
 
+#include "fusion/finite_guard.hpp"
 #include "fusion/portable_math.hpp"
 #include "fusion/quaternion.hpp"
 #include "fusion/scalar.hpp"
@@ -185,6 +186,9 @@ class Vqf {
   // One step. omega_S [rad/s], f_S [m/s^2], m_S [uT, any unit], dt_s [s] for the gyro
   // integration; m_fresh: m_S is a new sample (a repeated one is skipped). An all-zero f_S or
   // m_S is skipped too (no sample).
+  // A non-finite input or result restarts the filter (reset()) and is counted in
+  // guardCounters(); the gyro and dt are probed as inputs because normalized() maps a NaN
+  // attitude to the identity.
   void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
               bool m_fresh = true) {
     updateGyr(omega_S, dt_s);
@@ -192,7 +196,15 @@ class Vqf {
     if (m_fresh && params_.use_magnetometer) {
       updateMag(m_S);
     }
+    const State& s = state_;
+    const T probe = finiteProbe(omega_S) + dt_s * T(0) + finiteProbe(s.q_IS) + finiteProbe(s.q_EI) +
+                    finiteProbe(s.bias_rad_s) + s.delta_rad * T(0);
+    if (!probeFinite(probe)) {
+      reset();
+      ++guard_.state_resets;
+    }
   }
+  const FiniteGuardCounters& guardCounters() const { return guard_; }
 
   // Same with the nominal period given to setup().
   void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S) {
@@ -508,6 +520,7 @@ class Vqf {
   Params params_{};
   Coefficients coeffs_{};
   State state_{};
+  FiniteGuardCounters guard_{};
 };
 
 }  // namespace armtwin::fusion

@@ -52,6 +52,40 @@ bool Ingest::plausible(const link::HostJointPayload& p, float max_quat_norm_erro
   return true;
 }
 
+std::vector<std::string> status_flag_names(uint32_t status) {
+  std::vector<std::string> names;
+  for (int i = 0; i < firmware::node::kHealthBitCount; ++i)
+    if (status & (1u << i)) names.emplace_back(firmware::node::health_bit_name(i));
+  return names;
+}
+
+void Ingest::note_status(const TwinSample& s) {
+  namespace node = firmware::node;
+  const link::HostJointPayload& p = s.frame;
+  const uint32_t words[2] = {p.status_U, p.status_F};
+  const uint16_t events[2] = {p.fault_events_U, p.fault_events_F};
+  const bool invalid[2] = {(p.flags & link::kFlagAttitudeInvalid) != 0,
+                           (p.flags & link::kFlagSlaveAttitudeInvalid) != 0};
+  const uint32_t reset = node::health_mask(node::HealthBit::kResetSeen);
+  for (int n = 0; n < 2; ++n) {
+    NodeStatus& st = counters_.node[n];
+    const bool first = s.index == 0;
+    // A node that booted again: reset_seen comes on, or its event count starts lower.
+    if (!first && (((words[n] & reset) && !(st.status & reset)) || events[n] < st.fault_events))
+      ++st.resets;
+    st.status = words[n];
+    st.seen |= words[n];
+    st.fault_events = events[n];
+    if (words[n] != 0) ++st.frames_flagged;
+    if (invalid[n]) ++st.frames_invalid;
+    for (int i = 0; i < node::kHealthBitCount; ++i) {
+      if (!(words[n] & (1u << i))) continue;
+      if (st.first_us[i] < 0) st.first_us[i] = s.t_device_us;
+      st.last_us[i] = s.t_device_us;
+    }
+  }
+}
+
 void Ingest::on_frame(const link::DecodedFrame& f, void* self) {
   static_cast<Ingest*>(self)->accept(f);
 }
@@ -87,6 +121,7 @@ void Ingest::accept(const link::DecodedFrame& f) {
   s.rx_ns = rx_ns_;
   s.seq = f.header.seq;
   s.t_device_us = unwrapped_us_;
+  note_status(s);
   if (sink_) sink_(s);
 }
 

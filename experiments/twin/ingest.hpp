@@ -7,10 +7,13 @@
 
 #include "firmware/link/decoder.hpp"
 #include "firmware/link/frames.hpp"
+#include "firmware/node/health.hpp"
 
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace armtwin::experiments::twin {
 
@@ -38,6 +41,23 @@ struct FrameJointAngles {
 };
 FrameJointAngles joint_angles(const firmware::link::HostJointPayload& p);
 
+// One node's health as its accepted host frames reported it (firmware/node/health.hpp): the
+// status word of the newest frame, every bit seen, when each was first and last seen.
+struct NodeStatus {
+  uint32_t status = 0;          // the newest frame's status word
+  uint32_t seen = 0;            // every bit any frame carried
+  uint16_t fault_events = 0;    // the newest frame's fault-event count (saturates at 65535)
+  uint64_t frames_flagged = 0;  // frames whose status word was not 0
+  uint64_t frames_invalid = 0;  // frames whose angles for this node were flagged invalid
+  uint64_t resets = 0;          // reset_seen raised again, or the fault-event count going back
+  // Device time of the first and last frame carrying each bit [us]; -1: never.
+  int64_t first_us[firmware::node::kHealthBitCount];
+  int64_t last_us[firmware::node::kHealthBitCount];
+  NodeStatus() {
+    for (int i = 0; i < firmware::node::kHealthBitCount; ++i) first_us[i] = last_us[i] = -1;
+  }
+};
+
 struct IngestCounters {
   firmware::link::DecoderCounters link;  // frames, garbage, bad headers, CRC, truncated, lost ...
   uint64_t bytes = 0;                    // bytes pushed
@@ -47,7 +67,11 @@ struct IngestCounters {
   uint64_t gaps = 0;                     // time-stamp steps above gap_factor * period
   int64_t longest_gap_us = 0;            // largest time-stamp step seen [us]
   uint64_t time_backwards = 0;           // time stamp not after the previous one
+  NodeStatus node[2];                    // [0] upper arm (master), [1] forearm (slave)
 };
+
+// Names of the bits set in a status word (firmware::node::health_bit_name), in bit order.
+std::vector<std::string> status_flag_names(uint32_t status);
 
 class Ingest {
  public:
@@ -70,6 +94,7 @@ class Ingest {
  private:
   static void on_frame(const firmware::link::DecodedFrame& f, void* self);
   void accept(const firmware::link::DecodedFrame& f);
+  void note_status(const TwinSample& s);
 
   Sink sink_;
   IngestParams params_;

@@ -19,7 +19,7 @@ Session::Session(const SessionParams& params, LiveFeed* feed)
       feed_(feed),
       ingest_([this](const TwinSample& s) { accept(s); }, params.ingest) {
   if (!params_.out_dir.empty()) {
-    fs::create_directories(params_.out_dir);
+    sim::io::prepare_output_dir(params_.out_dir);
     raw_.emplace((fs::path(params_.out_dir) / kRawLogFile).string());
     frames_.emplace((fs::path(params_.out_dir) / kFramesFile).string());
   }
@@ -45,6 +45,30 @@ void Session::accept(const TwinSample& s) {
   if (on_sample_) on_sample_(s);
 }
 
+nlohmann::json node_status_json(const IngestCounters& c) {
+  nlohmann::json out = nlohmann::json::object();
+  const char* names[2] = {"upper", "forearm"};
+  for (int n = 0; n < 2; ++n) {
+    const NodeStatus& st = c.node[n];
+    nlohmann::json since = nlohmann::json::object();
+    for (int i = 0; i < firmware::node::kHealthBitCount; ++i) {
+      if (st.first_us[i] < 0) continue;
+      since[firmware::node::health_bit_name(i)] = {
+          {"first_s", static_cast<double>(st.first_us[i]) * 1e-6},
+          {"last_s", static_cast<double>(st.last_us[i]) * 1e-6}};
+    }
+    out[names[n]] = {{"flags", status_flag_names(st.status)},
+                     {"seen", status_flag_names(st.seen)},
+                     {"status_word", st.status},
+                     {"fault_events", st.fault_events},
+                     {"resets", st.resets},
+                     {"frames_flagged", st.frames_flagged},
+                     {"frames_invalid", st.frames_invalid},
+                     {"since", since}};
+  }
+  return out;
+}
+
 nlohmann::json stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
                           double duration_s) {
   nlohmann::json j;
@@ -62,6 +86,7 @@ nlohmann::json stats_json(const IngestCounters& c, const std::string& source, ui
   j["timing"] = {{"gaps", c.gaps},
                  {"longest_gap_ms", static_cast<double>(c.longest_gap_us) * 1e-3},
                  {"time_backwards", c.time_backwards}};
+  j["node_status"] = node_status_json(c);
   return j;
 }
 
@@ -87,6 +112,7 @@ IngestCounters Session::finish() {
   nlohmann::json stats =
       stats_json(c, params_.source, raw_->bytes(), static_cast<double>(last_rx_ns_) * 1e-9);
   if (params_.align_heading) stats["mirror"] = {{"heading_alignment_deg", m.heading_alignment_deg}};
+  if (feed_) stats["delivery"] = delivery_json(feed_->status().delivery);
   sim::io::write_file_atomically((dir / kStatsFile).string(), stats.dump(2) + "\n");
   return c;
 }

@@ -62,6 +62,12 @@ class Session {
   bool finished_ = false;
 };
 
+// Both nodes' health as the frames reported it (keys: docs/twin.md), for stats.json and
+// /api/status: {"upper": {...}, "forearm": {...}}, each with "flags" (the newest status word's
+// bit names), "seen" (every bit any frame carried), "status_word", "fault_events", "resets",
+// "frames_flagged", "frames_invalid" and "since" {bit name: {"first_s", "last_s"}} (device time).
+nlohmann::json node_status_json(const IngestCounters& c);
+
 // The stats.json of a session's counters (keys: docs/twin.md).
 nlohmann::json stats_json(const IngestCounters& c, const std::string& source, uint64_t raw_bytes,
                           double duration_s);

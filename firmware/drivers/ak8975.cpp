@@ -5,26 +5,85 @@ namespace armtwin::firmware::drivers {
 using namespace ak8975;
 
 Status Ak8975::init() {
-  ready_ = false;
-  phase_ = Phase::kIdle;
-  const uint8_t a = params_.address7;
-  if (!hal::i2c_read_regs(i2c_, a, kWia, &wia_, 1)) return Status::kNoDevice;
-  if (wia_ != kWiaValue) return Status::kWrongId;
-
-  if (!hal::i2c_write_reg(i2c_, a, kCntl, kModeFuseRom)) return Status::kBusError;
-  clock_.delay_us(params_.mode_wait_us);
-  if (!hal::i2c_read_regs(i2c_, a, kAsax, asa_, 3)) return Status::kBusError;
-  if (!hal::i2c_write_reg(i2c_, a, kCntl, kModePowerDown)) return Status::kBusError;
-  clock_.delay_us(params_.mode_wait_us);
-
-  for (int i = 0; i < 3; ++i) {
-    adjust_[i] = (static_cast<float>(asa_[i]) - 128.0f) * 0.5f / 128.0f + 1.0f;
+  counters_ = Ak8975Counters{};
+  phase_ = Phase::kInitFuseRom;
+  for (;;) {
+    uint32_t wait_us = 0;
+    const Status s = step_init(wait_us);
+    if (s != Status::kInProgress) {
+      restart_status_ = s;
+      return s;
+    }
+    clock_.delay_us(wait_us);
   }
-  ready_ = true;
-  return Status::kOk;
+}
+
+void Ak8975::begin_restart(uint64_t t_us) {
+  phase_ = Phase::kInitFuseRom;
+  ready_ = false;
+  t_start_us_ = t_us;
+  step_wait_us_ = 0;
+  restart_status_ = Status::kInProgress;
+}
+
+Status Ak8975::step_init(uint32_t& wait_us) {
+  const uint8_t a = params_.address7;
+  const uint32_t mode_wait = with_clock_margin(params_.mode_wait_us, params_.clock_margin_permille);
+  wait_us = mode_wait;
+  ready_ = false;
+  switch (phase_) {
+    case Phase::kInitFuseRom:
+      if (!hal::i2c_read_regs(i2c_, a, kWia, &wia_, 1)) break;
+      if (wia_ != kWiaValue) {
+        phase_ = Phase::kIdle;
+        return Status::kWrongId;
+      }
+      if (!hal::i2c_write_reg(i2c_, a, kCntl, kModeFuseRom)) {
+        phase_ = Phase::kIdle;
+        return Status::kBusError;
+      }
+      phase_ = Phase::kInitPowerDown;
+      return Status::kInProgress;
+    case Phase::kInitPowerDown:
+      if (!hal::i2c_read_regs(i2c_, a, kAsax, asa_, 3) ||
+          !hal::i2c_write_reg(i2c_, a, kCntl, kModePowerDown)) {
+        phase_ = Phase::kIdle;
+        return Status::kBusError;
+      }
+      phase_ = Phase::kInitDone;
+      return Status::kInProgress;
+    case Phase::kInitDone:
+      for (int i = 0; i < 3; ++i) {
+        adjust_[i] = (static_cast<float>(asa_[i]) - 128.0f) * 0.5f / 128.0f + 1.0f;
+      }
+      phase_ = Phase::kIdle;
+      ready_ = true;
+      return Status::kOk;
+    case Phase::kIdle:
+    case Phase::kMeasuring:
+      break;
+  }
+  phase_ = Phase::kIdle;
+  return Status::kNoDevice;  // WIA not acknowledged
+}
+
+bool Ak8975::read_regs_retry(uint8_t reg, uint8_t* out, std::size_t n) {
+  for (uint32_t k = 0;; ++k) {
+    if (hal::i2c_read_regs(i2c_, params_.address7, reg, out, n)) return true;
+    if (k >= params_.read_retries) return false;
+    ++counters_.retries;
+  }
 }
 
 bool Ak8975::poll(uint64_t t_us, MagSample& out) {
+  if (restart_status_ == Status::kInProgress) {
+    if (t_us - t_start_us_ < step_wait_us_) return false;
+    uint32_t wait_us = 0;
+    restart_status_ = step_init(wait_us);
+    t_start_us_ = t_us;
+    step_wait_us_ = wait_us;
+    return false;
+  }
   if (!ready_) return false;
   const uint8_t a = params_.address7;
   if (phase_ == Phase::kIdle) {
@@ -45,7 +104,7 @@ bool Ak8975::poll(uint64_t t_us, MagSample& out) {
     return false;
   }
   uint8_t st1 = 0;
-  if (!hal::i2c_read_regs(i2c_, a, kSt1, &st1, 1)) {
+  if (!read_regs_retry(kSt1, &st1, 1)) {
     ++counters_.bus_errors;
     return false;
   }
@@ -54,7 +113,7 @@ bool Ak8975::poll(uint64_t t_us, MagSample& out) {
   // HXL..HZH then ST2; reading ST2 ends the measurement and returns the chip to power-down.
   uint8_t d[7] = {};
   phase_ = Phase::kIdle;
-  if (!hal::i2c_read_regs(i2c_, a, kHxl, d, 7)) {
+  if (!read_regs_retry(kHxl, d, 7)) {
     ++counters_.bus_errors;
     return false;
   }

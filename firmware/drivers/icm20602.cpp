@@ -17,12 +17,60 @@ uint8_t Icm20602::read_reg(uint8_t reg) {
 }
 
 Status Icm20602::init() {
-  ready_ = false;
-  write_reg(kPwrMgmt1, 0x80);  // DEVICE_RESET
-  clock_.delay_us(params_.reset_wait_us);
-  write_reg(kPwrMgmt1, 0x01);  // SLEEP off, CLKSEL = 1 (PLL when ready)
-  clock_.delay_us(params_.wake_wait_us);
+  begin_init();
+  for (;;) {
+    uint32_t wait_us = 0;
+    const Status s = step_init(wait_us);
+    if (s != Status::kInProgress) return s;
+    clock_.delay_us(wait_us);
+  }
+}
 
+void Icm20602::begin_init() {
+  ready_ = false;
+  step_ = InitStep::kReset;
+  polls_ = 0;
+}
+
+Status Icm20602::step_init(uint32_t& wait_us) {
+  wait_us = 0;
+  switch (step_) {
+    case InitStep::kIdle:
+      return ready_ ? Status::kOk : Status::kNotInitialised;
+    case InitStep::kReset:
+      write_reg(kPwrMgmt1, 0x80);  // DEVICE_RESET
+      wait_us = params_.reset_wait_us;
+      step_ = InitStep::kPollReset;
+      return Status::kInProgress;
+    case InitStep::kPollReset: {
+      const uint8_t v = read_reg(kPwrMgmt1);
+      if (v == 0xFF) {  // MISO floats high: nothing on the bus
+        who_am_i_ = v;
+        step_ = InitStep::kIdle;
+        return Status::kNoDevice;
+      }
+      // Still in reset (reads 0x00, or DEVICE_RESET still set): look again, a bounded number of
+      // times; then go on, and WHO_AM_I tells what answers.
+      if ((v == 0x00 || (v & 0x80) != 0) && ++polls_ < params_.reset_polls) {
+        wait_us = params_.reset_poll_us;
+        return Status::kInProgress;
+      }
+      write_reg(kPwrMgmt1, 0x01);  // SLEEP off, CLKSEL = 1 (PLL when ready)
+      wait_us = with_clock_margin(params_.wake_wait_us, params_.clock_margin_permille);
+      step_ = InitStep::kCheck;
+      return Status::kInProgress;
+    }
+    case InitStep::kCheck: {
+      step_ = InitStep::kIdle;
+      const Status s = configure();
+      ready_ = s == Status::kOk;
+      return s;
+    }
+  }
+  return Status::kNotInitialised;
+}
+
+Status Icm20602::configure() {
   who_am_i_ = read_reg(kWhoAmI);
   // A floating or absent MISO reads all ones or all zeros.
   if (who_am_i_ == 0x00 || who_am_i_ == 0xFF) return Status::kNoDevice;
@@ -41,7 +89,6 @@ Status Icm20602::init() {
       (read_reg(kAccelConfig) & 0x18) != (kAccelFsSel8g << 3)) {
     return Status::kConfigMismatch;
   }
-  ready_ = true;
   return Status::kOk;
 }
 
@@ -50,6 +97,12 @@ Status Icm20602::read(ImuSample& out) {
   uint8_t tx[1 + kBurstBytes] = {static_cast<uint8_t>(kAccelXoutH | kReadFlag)};
   uint8_t rx[1 + kBurstBytes] = {};
   spi_.transaction(tx, rx, sizeof tx);
+  bool all_low = true, all_high = true;
+  for (int i = 1; i <= kBurstBytes; ++i) {
+    all_low = all_low && rx[i] == 0x00;
+    all_high = all_high && rx[i] == 0xFF;
+  }
+  if (all_low || all_high) return Status::kBusError;
   for (int i = 0; i < 7; ++i) {
     out.raw[i] = static_cast<int16_t>(static_cast<uint16_t>(rx[1 + 2 * i] << 8) | rx[2 + 2 * i]);
   }

@@ -26,12 +26,20 @@ inline constexpr uint8_t kBurstBytes = 14;  // accel xyz, temperature, gyro xyz;
 }  // namespace icm20602
 
 struct Icm20602Params {
-  uint8_t dlpf_cfg = 1;             // CONFIG[2:0]: gyro DLPF, 1 -> 176 Hz at a 1 kHz internal rate
-  uint8_t accel_dlpf_cfg = 1;       // ACCEL_CONFIG2[2:0]: accel DLPF, 1 kHz internal rate
-  uint8_t smplrt_div = 0;           // output rate = 1 kHz / (1 + div)
-  float gravity = 9.80665f;         // [m/s^2 per g] to convert the accelerometer to SI
-  uint32_t reset_wait_us = 100000;  // after PWR_MGMT_1.DEVICE_RESET [us]
-  uint32_t wake_wait_us = 10000;    // after selecting the PLL clock [us]
+  uint8_t dlpf_cfg = 1;        // CONFIG[2:0]: gyro DLPF, 1 -> 176 Hz at a 1 kHz internal rate
+  uint8_t accel_dlpf_cfg = 1;  // ACCEL_CONFIG2[2:0]: accel DLPF, 1 kHz internal rate
+  uint8_t smplrt_div = 0;      // output rate = 1 kHz / (1 + div)
+  float gravity = 9.80665f;    // [m/s^2 per g] to convert the accelerometer to SI
+  // After PWR_MGMT_1.DEVICE_RESET the driver waits reset_wait_us, then reads PWR_MGMT_1 until the
+  // reset bit has cleared (a chip still in reset reads 0x00), every reset_poll_us, at most
+  // reset_polls times: a node clock running fast ends the first wait early, the poll does not.
+  uint32_t reset_wait_us = 100000;  // [us]
+  uint32_t reset_poll_us = 1000;    // [us]
+  uint32_t reset_polls = 20;
+  uint32_t wake_wait_us = 10000;  // after selecting the PLL clock, nominal [us]
+  // The nominal waits are lengthened by this on the node's clock [1/1000]: 50 = 5 %, beyond
+  // the STM32 HSI RC's +-1 % and a crystal's tens of ppm.
+  uint32_t clock_margin_permille = 50;
 };
 
 // One burst read, converted to SI in the chip's axes (= the node's sensor frame S).
@@ -54,23 +62,35 @@ class Icm20602 {
       : spi_(spi), clock_(clock), params_(params) {}
 
   // Reset, wake on the PLL clock, check WHO_AM_I, disable the I2C interface, configure and
-  // verify the configuration by reading it back.
+  // verify the configuration by reading it back. Blocks for the waits (power-up).
   Status init();
-  // One 14-byte burst from ACCEL_XOUT_H. Fails if init() did not succeed.
+  // The same sequence without blocking, for a reinitialisation while the loop runs:
+  // begin_init(), then step_init() each time the wait it returned in wait_us has passed, until
+  // it returns something other than kInProgress (the init's result).
+  void begin_init();
+  Status step_init(uint32_t& wait_us);
+  bool initialising() const { return step_ != InitStep::kIdle; }
+  // One 14-byte burst from ACCEL_XOUT_H. Fails if init() did not succeed (kNotInitialised), or
+  // with kBusError if the 14 bytes are all 0x00 or all 0xFF (no chip drives MISO: absent, in
+  // reset or off the bus); `out` is then unchanged.
   Status read(ImuSample& out);
 
   uint8_t who_am_i() const { return who_am_i_; }
   const Icm20602Params& params() const { return params_; }
 
  private:
+  enum class InitStep : uint8_t { kIdle, kReset, kPollReset, kCheck };
   void write_reg(uint8_t reg, uint8_t value);
   uint8_t read_reg(uint8_t reg);
+  Status configure();
 
   hal::Spi& spi_;
   hal::Clock& clock_;
   Icm20602Params params_;
   uint8_t who_am_i_ = 0;
   bool ready_ = false;
+  InitStep step_ = InitStep::kIdle;
+  uint32_t polls_ = 0;
 };
 
 }  // namespace armtwin::firmware::drivers

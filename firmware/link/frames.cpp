@@ -102,6 +102,8 @@ std::size_t encode(const FrameHeader& h0, const SlaveEulerPayload& p, uint8_t* o
   w.f32s(p.rpy_mahony, 3);
   w.u8(p.flags);
   w.u8(p.reserved);
+  w.u32(p.status);
+  w.u16(p.fault_events);
   return end_frame(out, w.p);
 }
 
@@ -127,6 +129,10 @@ std::size_t encode(const FrameHeader& h0, const HostJointPayload& p, uint8_t* ou
   w.u32(p.slave_t_us);
   w.u8(p.flags);
   w.u8(p.reserved);
+  w.u32(p.status_U);
+  w.u32(p.status_F);
+  w.u16(p.fault_events_U);
+  w.u16(p.fault_events_F);
   return end_frame(out, w.p);
 }
 
@@ -136,6 +142,8 @@ void parse(const uint8_t* payload, SlaveEulerPayload& p) {
   r.f32s(p.rpy_mahony, 3);
   p.flags = r.u8();
   p.reserved = r.u8();
+  p.status = r.u32();
+  p.fault_events = r.u16();
 }
 
 void parse(const uint8_t* payload, SlaveSyncPayload& p) {
@@ -155,6 +163,10 @@ void parse(const uint8_t* payload, HostJointPayload& p) {
   p.slave_t_us = r.u32();
   p.flags = r.u8();
   p.reserved = r.u8();
+  p.status_U = r.u32();
+  p.status_F = r.u32();
+  p.fault_events_U = r.u16();
+  p.fault_events_F = r.u16();
 }
 
 }  // namespace armtwin::firmware::link

@@ -35,15 +35,20 @@ inline constexpr uint8_t kFlagMagValid =
     0x01;  // the node's last fusion update used the magnetometer
 inline constexpr uint8_t kFlagSlaveFresh = 0x02;  // (host frame) slave angles younger than 10 ms
 inline constexpr uint8_t kFlagSlaveMagValid = 0x04;
+// The sender's own angles are no estimate (no IMU, not started): the status word says why.
+inline constexpr uint8_t kFlagAttitudeInvalid = 0x08;
+inline constexpr uint8_t kFlagSlaveAttitudeInvalid = 0x10;  // (host frame) the slave's angles
 
 // Slave Euler angles, z-y-x of q_WS (roll, pitch, yaw) [rad]: after (Mahony-EKF) and before
-// (Mahony) correction. 26 bytes.
+// (Mahony) correction, and the slave's health (node/health.hpp). 32 bytes.
 struct SlaveEulerPayload {
   float rpy_ekf[3] = {};
   float rpy_mahony[3] = {};
-  uint8_t flags = 0;
+  uint8_t flags = 0;  // kFlagMagValid, kFlagAttitudeInvalid
   uint8_t reserved = 0;
-  static constexpr uint8_t kBytes = 26;
+  uint32_t status = 0;        // the slave's status word (node::HealthBit bits)
+  uint16_t fault_events = 0;  // node::fault_events(): its fault counters' sum, saturated
+  static constexpr uint8_t kBytes = 32;
 };
 
 // Sent once per second: a counter and the slave's tick count at the time stamp. 8 bytes.
@@ -53,7 +58,8 @@ struct SlaveSyncPayload {
   static constexpr uint8_t kBytes = 8;
 };
 
-// Master -> host: both segments' orientation and the joint angles, two ways. 86 bytes.
+// Master -> host: both segments' orientation, the joint angles two ways, both nodes' health.
+// 98 bytes.
 struct HostJointPayload {
   float q_WU[4] = {1, 0, 0, 0};  // upper-arm node (master) attitude after the EKF, w x y z
   float q_WF[4] = {1, 0, 0, 0};  // forearm node (slave), rebuilt from its Euler angles
@@ -66,9 +72,16 @@ struct HostJointPayload {
   // models/arm.urdf flexion = -b), c about z (carrying angle). See node/joint_angles.hpp.
   float joint_relative[3] = {};
   uint32_t slave_t_us = 0;  // slave time stamp of the angles used (slave clock) [us]
-  uint8_t flags = 0;        // kFlagMagValid (master), kFlagSlaveFresh, kFlagSlaveMagValid
+  // kFlagMagValid (master), kFlagSlaveFresh, kFlagSlaveMagValid, kFlagAttitudeInvalid (master),
+  // kFlagSlaveAttitudeInvalid
+  uint8_t flags = 0;
   uint8_t reserved = 0;
-  static constexpr uint8_t kBytes = 86;
+  uint32_t status_U = 0;  // the master's status word (node::HealthBit bits)
+  // The slave's, as in its last Euler frame (the master's slave_link_lost says when it is old).
+  uint32_t status_F = 0;
+  uint16_t fault_events_U = 0;  // node::fault_events() of the master, of the slave
+  uint16_t fault_events_F = 0;
+  static constexpr uint8_t kBytes = 98;
 };
 
 inline constexpr uint8_t payload_bytes(FrameType t) {

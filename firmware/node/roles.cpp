@@ -50,9 +50,23 @@ void SlaveNode::send(const uint8_t* data, std::size_t n) {
   ++link_.frames_sent;
 }
 
+drivers::Status SlaveNode::power_up(uint32_t boots_before) {
+  // All state from scratch, as after a reset of the chip.
+  run_ticks_ = 0;
+  seq_euler_ = seq_sync_ = 0;
+  sync_count_ = 0;
+  sending_ = false;
+  link_ = LinkCounters{};
+  return core_.power_up(boots_before);
+}
+
 void SlaveNode::tick(uint32_t tick, uint64_t t_us) {
   core_.tick(tick, t_us);
-  if (core_.phase() != NodePhase::kRunning || !core_.output().updated) return;
+  // Once sending (after calibration, or at once without an IMU), every tick: a held or
+  // recalibrating node still reports.
+  const NodePhase ph = core_.phase();
+  if (ph == NodePhase::kRunning || ph == NodePhase::kFault) sending_ = true;
+  if (!sending_) return;
   uint8_t buf[link::kMaxFrameBytes];
   const uint32_t t32 = static_cast<uint32_t>(t_us);
   const bool sync =
@@ -68,7 +82,10 @@ void SlaveNode::tick(uint32_t tick, uint64_t t_us) {
       p.rpy_ekf[i] = o.rpy_ekf[i];
       p.rpy_mahony[i] = o.rpy_mahony[i];
     }
-    p.flags = o.mag_used ? link::kFlagMagValid : 0;
+    p.flags = static_cast<uint8_t>((o.mag_used ? link::kFlagMagValid : 0) |
+                                   (o.valid ? 0 : link::kFlagAttitudeInvalid));
+    p.status = core_.status_word();
+    p.fault_events = fault_events(core_.health().counters());
     send(buf, link::encode({link::FrameType::kSlaveEuler, seq_euler_++, t32}, p, buf));
   }
   ++run_ticks_;
@@ -82,10 +99,43 @@ MasterNode::MasterNode(NodeCore& core, hal::Uart& from_slave, hal::Uart& to_host
       params_(params),
       decoder_(&MasterNode::on_frame, this) {}
 
-drivers::Status MasterNode::power_up() {
-  const drivers::Status s = core_.power_up();
-  phase_ = s == drivers::Status::kOk ? MasterPhase::kCalibrating : MasterPhase::kFault;
+drivers::Status MasterNode::power_up(uint32_t boots_before) {
+  // All state from scratch, as after a reset of the chip (a restarted master counts its frames
+  // from 0 again).
+  decoder_ = link::Decoder(&MasterNode::on_frame, this);
+  now_us_ = 0;
+  syncs_ = 0;
+  slave_offset_us_ = 0;
+  have_slave_ = false;
+  slave_ = link::SlaveEulerPayload{};
+  slave_t_us_ = 0;
+  slave_t64_us_ = 0;
+  last_slave_stamp_us_ = -1;
+  slave_rx_us_ = 0;
+  clock_ = SlaveClockEstimate{};
+  hist_head_ = hist_n_ = 0;
+  joint_t_us_ = 0.0;
+  run_ticks_ = 0;
+  seq_host_ = 0;
+  joint_ = JointAngles{};
+  link_ = LinkCounters{};
+  tick_ = wait_start_tick_ = 0;
+  run_start_us_ = 0;
+  link_lost_ = false;
+  last_sync_count_ = 0;
+  link_damage_seen_ = 0;
+  status_word_ = 0;
+  const drivers::Status s = core_.power_up(boots_before);
+  phase_ = MasterPhase::kCalibrating;
   return s;
+}
+
+void MasterNode::slave_restarted() {
+  clock_ = SlaveClockEstimate{};
+  last_slave_stamp_us_ = -1;
+  have_slave_ = false;
+  ++core_.health().counters().slave_resets;
+  core_.health().raise(HealthBit::kSlaveReset, tick_, HealthAction::kResync);
 }
 
 void MasterNode::on_frame(const link::DecodedFrame& f, void* self) {
@@ -94,6 +144,11 @@ void MasterNode::on_frame(const link::DecodedFrame& f, void* self) {
 
 void MasterNode::handle(const link::DecodedFrame& f) {
   if (f.header.type == link::FrameType::kSlaveSync) {
+    link::SlaveSyncPayload s;
+    link::parse(f.payload, s);
+    // A sync count that does not increase: the slave booted again.
+    if (syncs_ > 0 && s.sync_count <= last_sync_count_) slave_restarted();
+    last_sync_count_ = s.sync_count;
     if (syncs_ == 0) {
       slave_offset_us_ = static_cast<int64_t>(f.header.t_us) - static_cast<int64_t>(now_us_);
     }
@@ -101,6 +156,12 @@ void MasterNode::handle(const link::DecodedFrame& f) {
     last_slave_stamp_us_ = unwrap_us(f.header.t_us, last_slave_stamp_us_);
     clock_.add(static_cast<int64_t>(now_us_) - params_.sync_delay_us, last_slave_stamp_us_);
   } else if (f.header.type == link::FrameType::kSlaveEuler) {
+    // A time stamp far behind the previous one (its first sync lost): the slave booted again.
+    if (last_slave_stamp_us_ >= 0 &&
+        unwrap_us(f.header.t_us, last_slave_stamp_us_) - last_slave_stamp_us_ <
+            -static_cast<int64_t>(params_.slave_restart_step_us)) {
+      slave_restarted();
+    }
     link::parse(f.payload, slave_);
     slave_t_us_ = f.header.t_us;
     last_slave_stamp_us_ = unwrap_us(f.header.t_us, last_slave_stamp_us_);
@@ -121,6 +182,7 @@ void MasterNode::poll_uart() {
 
 void MasterNode::tick(uint32_t tick, uint64_t t_us) {
   now_us_ = t_us;
+  tick_ = tick;
   poll_uart();
   switch (phase_) {
     case MasterPhase::kPowerUp:
@@ -128,21 +190,25 @@ void MasterNode::tick(uint32_t tick, uint64_t t_us) {
       return;
     case MasterPhase::kCalibrating:
       core_.tick(tick, t_us);
-      if (core_.phase() == NodePhase::kFault) phase_ = MasterPhase::kFault;
-      if (core_.phase() == NodePhase::kRunning) phase_ = MasterPhase::kWaitingForSync;
+      // Calibrated, or without an IMU (no attitude, reported): wait for the slave.
+      if (core_.phase() == NodePhase::kRunning || core_.phase() == NodePhase::kFault) {
+        phase_ = MasterPhase::kWaitingForSync;
+        wait_start_tick_ = tick;
+      }
       return;
     case MasterPhase::kWaitingForSync:
-      if (syncs_ == 0) return;
+      if (syncs_ == 0 &&
+          (params_.sync_wait_ticks == 0 || tick - wait_start_tick_ < params_.sync_wait_ticks)) {
+        return;
+      }
       phase_ = MasterPhase::kRunning;
+      run_start_us_ = t_us;
       break;
     case MasterPhase::kRunning:
       break;
   }
   core_.tick(tick, t_us);
-  if (core_.phase() == NodePhase::kFault) {
-    phase_ = MasterPhase::kFault;
-    return;
-  }
+  check_link(tick, t_us);
   if (params_.pairing == JointPairing::kSameInstant) {
     const NodeOutput& o = core_.output();
     hist_t_us_[hist_head_] = t_us;
@@ -150,8 +216,27 @@ void MasterNode::tick(uint32_t tick, uint64_t t_us) {
     hist_head_ = (hist_head_ + 1) % kHistory;
     if (hist_n_ < kHistory) ++hist_n_;
   }
-  if (run_ticks_ % kHostEveryTicks == 0) send_host(t_us);
+  if (run_ticks_ % kHostEveryTicks == 0) send_host(tick, t_us);
   ++run_ticks_;
+}
+
+void MasterNode::check_link(uint32_t tick, uint64_t t_us) {
+  NodeHealth& h = core_.health();
+  HealthCounters& c = h.counters();
+  const uint64_t since_us =
+      have_slave_ && slave_rx_us_ > run_start_us_ ? slave_rx_us_ : run_start_us_;
+  const bool lost = t_us - since_us > core_.params().health.slave_lost_us;
+  if (lost) {
+    if (!link_lost_) ++c.link_timeouts;
+    h.raise(HealthBit::kSlaveLinkLost, tick, HealthAction::kReport);
+  }
+  link_lost_ = lost;
+  const link::DecoderCounters& d = decoder_.counters();
+  const uint32_t damage = d.crc_errors + d.truncated + d.bad_header;
+  if (damage != link_damage_seen_) h.raise(HealthBit::kSlaveLinkCrc, tick, HealthAction::kCount);
+  link_damage_seen_ = damage;
+  c.link_crc_errors = d.crc_errors;
+  c.link_lost_frames = d.lost;
 }
 
 void MasterNode::own_angles_at(double t_us, float rpy[3]) const {
@@ -176,7 +261,7 @@ void MasterNode::own_angles_at(double t_us, float rpy[3]) const {
   }
 }
 
-void MasterNode::send_host(uint64_t t_us) {
+void MasterNode::send_host(uint32_t tick, uint64_t t_us) {
   const NodeOutput& o = core_.output();
   joint_t_us_ = static_cast<double>(t_us);
   if (params_.pairing == JointPairing::kSameInstant && have_slave_ && clock_.valid() &&
@@ -204,10 +289,18 @@ void MasterNode::send_host(uint64_t t_us) {
     h.joint_relative[i] = joint_.relative_rad[i];
   }
   h.slave_t_us = slave_t_us_;
+  const bool slave_valid = have_slave_ && (slave_.flags & link::kFlagAttitudeInvalid) == 0;
   h.flags = static_cast<uint8_t>(
       (o.mag_used ? link::kFlagMagValid : 0) |
       (have_slave_ && t_us - slave_rx_us_ <= kSlaveFreshUs ? link::kFlagSlaveFresh : 0) |
-      ((slave_.flags & link::kFlagMagValid) ? link::kFlagSlaveMagValid : 0));
+      ((slave_.flags & link::kFlagMagValid) ? link::kFlagSlaveMagValid : 0) |
+      (o.valid ? 0 : link::kFlagAttitudeInvalid) |
+      (slave_valid ? 0 : link::kFlagSlaveAttitudeInvalid));
+  status_word_ = core_.health().word(tick);
+  h.status_U = status_word_;
+  h.status_F = slave_.status;
+  h.fault_events_U = fault_events(core_.health().counters());
+  h.fault_events_F = slave_.fault_events;
   uint8_t buf[link::kMaxFrameBytes];
   const std::size_t n =
       link::encode({link::FrameType::kHostJoint, seq_host_++, static_cast<uint32_t>(t_us)}, h, buf);

@@ -37,7 +37,10 @@ class SlaveNode {
 
   SlaveNode(NodeCore& core, hal::Uart& to_master, const SlaveParams& params = {})
       : core_(core), uart_(to_master), params_(params) {}
-  drivers::Status power_up() { return core_.power_up(); }
+  // boots_before: NodeCore::power_up's (the port's boot count).
+  drivers::Status power_up(uint32_t boots_before = 0);
+  // Frames from the first tick after calibration, or from the first tick when the IMU did not
+  // come up (angles flagged invalid, the status word saying why), then on every tick.
   void tick(uint32_t tick, uint64_t t_us);
 
   const NodeCore& core() const { return core_; }
@@ -53,6 +56,7 @@ class SlaveNode {
   uint16_t seq_euler_ = 0;
   uint16_t seq_sync_ = 0;
   uint32_t sync_count_ = 0;
+  bool sending_ = false;
   LinkCounters link_;
 };
 
@@ -101,8 +105,14 @@ struct MasterParams {
   uint32_t sync_delay_us = static_cast<uint32_t>(link::frame_bytes(link::FrameType::kSlaveSync) *
                                                  10u * 1000000u / link::kSlaveUartBaud) +
                            500u;
+  // Without a sync this long after its own calibration the master runs anyway, the slave link
+  // flagged lost (0: wait for ever, the paper's master) [ticks].
+  uint32_t sync_wait_ticks = 2000;
+  // A slave time stamp this far behind the previous one means the slave restarted [us].
+  uint32_t slave_restart_step_us = 500000;
 };
 
+// kFault is not entered: a node without its IMU keeps running and reports it (node/health.hpp).
 enum class MasterPhase : uint8_t { kPowerUp, kCalibrating, kWaitingForSync, kRunning, kFault };
 
 class MasterNode {
@@ -113,7 +123,9 @@ class MasterNode {
 
   MasterNode(NodeCore& core, hal::Uart& from_slave, hal::Uart& to_host,
              const MasterParams& params = {});
-  drivers::Status power_up();
+  // boots_before: NodeCore::power_up's (the port's boot count). The master runs whatever its
+  // IMU does (its status is the core's, returned).
+  drivers::Status power_up(uint32_t boots_before = 0);
   void tick(uint32_t tick, uint64_t t_us);
 
   MasterPhase phase() const { return phase_; }
@@ -128,12 +140,21 @@ class MasterNode {
   // Master time of the own angles the last joint angles used [us]; the slave's are stamped
   // slave_t_us in the host frame.
   double joint_master_t_us() const { return joint_t_us_; }
+  // The slave's status word and fault-event count as in its last Euler frame.
+  uint32_t slave_status() const { return slave_.status; }
+  uint16_t slave_fault_events() const { return slave_.fault_events; }
+  // The master's status word as in its last host frame.
+  uint32_t status_word() const { return status_word_; }
 
  private:
   static void on_frame(const link::DecodedFrame& f, void* self);
   void handle(const link::DecodedFrame& f);
   void poll_uart();
-  void send_host(uint64_t t_us);
+  void send_host(uint32_t tick, uint64_t t_us);
+  // The slave link's health on a running tick: lost, damaged frames.
+  void check_link(uint32_t tick, uint64_t t_us);
+  // The slave started again: its clock estimate and angles are dropped.
+  void slave_restarted();
   // Own EKF angles at master time t_us, interpolated from the history (clamped to its ends).
   void own_angles_at(double t_us, float rpy[3]) const;
 
@@ -159,6 +180,13 @@ class MasterNode {
   int hist_head_ = 0, hist_n_ = 0;
   double joint_t_us_ = 0.0;
   uint32_t run_ticks_ = 0;
+  uint32_t tick_ = 0;  // the tick being run (for the health records)
+  uint32_t wait_start_tick_ = 0;
+  uint64_t run_start_us_ = 0;
+  bool link_lost_ = false;
+  uint32_t last_sync_count_ = 0;
+  uint32_t link_damage_seen_ = 0;  // the decoder's damaged-frame count at the last tick
+  uint32_t status_word_ = 0;
   uint16_t seq_host_ = 0;
   JointAngles joint_{};
   LinkCounters link_;

@@ -18,6 +18,11 @@ if(TARGET armtwin::firmware_host AND ARMTWIN_FIRMWARE_HAS_NODE)
                    SOURCES node/node_core_test.cpp
                    LIBS armtwin::firmware_host)
 endif()
+if(TARGET armtwin::firmware_host AND ARMTWIN_FIRMWARE_HAS_NODE)
+  armtwin_add_test(NAME firmware_node_faults_test
+                   SOURCES node/node_faults_test.cpp node/roles_faults_test.cpp node/clock_margin_test.cpp
+                   LIBS armtwin::firmware_host)
+endif()
 if(TARGET armtwin::firmware_host)
   armtwin_add_test(NAME firmware_system_test
                    SOURCES ports/host/simulated_system_test.cpp

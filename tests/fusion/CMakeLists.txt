@@ -1,6 +1,6 @@
 # Fusion tests: every filter in float and double, plus the cross-compile check of the headers.
 set(ARMTWIN_FUSION_TESTS portable_math_test quaternion_test mahony_test euler_ekf_test mahony_ekf_test
-                         madgwick_test vqf_test robust_gates_test)
+                         madgwick_test vqf_test robust_gates_test finite_guard_test)
 foreach(t ${ARMTWIN_FUSION_TESTS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
     armtwin_add_test(NAME fusion_${t} SOURCES ${t}.cpp LIBS armtwin::fusion LABELS fusion)

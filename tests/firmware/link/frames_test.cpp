@@ -77,6 +77,8 @@ TEST(Frames, GivenEachFrameTypeWhenEncodedAndDecodedThenEveryFieldRoundTrips) {
     e.rpy_mahony[i] = -1.5f * static_cast<float>(i + 1);
   }
   e.flags = kFlagMagValid;
+  e.status = 0x00812345;
+  e.fault_events = 0xBEEF;
   SlaveSyncPayload s{7, 7000};
   HostJointPayload h;
   float v = 0.25f;
@@ -88,6 +90,10 @@ TEST(Frames, GivenEachFrameTypeWhenEncodedAndDecodedThenEveryFieldRoundTrips) {
   }
   h.slave_t_us = 123456789;
   h.flags = kFlagSlaveFresh | kFlagMagValid;
+  h.status_U = 0x00F00001;
+  h.status_F = 0x00000F02;
+  h.fault_events_U = 65535;
+  h.fault_events_F = 3;
 
   std::vector<uint8_t> stream;
   uint8_t buf[kMaxFrameBytes];
@@ -115,6 +121,8 @@ TEST(Frames, GivenEachFrameTypeWhenEncodedAndDecodedThenEveryFieldRoundTrips) {
     EXPECT_TRUE(same_bits(e2.rpy_mahony[i], e.rpy_mahony[i]));
   }
   EXPECT_EQ(e2.flags, kFlagMagValid);
+  EXPECT_EQ(e2.status, 0x00812345u);
+  EXPECT_EQ(e2.fault_events, 0xBEEF);
 
   SlaveSyncPayload s2;
   parse(c.payloads[1].data(), s2);
@@ -135,18 +143,52 @@ TEST(Frames, GivenEachFrameTypeWhenEncodedAndDecodedThenEveryFieldRoundTrips) {
   }
   EXPECT_EQ(h2.slave_t_us, 123456789u);
   EXPECT_EQ(h2.flags, kFlagSlaveFresh | kFlagMagValid);
+  EXPECT_EQ(h2.status_U, 0x00F00001u);
+  EXPECT_EQ(h2.status_F, 0x00000F02u);
+  EXPECT_EQ(h2.fault_events_U, 65535);
+  EXPECT_EQ(h2.fault_events_F, 3);
+}
+
+TEST(Frames, GivenTheHealthFieldsWhenEncodedThenTheyLieAtTheDocumentedOffsets) {
+  // docs/firmware.md: SlaveEuler payload 26 status u32, 30 fault_events u16; HostJoint payload
+  // 86 status_U, 90 status_F (u32), 94 fault_events_U, 96 fault_events_F (u16), little-endian.
+  SlaveEulerPayload e;
+  e.status = 0x04030201;
+  e.fault_events = 0x0605;
+  HostJointPayload h;
+  h.status_U = 0x14131211;
+  h.status_F = 0x24232221;
+  h.fault_events_U = 0x3231;
+  h.fault_events_F = 0x4241;
+  uint8_t buf[kMaxFrameBytes];
+  ASSERT_EQ(encode({FrameType::kSlaveEuler, 0, 0}, e, buf), 44u);
+  const uint8_t* pe = buf + kHeaderBytes;
+  EXPECT_EQ(pe[26], 0x01);
+  EXPECT_EQ(pe[29], 0x04);
+  EXPECT_EQ(pe[30], 0x05);
+  EXPECT_EQ(pe[31], 0x06);
+  ASSERT_EQ(encode({FrameType::kHostJoint, 0, 0}, h, buf), 110u);
+  const uint8_t* ph = buf + kHeaderBytes;
+  EXPECT_EQ(ph[86], 0x11);
+  EXPECT_EQ(ph[89], 0x14);
+  EXPECT_EQ(ph[90], 0x21);
+  EXPECT_EQ(ph[93], 0x24);
+  EXPECT_EQ(ph[94], 0x31);
+  EXPECT_EQ(ph[95], 0x32);
+  EXPECT_EQ(ph[96], 0x41);
+  EXPECT_EQ(ph[97], 0x42);
 }
 
 TEST(LinkBudget, GivenTheFrameRatesWhenSentAt500kbitThenTheSlaveUartKeepsItsMargin) {
-  // By hand: Euler frame 12 + 26 = 38 bytes, 380 bit times, 500 per second = 190,000 bit/s;
+  // By hand: Euler frame 12 + 32 = 44 bytes, 440 bit times, 500 per second = 220,000 bit/s;
   // sync frame 12 + 8 = 20 bytes once a second = 200 bit/s.
-  EXPECT_EQ(frame_bytes(FrameType::kSlaveEuler), 38u);
+  EXPECT_EQ(frame_bytes(FrameType::kSlaveEuler), 44u);
   EXPECT_EQ(frame_bytes(FrameType::kSlaveSync), 20u);
-  EXPECT_EQ(kSlaveUartBitsPerSecond, 190200u);
+  EXPECT_EQ(kSlaveUartBitsPerSecond, 220200u);
   EXPECT_LT(kSlaveUartBitsPerSecond, 500000u);
-  // Host frame: 12 + 86 = 98 bytes at 500 Hz = 490,000 bit/s on the ESP-01S UART.
-  EXPECT_EQ(frame_bytes(FrameType::kHostJoint), 98u);
-  EXPECT_EQ(kHostUartBitsPerSecond, 490000u);
+  // Host frame: 12 + 98 = 110 bytes at 500 Hz = 550,000 bit/s on the ESP-01S UART.
+  EXPECT_EQ(frame_bytes(FrameType::kHostJoint), 110u);
+  EXPECT_EQ(kHostUartBitsPerSecond, 550000u);
   EXPECT_LT(kHostUartBitsPerSecond, kHostUartBaud);
   std::printf("slave UART: %u of %u bit/s (%.1f %% load, margin %.1f %%)\n",
               kSlaveUartBitsPerSecond, kSlaveUartBaud, kSlaveUartLoadPermille / 10.0,

@@ -44,7 +44,7 @@ TEST(IngestFuzzCheck, GivenTheDamagedStreamWhenModelledThenTheCountsAreTheOnesWo
   const std::vector<uint8_t> s = seeds::damaged_stream();
   const IngestCounters c = expected_counters(s);
   EXPECT_EQ(c.link.frames, 12u);  // 8 host, 3 Euler, 1 sync
-  EXPECT_EQ(c.link.garbage_bytes, 3u + 3u + 37u + 29u + 49u + 1u);
+  EXPECT_EQ(c.link.garbage_bytes, 3u + 3u + 43u + 29u + 49u + 1u);
   EXPECT_EQ(c.link.bad_header, 1u);
   EXPECT_EQ(c.link.crc_errors, 1u);
   EXPECT_EQ(c.link.truncated, 2u);

@@ -93,7 +93,7 @@ inline Bytes damaged_stream() {
   add(s, host(2, 1704u));            // accepted 3, +2000 us across the 32-bit wrap
   Bytes bad = euler(0, 1800u);
   bad[15] ^= 0x10;
-  add(s, bad);                      // CRC error, then 37 garbage bytes
+  add(s, bad);                      // CRC error, then 43 garbage bytes
   add(s, euler(1, 2000u));          // other type
   add(s, euler(3, 6000u));          // other type, 1 lost
   add(s, euler(3, 6000u));          // other type, out of order

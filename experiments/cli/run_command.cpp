@@ -34,6 +34,7 @@ void print_run_table(const RunResult& r) {
     std::printf("  elbow flexion error rms: paper's way %.3f deg, relative rotation %.3f deg\n",
                 r.joint[0][0].rms() * kRadToDeg, r.joint[1][0].rms() * kRadToDeg);
   }
+  for (const auto& line : r.faults.summary()) std::printf("  %s\n", line.c_str());
   if (!r.rig_moves.empty()) {
     double worst[2][2] = {};
     for (const auto& mv : r.rig_moves)
@@ -78,6 +79,15 @@ void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::func
     out.series_every = o->every;
     out.progress = isatty(STDERR_FILENO);
     const RunResult r = run_scenario(sc, rc, out);
+    if (r.faults.failed()) {
+      // No table of errors for a node that gave none: the reasons, and exit 1.
+      for (const auto& why : r.faults.failures)
+        std::fprintf(stderr, "run failed: %s\n", why.c_str());
+      for (const auto& line : r.faults.summary()) std::fprintf(stderr, "  %s\n", line.c_str());
+      std::printf("wrote %s/metrics.json (\"failures\" says why), series.csv, scenario.toml\n",
+                  out.dir.c_str());
+      return 1;
+    }
     print_run_table(r);
     std::printf("wrote %s/metrics.json, series.csv, scenario.toml\n", out.dir.c_str());
     return 0;

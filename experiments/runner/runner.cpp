@@ -166,6 +166,7 @@ nlohmann::json RunResult::to_json() const {
                  {"skew_rms_us", clock_skew_us.rms()},
                  {"skew_max_us", clock_skew_us.max_abs()},
                  {"samples", clock_skew_us.count()}};
+  faults.add_to(j);
   j["wall_s"] = wall_s;
   return j;
 }
@@ -203,6 +204,20 @@ std::string truth_key(const Scenario& sc) {
 }
 
 namespace {
+
+bool truth_is_finite(const sim::TruthSample& s) {
+  for (const auto& n : s.node)
+    if (!n.q_WS.coeffs().allFinite() || !n.f_S.allFinite() || !n.omega_S.allFinite()) return false;
+  for (int j = 0; j < s.joint_count; ++j)
+    if (!std::isfinite(s.q_joint[static_cast<size_t>(j)])) return false;
+  return true;
+}
+
+std::string format_seconds(double t_s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f s", t_s);
+  return b;
+}
 
 // A run's truth: generated as it goes, or replayed from a recording of the same TruthConfig.
 class TruthSource {
@@ -263,7 +278,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   std::optional<sim::io::AtomicFile> series;
   std::optional<sim::TruthCsvWriter> truth_csv;  // decimated like series.csv
   if (!out.dir.empty()) {
-    std::filesystem::create_directories(out.dir);
+    sim::io::prepare_output_dir(out.dir);  // also removes a killed run's temporary files
     series.emplace(out.dir + "/series.csv");
     std::fputs("t_s", series->get());
     for (const char* n : {"ua", "fa"})
@@ -301,7 +316,11 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   sim::TruthSample s;
   int64_t k = 0;
   int last_pct = -1;
+  std::array<int64_t, 2> attitude_samples{};  // per node: ticks with an estimate
+  double nonfinite_truth_s = -1;  // first time the truth (the physics) was not finite
   while (gen.next(s)) {
+    if (nonfinite_truth_s < 0 && !truth_is_finite(s))
+      nonfinite_truth_s = static_cast<double>(s.t_ns) * 1e-9;
     if (see_other) {
       seen = s;
       for (int n = 0; n < sim::kNodeCount; ++n) {
@@ -315,6 +334,9 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
       don_ns = -1;
     }
     system.step(see_other ? seen : s);
+    // The runner scores the nodes' own outputs; the host frames count only through the link's
+    // counters, so they are dropped as they arrive (memory stays flat in the run's length).
+    system.take_host_frames();
     if (out.on_tick) out.on_tick(TickView{s, system, rig ? gen.rig_command_rad() : 0.0});
     const double t = static_cast<double>(s.t_ns) * 1e-9;
     const bool in_window = rc.window.contains(t) && t >= worn_from_s;
@@ -332,10 +354,12 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
       const auto& truth = s.node[static_cast<size_t>(n)];
       // The tick calibration ends on runs no fusion update (its outputs are still the defaults):
       // a node counts from its first update on.
-      if (core.phase() != firmware::node::NodePhase::kRunning || !o.updated) {
+      // A held estimate (no usable IMU sample this tick) is what the node shows, so it is scored.
+      if (core.phase() != firmware::node::NodePhase::kRunning || !(o.updated || o.valid)) {
         all_running = false;
         continue;
       }
+      ++attitude_samples[n];
       const Eigen::Quaterniond q_est[2] = {Eigen::Quaterniond(o.q_mahony_WS[0], o.q_mahony_WS[1],
                                                               o.q_mahony_WS[2], o.q_mahony_WS[3]),
                                            from_rpy(o.rpy_ekf)};
@@ -416,7 +440,6 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   }
   r.duration_s = static_cast<double>(k) / sc.truth.rate_hz;
   r.rig_moves = moves.finish();
-  for (const auto& f : system.take_host_frames()) (void)f;
   const auto& link = system.host_link();
   r.host_frames = link.frames;
   r.host_frames_lost = link.lost;
@@ -424,6 +447,15 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   for (int n = 0; n < 2; ++n)
     r.clock_ppm[n] = system.clock(static_cast<sim::Node>(n)).initial_error_ppm();
   r.sync_every_ticks = rc.system.slave.sync_every_ticks;
+  r.faults = collect_fault_report(system, rc.system, attitude_samples);
+  // Errors against a non-finite truth, or over no sample, would read as a perfect score.
+  if (nonfinite_truth_s >= 0)
+    r.faults.failures.push_back("the simulated truth became non-finite at t = " +
+                                format_seconds(nonfinite_truth_s) +
+                                " (the physics diverged): nothing after it can be scored");
+  if (r.scored_samples == 0 && !r.faults.failed())
+    r.faults.failures.emplace_back(
+        "no sample was scored: the nodes never ran together inside the scoring window");
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   if (!out.dir.empty()) {

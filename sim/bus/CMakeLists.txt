@@ -1,5 +1,6 @@
-# sim/bus: SPI / I2C interfaces and register-level virtual ICM-20602 and AK8975 chips.
+# sim/bus: SPI / I2C interfaces, register-level virtual ICM-20602 and AK8975 chips, their faults.
 add_library(armtwin_sim_bus
+  faults.cpp
   i2c.cpp
   virtual_ak8975.cpp
   virtual_icm20602.cpp)

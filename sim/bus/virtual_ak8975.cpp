@@ -23,15 +23,37 @@ void VirtualAk8975::advance(const NodeTruth& truth, int64_t t_ns) {
   if (!measuring_ || t_ns < conversion_end_ns_) return;
   // The field is taken at the first truth sample at or after the end of the conversion.
   last_ = model_.measure(truth, t_ns, self_test_ && (astc_ & r::kAstcSelf) != 0);
-  for (int i = 0; i < 3; ++i) {
-    const auto u = static_cast<uint16_t>(last_.counts[i]);
-    data_[2 * i] = static_cast<uint8_t>(u & 0xFF);  // little-endian: low byte first
-    data_[2 * i + 1] = static_cast<uint8_t>(u >> 8);
+  using K = ChipFaultKind;
+  if (faults_.active(K::kStuck, t_ns)) {
+    faults_.count(K::kStuck);  // the conversion ends, its data registers keep the last value
+  } else {
+    for (int i = 0; i < 3; ++i) {
+      const auto u = static_cast<uint16_t>(last_.counts[i]);
+      data_[2 * i] = static_cast<uint8_t>(u & 0xFF);  // little-endian: low byte first
+      data_[2 * i + 1] = static_cast<uint8_t>(u >> 8);
+    }
   }
   hofl_ = last_.overflow;
+  if (!faults_.empty()) {
+    if (faults_.hit(K::kHofl, t_ns)) hofl_ = true;
+    if (faults_.hit(K::kDerr, t_ns)) derr_ = true;
+  }
   drdy_ = true;
   measuring_ = false;
   mode_ = r::kModePowerDown;  // single and self-test measurements end in power-down
+}
+
+bool VirtualAk8975::unanswered() {
+  if (faults_.empty()) return false;
+  using K = ChipFaultKind;
+  bool silent = false;
+  for (K k : {K::kAbsent, K::kStop}) {
+    if (faults_.active(k, now_ns_)) {
+      faults_.count(k);
+      silent = true;
+    }
+  }
+  return silent || faults_.hit(K::kTransient, now_ns_);
 }
 
 uint8_t VirtualAk8975::next_pointer(uint8_t p) {
@@ -43,8 +65,10 @@ uint8_t VirtualAk8975::next_pointer(uint8_t p) {
 uint8_t VirtualAk8975::peek(uint8_t reg) const {
   const auto& p = model_.params();
   switch (reg) {
-    case r::kWia:
-      return p.wia;
+    case r::kWia: {
+      const ChipFault* f = faults_.find(ChipFaultKind::kWrongId, now_ns_);
+      return f ? f->id : p.wia;
+    }
     case r::kInfo:
       return p.info;
     case r::kSt1:
@@ -66,7 +90,7 @@ uint8_t VirtualAk8975::peek(uint8_t reg) const {
 }
 
 bool VirtualAk8975::read(uint8_t* data, std::size_t n) {
-  if (i2c_disabled_) return false;
+  if (unanswered() || i2c_disabled_) return false;
   const bool fresh = drdy_;
   bool touched = false, read_st2 = false;
   for (std::size_t i = 0; i < n; ++i) {
@@ -76,6 +100,8 @@ bool VirtualAk8975::read(uint8_t* data, std::size_t n) {
       if (!fresh) derr_ = true;  // data read outside the data-readable period
     }
     data[i] = peek(reg);
+    if (reg == r::kWia && faults_.active(ChipFaultKind::kWrongId, now_ns_))
+      faults_.count(ChipFaultKind::kWrongId);
     if (reg == r::kSt2) {
       touched = true;
       read_st2 = true;
@@ -88,7 +114,7 @@ bool VirtualAk8975::read(uint8_t* data, std::size_t n) {
 }
 
 bool VirtualAk8975::write(const uint8_t* data, std::size_t n) {
-  if (i2c_disabled_) return false;
+  if (unanswered() || i2c_disabled_) return false;
   if (n == 0) return true;
   pointer_ = data[0];
   for (std::size_t i = 1; i < n; ++i) {

@@ -2,12 +2,14 @@
 // the register map and what we do where the datasheet is silent.
 #pragma once
 
+#include "sim/bus/faults.hpp"
 #include "sim/bus/i2c.hpp"
 #include "sim/sensors/ak8975.hpp"
 #include "sim/truth/truth_sample.hpp"
 
 #include <array>
 #include <cstdint>
+#include <utility>
 
 namespace armtwin::sim::bus {
 
@@ -43,8 +45,14 @@ class VirtualAk8975 : public I2cDevice {
   const sensors::Ak8975Model& model() const { return model_; }
   const sensors::Ak8975Sample& last_sample() const { return last_; }
 
+  // Faults on this chip (faults.hpp): absent, stop and transient NACK a transaction, wrong_id
+  // changes WIA, stuck, derr and hofl act on each measurement as it ends.
+  void set_faults(ChipFaults faults) { faults_ = std::move(faults); }
+  const ChipFaults& faults() const { return faults_; }
+
  private:
   static uint8_t next_pointer(uint8_t p);
+  bool unanswered();  // this transaction NACKs by a fault (counted)
   void write_reg(uint8_t reg, uint8_t v);
 
   sensors::Ak8975Model model_;
@@ -60,6 +68,7 @@ class VirtualAk8975 : public I2cDevice {
   int64_t conversion_end_ns_ = 0;
   int64_t now_ns_ = 0;
   sensors::Ak8975Sample last_;
+  ChipFaults faults_;
 };
 
 }  // namespace armtwin::sim::bus

@@ -56,6 +56,13 @@ void VirtualIcm20602::reset_registers() {
   apply_config();
 }
 
+void VirtualIcm20602::power_cycle() {
+  reset_registers();
+  in_reset_ = false;
+  pending_ = false;
+  byte_index_ = 0;
+}
+
 void VirtualIcm20602::apply_config() {
   sensors::Icm20602Config c;
   c.smplrt_div = regs_[r::kSmplrtDiv];
@@ -92,6 +99,27 @@ void VirtualIcm20602::show(const sensors::Icm20602Sample& s) {
   regs_[r::kIntStatus] |= 0x01;  // DATA_RDY_INT
 }
 
+void VirtualIcm20602::show_faulted(sensors::Icm20602Sample s) {
+  if (!faults_.empty()) {
+    using K = ChipFaultKind;
+    if (faults_.active(K::kStuck, now_ns_)) {
+      faults_.count(K::kStuck);
+      regs_[r::kIntStatus] |= 0x01;  // a new sample is signalled, its registers do not change
+      return;
+    }
+    const auto full_scale = [](int16_t c) { return c >= 0 ? int16_t{32767} : int16_t{-32768}; };
+    if (faults_.active(K::kSaturateAcc, now_ns_)) {
+      faults_.count(K::kSaturateAcc);
+      for (auto& c : s.accel_counts) c = full_scale(c);
+    }
+    if (faults_.active(K::kSaturateGyro, now_ns_)) {
+      faults_.count(K::kSaturateGyro);
+      for (auto& c : s.gyro_counts) c = full_scale(c);
+    }
+  }
+  show(s);
+}
+
 void VirtualIcm20602::advance(const NodeTruth& truth, int64_t t_ns) {
   now_ns_ = t_ns;
   if (in_reset_ && t_ns >= reset_until_ns_) in_reset_ = false;
@@ -103,25 +131,35 @@ void VirtualIcm20602::advance(const NodeTruth& truth, int64_t t_ns) {
     pending_ = true;  // keep a burst read consistent: update when CS is released
     pending_sample_ = model_.latest();
   } else {
-    show(model_.latest());
+    show_faulted(model_.latest());
   }
 }
 
 void VirtualIcm20602::select() {
   selected_ = true;
   byte_index_ = 0;
+  silent_ = false;
+  if (faults_.empty()) return;
+  using K = ChipFaultKind;
+  for (K k : {K::kAbsent, K::kStop}) {
+    if (faults_.active(k, now_ns_)) {
+      faults_.count(k);
+      silent_ = true;
+    }
+  }
+  if (!silent_) silent_ = faults_.hit(K::kTransient, now_ns_);
 }
 
 void VirtualIcm20602::deselect() {
   selected_ = false;
   if (pending_) {
     pending_ = false;
-    show(pending_sample_);
+    show_faulted(pending_sample_);
   }
 }
 
 uint8_t VirtualIcm20602::transfer(uint8_t mosi) {
-  if (!selected_) return 0xFF;  // CS high: MISO floats (pulled up)
+  if (!selected_ || silent_) return 0xFF;  // CS high or no answer: MISO floats (pulled up)
   if (byte_index_++ == 0) {
     reading_ = (mosi & r::kReadFlag) != 0;
     addr_ = mosi & 0x7F;
@@ -140,12 +178,17 @@ uint8_t VirtualIcm20602::transfer(uint8_t mosi) {
 uint8_t VirtualIcm20602::peek(uint8_t reg) const {
   reg &= 0x7F;
   if (in_reset_) return 0x00;
-  if (reg == r::kWhoAmI) return p_.who_am_i;
+  if (reg == r::kWhoAmI) {
+    const ChipFault* f = faults_.find(ChipFaultKind::kWrongId, now_ns_);
+    return f ? f->id : p_.who_am_i;
+  }
   return regs_[reg];  // unknown and unmodelled addresses hold 0
 }
 
 uint8_t VirtualIcm20602::read_reg(uint8_t reg) {
   const uint8_t v = peek(reg);
+  if (!in_reset_ && reg == r::kWhoAmI && faults_.active(ChipFaultKind::kWrongId, now_ns_))
+    faults_.count(ChipFaultKind::kWrongId);
   if (!in_reset_ && reg == r::kIntStatus) regs_[r::kIntStatus] = 0;  // cleared by reading
   return v;
 }

@@ -2,12 +2,14 @@
 // map and what we do where the datasheet is silent.
 #pragma once
 
+#include "sim/bus/faults.hpp"
 #include "sim/bus/spi.hpp"
 #include "sim/sensors/icm20602.hpp"
 #include "sim/truth/truth_sample.hpp"
 
 #include <array>
 #include <cstdint>
+#include <utility>
 
 namespace armtwin::sim::bus {
 
@@ -44,8 +46,16 @@ class VirtualIcm20602 : public SpiDevice {
   bool asleep() const { return (regs_[icm20602_reg::kPwrMgmt1] & icm20602_reg::kPwr1Sleep) != 0; }
   int64_t now_ns() const { return now_ns_; }
   const sensors::Icm20602Model& model() const { return model_; }
-  // The sample now shown in the data registers (zeros until the first one after wake-up).
+  // The sample now shown in the data registers (zeros until the first one after wake-up); under
+  // kSaturate* its counts are the clipped ones.
   const sensors::Icm20602Sample& shown() const { return shown_; }
+
+  // Faults on this chip (faults.hpp): absent, stop and transient act per SPI transaction (decided
+  // at select()), wrong_id on WHO_AM_I, stuck and saturate_* on each new sample.
+  void set_faults(ChipFaults faults) { faults_ = std::move(faults); }
+  const ChipFaults& faults() const { return faults_; }
+  // Power-on: registers at their reset values, asleep (a node that resets powers its chips off).
+  void power_cycle();
 
  private:
   void reset_registers();
@@ -53,6 +63,7 @@ class VirtualIcm20602 : public SpiDevice {
   uint8_t read_reg(uint8_t reg);
   void write_reg(uint8_t reg, uint8_t v);
   void show(const sensors::Icm20602Sample& s);
+  void show_faulted(sensors::Icm20602Sample s);  // stuck and saturate_* applied, then show()
 
   sensors::Icm20602Params p_;
   sensors::Icm20602Model model_;
@@ -67,6 +78,8 @@ class VirtualIcm20602 : public SpiDevice {
   uint8_t addr_ = 0;
   bool pending_ = false;  // a sample arrived during a transaction; shown at deselect
   sensors::Icm20602Sample pending_sample_;
+  ChipFaults faults_;
+  bool silent_ = false;  // this transaction goes unanswered (absent, stop, transient)
 };
 
 }  // namespace armtwin::sim::bus

@@ -63,6 +63,13 @@ class NodeClock {
     s_.error_ppm = initial_ppm_;
   }
 
+  // A reset at true time t_true_ns: the node's time counts from its power-on again (micros()
+  // starts over), from offset_ns; the oscillator's frequency error carries on.
+  void restart(double t_true_ns) {
+    s_.t_true_ns = t_true_ns;
+    s_.t_node_ns = p_.offset_ns;
+  }
+
   // Node time moves on by dt_node_ns (>= 0); true time follows at the present rate.
   void advance_node(int64_t dt_node_ns) {
     const double dt_true = static_cast<double>(dt_node_ns) / rate();

@@ -1,15 +1,30 @@
 // A simulated UART line: bytes queued by the sender arrive at the receiver after their 10 bit
 // times (start, 8 data, stop) at the line's baud rate, one after the other. The transmit FIFO has a
-// fixed capacity, like the firmware's ring buffer; bytes beyond it are refused (counted).
+// fixed capacity, like the firmware's ring buffer; bytes beyond it are refused (counted). Faults
+// on the line (a loose wire, noise) drop or corrupt bytes as they arrive.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <limits>
+#include <vector>
 
 #include "firmware/hal/hal.hpp"
+#include "sim/sensors/random.hpp"
 
 namespace armtwin::firmware::host {
+
+// A fault on the line over [start_ns, stop_ns) of true time: each byte that arrives in it is
+// lost (kDrop) or has one bit flipped (kCorrupt, the bit drawn uniformly) with probability rate.
+struct LinkFault {
+  enum class Kind : uint8_t { kDrop = 0, kCorrupt = 1 };
+  Kind kind = Kind::kDrop;
+  int64_t start_ns = 0;
+  int64_t stop_ns = std::numeric_limits<int64_t>::max();
+  double rate = 1.0;
+  bool active(int64_t t_ns) const { return t_ns >= start_ns && t_ns < stop_ns; }
+};
 
 class SerialLine {
  public:
@@ -30,9 +45,24 @@ class SerialLine {
   uint64_t bytes_refused() const { return refused_; }
   std::size_t tx_queued() const { return tx_.size(); }
 
+  // A power-off at one end: the sender's queued bytes (and the one on the wire) are lost, or the
+  // bytes the receiver had not yet read.
+  void clear_queued() {
+    tx_.clear();
+    in_flight_ = false;
+  }
+  void clear_received() { rx_.clear(); }
+
+  // Faults on the line; seeds[i] seeds fault i's draws (one stream each).
+  void set_faults(std::vector<LinkFault> faults, const std::vector<uint64_t>& seeds);
+  uint64_t bytes_dropped() const { return dropped_; }      // lost by a kDrop fault
+  uint64_t bytes_corrupted() const { return corrupted_; }  // a bit flipped by a kCorrupt fault
+
  private:
   // Time in bit periods: t_bits = t_ns * baud / 1e9 (exact integer arithmetic).
   int64_t to_bits(int64_t t_ns) const;
+  // The faults' effect on one arriving byte: false = lost.
+  bool arrive(uint8_t& byte);
 
   uint32_t baud_;
   std::size_t tx_capacity_;
@@ -43,6 +73,9 @@ class SerialLine {
   bool in_flight_ = false;
   uint64_t delivered_ = 0;
   uint64_t refused_ = 0;
+  std::vector<LinkFault> faults_;
+  std::vector<sim::sensors::Rng> fault_rng_;
+  uint64_t dropped_ = 0, corrupted_ = 0;
 };
 
 // The HAL view of one end of a pair of lines.

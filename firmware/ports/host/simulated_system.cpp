@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -74,10 +75,17 @@ struct SimulatedSystem::NodeRig {
         rec_spi(spi, block),
         rec_i2c(i2c, block),
         clock(s.clock, seed, &NodeRig::on_delay, this),
-        core(rec_spi, rec_i2c, clock, s.firmware),
         system(sys),
-        node(index) {
+        node(index),
+        reset_at_ns(s.reset_at_ns) {
+    core.emplace(rec_spi, rec_i2c, clock, s.firmware);
     if (s.mag_attached) bus.attach(mag_chip);
+    using sim::bus::FaultChip;
+    if (!s.imu_faults.empty())
+      imu_chip.set_faults(sim::bus::ChipFaults(s.imu_faults, seed, FaultChip::kIcm20602));
+    if (!s.mag_faults.empty())
+      mag_chip.set_faults(sim::bus::ChipFaults(s.mag_faults, seed, FaultChip::kAk8975));
+    std::sort(reset_at_ns.begin(), reset_at_ns.end());
   }
   static void on_delay(void* user, int64_t t_ns) {
     auto* r = static_cast<NodeRig*>(user);
@@ -93,10 +101,16 @@ struct SimulatedSystem::NodeRig {
   record::RecordingSpi rec_spi;
   record::RecordingI2c rec_i2c;
   HostClock clock;
-  node::NodeCore core;
+  std::optional<node::NodeCore> core;  // re-created when the node resets
   SimulatedSystem* system;
   int node;
+  std::vector<int64_t> reset_at_ns;  // ascending
+  std::size_t next_reset = 0;        // index of the next reset to come
+  uint32_t boots = 0;                // boots after the first
+  std::vector<BootRecord> earlier;   // the boots before the present one
+  int64_t boot_start_ns = 0;         // true time the present boot began
   sim::NodeTruth held{};
+  sim::NodeTruth chip_truth{};    // the truth the chips last ran to
   int64_t next_tick_node_ns = 0;  // node time of the next tick
   int64_t chip_t_ns = 0;
   bool chip_started = false;
@@ -126,14 +140,34 @@ SimulatedSystem::SimulatedSystem(const SimulatedSystemParams& params)
   }
   lines_[0] = std::make_unique<SerialLine>(params.slave_uart_baud);
   lines_[1] = std::make_unique<SerialLine>(params.host_uart_baud);
+  // Line faults: the forearm (node 1) transmits on lines_[0], the upper arm (node 0) on lines_[1].
+  for (int i = 0; i < 2; ++i) {
+    const auto& f = params.node[i].link_faults;
+    if (f.empty()) continue;
+    const auto chip = i == 1 ? sim::bus::FaultChip::kSlaveLink : sim::bus::FaultChip::kHostLink;
+    std::vector<uint64_t> seeds;
+    for (std::size_t k = 0; k < f.size(); ++k)
+      seeds.push_back(sim::bus::fault_seed(sim::sensors::node_seed(params.seed, i), chip, k));
+    lines_[i == 1 ? 0 : 1]->set_faults(f, seeds);
+  }
+  if (params.record && (!params.node[0].reset_at_ns.empty() || !params.node[1].reset_at_ns.empty()))
+    throw std::invalid_argument("SimulatedSystem: a node reset cannot be recorded for replay");
   slave_to_master_ = lines_[0].get();
   master_to_host_ = lines_[1].get();
   slave_port_ = std::make_unique<SerialPort>(slave_to_master_, nullptr);
   master_link_port_ = std::make_unique<SerialPort>(nullptr, slave_to_master_);
   master_host_port_ = std::make_unique<SerialPort>(master_to_host_, nullptr);
-  master_ = std::make_unique<node::MasterNode>(rig_[0]->core, *master_link_port_,
-                                               *master_host_port_, params.master);
-  slave_ = std::make_unique<node::SlaveNode>(rig_[1]->core, *slave_port_, params.slave);
+  make_role(0);
+  make_role(1);
+}
+
+void SimulatedSystem::make_role(int i) {
+  if (i == 0) {
+    master_ = std::make_unique<node::MasterNode>(*rig_[0]->core, *master_link_port_,
+                                                 *master_host_port_, params_.master);
+  } else {
+    slave_ = std::make_unique<node::SlaveNode>(*rig_[1]->core, *slave_port_, params_.slave);
+  }
 }
 
 SimulatedSystem::~SimulatedSystem() = default;
@@ -143,6 +177,7 @@ void SimulatedSystem::advance_chips(int i, const sim::NodeTruth& truth, int64_t 
   if (r.chip_started && t_ns <= r.chip_t_ns) return;  // still ahead from the boot delays
   r.imu_chip.advance(truth, t_ns);
   r.mag_chip.advance(truth, t_ns);
+  r.chip_truth = truth;
   r.chip_t_ns = t_ns;
   r.chip_started = true;
 }
@@ -153,6 +188,7 @@ void SimulatedSystem::power_up(const sim::TruthSample& s) {
     NodeRig& r = *rig_[i];
     r.held = s.node[i];
     r.clock.osc().start(s.t_ns);
+    r.boot_start_ns = s.t_ns;
     advance_chips(i, r.held, s.t_ns);
     r.block.clear();
     status_[i] = i == 0 ? master_->power_up() : slave_->power_up();
@@ -173,10 +209,53 @@ double SimulatedSystem::next_tick_true_ns(int i) const {
   return rig_[i]->clock.osc().true_at_node(rig_[i]->next_tick_node_ns);
 }
 
+void SimulatedSystem::reboot(int i) {
+  NodeRig& r = *rig_[i];
+  NodeClock& osc = r.clock.osc();
+  // Power off: what the node's UART had queued is lost, and so is what the master had received
+  // and not yet read; the chips lose their configuration.
+  if (i == 0) {
+    slave_to_master_->clear_received();
+    master_to_host_->clear_queued();
+  } else {
+    slave_to_master_->clear_queued();
+  }
+  r.earlier.push_back(present_boot(i));
+  r.imu_chip.power_cycle();
+  r.mag_chip.power_cycle();
+  ++r.boots;
+  r.boot_start_ns = std::llround(osc.state().t_true_ns);
+  // Power on, as at the start: the chips hold the truth of this instant through the boot.
+  osc.restart(osc.state().t_true_ns);
+  r.held = r.chip_truth;
+  if (i == 0)
+    master_.reset();
+  else
+    slave_.reset();
+  r.core.emplace(r.rec_spi, r.rec_i2c, r.clock, params_.node[i].firmware);
+  make_role(i);
+  r.block.clear();
+  status_[i] = i == 0 ? master_->power_up(r.boots) : slave_->power_up(r.boots);
+  r.block.clear();
+  // The first tick: the next multiple of the tick period in node time after the boot.
+  const int64_t tick_ns = static_cast<int64_t>(params_.node[i].firmware.tick_us) * 1000;
+  const int64_t now = osc.state().t_node_ns;
+  r.next_tick_node_ns = (now + tick_ns - 1) / tick_ns * tick_ns;
+}
+
 void SimulatedSystem::tick_node(int i) {
   NodeRig& r = *rig_[i];
   NodeClock& osc = r.clock.osc();
   osc.advance_node(r.next_tick_node_ns - osc.state().t_node_ns);
+  if (r.next_reset < r.reset_at_ns.size() &&
+      osc.state().t_true_ns >= static_cast<double>(r.reset_at_ns[r.next_reset])) {
+    // Every reset due by now happens once, at this instant.
+    while (r.next_reset < r.reset_at_ns.size() &&
+           osc.state().t_true_ns >= static_cast<double>(r.reset_at_ns[r.next_reset]))
+      ++r.next_reset;
+    reboot(i);
+    return;
+  }
   const int64_t tick_ns = static_cast<int64_t>(params_.node[i].firmware.tick_us) * 1000;
   const uint32_t tick = static_cast<uint32_t>(r.next_tick_node_ns / tick_ns);
   const uint64_t t_us = static_cast<uint64_t>(r.next_tick_node_ns / 1000);
@@ -260,7 +339,32 @@ std::vector<HostFrame> SimulatedSystem::take_host_frames() {
 }
 
 const node::NodeCore& SimulatedSystem::core(sim::Node n) const {
-  return rig_[static_cast<int>(n)]->core;
+  return *rig_[static_cast<int>(n)]->core;
+}
+const SerialLine& SimulatedSystem::tx_line(sim::Node n) const {
+  return n == sim::Node::kForearm ? *slave_to_master_ : *master_to_host_;
+}
+uint32_t SimulatedSystem::resets(sim::Node n) const {
+  return rig_[static_cast<int>(n)]->boots;
+}
+BootRecord SimulatedSystem::present_boot(int i) const {
+  const NodeRig& r = *rig_[i];
+  BootRecord b;
+  b.start_true_ns = r.boot_start_ns;
+  b.health = r.core->health();
+  b.mag = r.core->mag_counters();
+  if (i == 0) {
+    b.link = master_->host_link();
+    b.slave_link = master_->slave_link();
+  } else {
+    b.link = slave_->link();
+  }
+  return b;
+}
+std::vector<BootRecord> SimulatedSystem::boots(sim::Node n) const {
+  std::vector<BootRecord> out = rig_[static_cast<int>(n)]->earlier;
+  out.push_back(present_boot(static_cast<int>(n)));
+  return out;
 }
 const node::MasterNode& SimulatedSystem::master() const {
   return *master_;

@@ -5,7 +5,8 @@
 // (node_clock.hpp): its 1 kHz loop ticks at its own true instants, between the truth samples,
 // and its chips see the truth interpolated to those instants (q slerped, the vectors linearly).
 // Optionally records each node's raw bus bytes (firmware/record/record_format.hpp) for replay on
-// the target.
+// the target. Faults (NodeSetup, docs/faults.md) act on the chips, on the lines and on the nodes'
+// power, never inside the firmware.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +19,7 @@
 #include "firmware/node/roles.hpp"
 #include "firmware/ports/host/node_clock.hpp"
 #include "firmware/ports/host/serial_line.hpp"
+#include "sim/bus/faults.hpp"
 #include "sim/bus/virtual_ak8975.hpp"
 #include "sim/bus/virtual_icm20602.hpp"
 #include "sim/sensors/ak8975.hpp"
@@ -33,6 +35,13 @@ struct NodeSetup {
   bool mag_attached = true;            // false: address 0x0C NACKs
   node::NodeParams firmware{};         // the node program's parameters
   NodeClockParams clock{};             // its oscillator (default ideal: node time = true time)
+  // Faults (docs/faults.md): on its chips; on the line it transmits on (the forearm's: to the
+  // master, the upper arm's: to the host); and the true times at which it resets, each a
+  // power-on of the node (firmware restarted, chips power-cycled, node time from offset_ns).
+  std::vector<sim::bus::ChipFault> imu_faults;
+  std::vector<sim::bus::ChipFault> mag_faults;
+  std::vector<LinkFault> link_faults;
+  std::vector<int64_t> reset_at_ns;
 };
 
 struct SimulatedSystemParams {
@@ -49,6 +58,16 @@ struct SimulatedSystemParams {
 struct ClockSkew {
   bool valid = false;    // the master runs and has a clock estimate
   double skew_us = 0.0;  // estimated minus true slave time [us]
+};
+
+// What one boot of a node left: its health and counters (a reset re-creates the firmware, so the
+// port keeps those of the boots before).
+struct BootRecord {
+  int64_t start_true_ns = 0;  // true time the boot began (its power-up)
+  node::NodeHealth health;
+  drivers::Ak8975Counters mag{};
+  node::LinkCounters link{};           // frames sent, bytes the UART did not accept
+  link::DecoderCounters slave_link{};  // master: its decoder of the slave's frames
 };
 
 // A host frame as the host receives it.
@@ -85,6 +104,12 @@ class SimulatedSystem {
   const sim::bus::VirtualAk8975* mag_chip(sim::Node n) const;
   const NodeClock& clock(sim::Node n) const;
   const ClockSkew& slave_clock_skew() const { return skew_; }
+  // The line node n transmits on: the forearm's to the master, the upper arm's to the host.
+  const SerialLine& tx_line(sim::Node n) const;
+  // Resets of node n injected so far (boots after the first).
+  uint32_t resets(sim::Node n) const;
+  // Every boot of node n so far, the present one last.
+  std::vector<BootRecord> boots(sim::Node n) const;
 
   // The raw record of node n so far, completed with its end block (record_format.hpp).
   std::vector<uint8_t> record(sim::Node n) const;
@@ -94,7 +119,10 @@ class SimulatedSystem {
   void advance_chips(int i, const sim::NodeTruth& truth, int64_t t_ns);
   void power_up(const sim::TruthSample& s);
   void advance_lines(int64_t t_ns);
-  void tick_node(int i);                  // node i's next tick (its clock moves there)
+  void tick_node(int i);  // node i's next tick (its clock moves there)
+  void reboot(int i);     // node i powers on again at its clock's present instant
+  void make_role(int i);  // node i's program on its (new) core
+  BootRecord present_boot(int i) const;
   double next_tick_true_ns(int i) const;  // true time of node i's next tick
 
   SimulatedSystemParams params_;
@@ -103,7 +131,7 @@ class SimulatedSystem {
   std::unique_ptr<node::SlaveNode> slave_;
   SerialLine* slave_to_master_ = nullptr;
   SerialLine* master_to_host_ = nullptr;
-  std::unique_ptr<SerialLine> lines_[2];
+  std::unique_ptr<SerialLine> lines_[2];  // [0] slave -> master, [1] master -> host
   std::unique_ptr<SerialPort> slave_port_, master_link_port_, master_host_port_;
   link::Decoder host_decoder_;
   std::vector<HostFrame> host_frames_;

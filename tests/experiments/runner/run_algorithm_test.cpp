@@ -18,7 +18,7 @@ using firmware::node::FusionAlgorithm;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // A resting arm; `fusion` is the body of its [fusion] table, whose first key is on line 10.
-Scenario scenario_with_fusion(const std::string& fusion, double seconds = 1.0) {
+Scenario scenario_with_fusion(const std::string& fusion, double seconds = 2.0) {
   const std::string text =
       "[scenario]\nname = \"algo_test\"\nseed = 5\n[truth]\nscene = \"arm\"\n"
       "[motion]\nkind = \"rest\"\nduration = \"" +

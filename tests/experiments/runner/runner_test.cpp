@@ -81,6 +81,25 @@ TEST(Runner, GivenDefaultChipsWhenRunTwiceThenSameMetricsAndOtherSeedDiffers) {
   EXPECT_NE(j1.dump(), j3.dump());
 }
 
+TEST(Runner, GivenATruthThatTurnsNonFiniteWhenRunThenTheRunFailsNamingTheTime) {
+  // GIVEN the 4 s rest's own truth, with every sample from t = 3 s on made NaN (as diverged
+  // physics would give)
+  const Scenario sc = static_scenario("", 4.0);
+  RecordedTruth truth = record_truth(sc.truth);
+  for (auto& smp : truth.samples)
+    if (smp.t_ns >= 3'000'000'000)
+      for (auto& n : smp.node) n.q_WS.coeffs().setConstant(std::nan(""));
+  // WHEN it runs on that truth
+  const RunResult r = run_scenario(sc, load_run_config(sc), RunOutputs{}, &truth);
+  // THEN the run is a failure whose reason names the first non-finite time
+  ASSERT_TRUE(r.faults.failed());
+  EXPECT_NE(r.faults.failures.front().find("non-finite at t = 3.000 s"), std::string::npos)
+      << r.faults.failures.front();
+  // and the same run on the intact truth is not
+  const RecordedTruth intact = record_truth(sc.truth);
+  EXPECT_FALSE(run_scenario(sc, load_run_config(sc), RunOutputs{}, &intact).faults.failed());
+}
+
 TEST(Runner, GivenRigSwingWhenRunThenEveryMoveFoundWithItsCommandedAngles) {
   const std::string text = R"([scenario]
 name = "rig_test"
@@ -129,7 +148,7 @@ TEST(RunConfig, GivenFusionAndScoringTablesWhenLoadedThenApplied) {
 }
 
 TEST(RunConfig, GivenNoFusionTableThenDeclinationFollowsTheField) {
-  const RunConfig rc = load_run_config(static_scenario("", 1.0));
+  const RunConfig rc = load_run_config(static_scenario("", 2.0));
   // Jingzhou: 2.58 uT west of 33.95 uT north = -4.35 deg.
   EXPECT_NEAR(rc.system.node[0].firmware.fusion.mahony.declination_rad * kRadToDeg, -4.346, 1e-3);
 }
@@ -162,7 +181,7 @@ TEST(RunConfig, GivenIdentifiedSensorFileWhenNamedThenBothNodesUseIt) {
   const Scenario sc =
       static_scenario("[sensors]\nfile = \"" + file +
                           "\"\n[sensors.ak8975]\nhard_iron = [\"1 uT\", \"0 uT\", \"0 uT\"]\n",
-                      1.0);
+                      2.0);
   const RunConfig rc = load_run_config(sc);
   for (const auto& node : rc.system.node) {
     EXPECT_NEAR(node.imu.gyro.noise_density, 1.5e-4, 1e-12);

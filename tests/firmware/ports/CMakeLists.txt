@@ -32,3 +32,11 @@ if(ARMTWIN_BUILD_TARGET AND ARMTWIN_STM32_FILTERS_ELF AND TARGET armtwin::experi
     DEPENDS armtwin_stm32f405 armtwin_filters_tool
     USES_TERMINAL)
 endif()
+
+# Faults the host port injects: UART bytes dropped or corrupted, node resets, chip faults through
+# the two-node system.
+if(TARGET armtwin::firmware_host)
+  armtwin_add_test(NAME firmware_ports_faults_test
+                   SOURCES host/faults_test.cpp
+                   LIBS armtwin::firmware_host)
+endif()

@@ -94,17 +94,25 @@ TEST(SimulatedSystem, GivenBothNodesAtRestWhenRunFor3sThenTheHostGetsFramesAt500
   EXPECT_NEAR(wrap(last.payload.joint_relative[2]), 0.0, 0.5 * kDeg);
 }
 
-TEST(SimulatedSystem, GivenASlaveWithoutItsImuWhenRunThenTheMasterWaitsForTheSyncAndSendsNothing) {
+TEST(SimulatedSystem, GivenASlaveWithoutItsImuWhenRunThenTheHostFramesReportItsFault) {
   auto p = default_params();
   p.node[1].imu_attached = false;
   SimulatedSystem sys(p);
   std::vector<HostFrame> frames;
   run(sys, {}, {}, 2500, &frames);
   EXPECT_EQ(sys.power_up_status(sim::Node::kForearm), drivers::Status::kNoDevice);
+  // The slave keeps running without attitude and sends from its first tick: the master starts
+  // on its sync and its host frames carry the slave's status word, its angles flagged invalid.
   EXPECT_EQ(sys.core(sim::Node::kForearm).phase(), node::NodePhase::kFault);
-  EXPECT_EQ(sys.master().phase(), node::MasterPhase::kWaitingForSync);
-  EXPECT_EQ(sys.master().syncs_received(), 0u);
-  EXPECT_TRUE(frames.empty());
+  EXPECT_EQ(sys.master().phase(), node::MasterPhase::kRunning);
+  EXPECT_GT(sys.master().syncs_received(), 0u);
+  ASSERT_FALSE(frames.empty());
+  const auto& last = frames.back().payload;
+  const uint32_t absent = node::health_mask(node::HealthBit::kImuAbsent) |
+                          node::health_mask(node::HealthBit::kNoAttitude);
+  EXPECT_EQ(last.status_F & absent, absent);
+  EXPECT_TRUE(last.flags & link::kFlagSlaveAttitudeInvalid);
+  EXPECT_FALSE(last.flags & link::kFlagAttitudeInvalid);
 }
 
 TEST(SimulatedSystem, GivenAWrongMagnetometerOnTheMasterWhenRunThenItIsReportedAndNotUsed) {

@@ -20,7 +20,8 @@ target_link_libraries(armtwin_experiments PUBLIC armtwin::experiments_scenario a
 target_link_libraries(armtwin_experiments PRIVATE PkgConfig::MATIO)
 
 # The runner: truth -> virtual chips -> firmware (host build) -> scores.
-add_library(armtwin_experiments_runner runner/run_config.cpp runner/runner.cpp)
+add_library(armtwin_experiments_runner runner/run_config.cpp runner/faults_config.cpp runner/faults_report.cpp
+                                        runner/runner.cpp)
 add_library(armtwin::experiments_runner ALIAS armtwin_experiments_runner)
 target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::experiments_fusion_file armtwin::firmware_host armtwin::sim_io
                                                         armtwin::sim_sensors nlohmann_json::nlohmann_json)
@@ -39,6 +40,14 @@ if(NOT EXISTS ${CMAKE_BINARY_DIR}/data/broad/33_disturbed_attached_magnet_2cm.cs
   file(ARCHIVE_EXTRACT INPUT ${ARMTWIN_BROAD_ARCHIVE} DESTINATION ${CMAKE_BINARY_DIR}/data/broad)
 endif()
 set_target_properties(armtwin PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Peak memory of `armtwin run` against the run's length (child processes; not a test).
+if(ARMTWIN_BUILD_BENCHMARKS)
+  add_executable(run_memory_bench runner/bench/run_memory_bench.cpp)
+  target_link_libraries(run_memory_bench PRIVATE armtwin::root)
+  target_compile_definitions(run_memory_bench PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(run_memory_bench armtwin)
+endif()
 add_subdirectory(tuning)
 add_subdirectory(gates)
 add_subdirectory(suite)

@@ -8,10 +8,12 @@
 #include "experiments/cli/truth_command.hpp"
 #include "experiments/cli/tune_command.hpp"
 #include "experiments/cli/twin_command.hpp"
+#include "experiments/runner/run_config.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "models/scene.hpp"
 #include "sim/io/text_io.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -57,20 +59,43 @@ void register_commands(CLI::App& app) {
   {
     auto files = std::make_shared<std::vector<std::string>>();
     auto* sub = app.add_subcommand(
-        "check", "Validate scenario files (keys, units, joint ranges) without running them.");
-    sub->add_option("scenarios", *files, "Scenario files (TOML)")->required();
+        "check",
+        "Validate scenario files (keys, units, ranges; every table `run` reads) without running "
+        "them. Exit 2 if any is invalid.");
+    sub->add_option("scenarios", *files, "Scenario files (TOML), or directories of them (*.toml)")
+        ->required();
     add(sub, [files] {
       int bad = 0;
-      for (const auto& f : *files) {
+      auto check_one = [&](const std::string& f) {
         try {
           const Scenario sc = load_scenario(f);
+          (void)load_run_config(
+              sc);  // [sensors], [fusion], [clocks], [scoring], as `run` reads them
           std::printf("ok      %s (%s)\n", f.c_str(), sc.name.c_str());
         } catch (const std::exception& e) {
           std::fprintf(stderr, "invalid %s\n", e.what());
           ++bad;
         }
+      };
+      for (const auto& f : *files) {
+        std::error_code ec;
+        if (!std::filesystem::is_directory(f, ec)) {
+          check_one(f);
+          continue;
+        }
+        std::vector<std::string> inside;
+        for (const auto& e : std::filesystem::directory_iterator(f, ec))
+          if (e.path().extension() == ".toml" && !e.is_directory())
+            inside.push_back(e.path().string());
+        std::sort(inside.begin(), inside.end());
+        if (ec || inside.empty()) {
+          std::fprintf(stderr, "invalid %s: a directory with no scenario files (*.toml)%s\n",
+                       f.c_str(), ec ? (": " + ec.message()).c_str() : "");
+          ++bad;
+        }
+        for (const auto& p : inside) check_one(p);
       }
-      return bad == 0 ? 0 : 1;
+      return bad == 0 ? 0 : 2;
     });
   }
   {

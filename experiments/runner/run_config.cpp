@@ -1,10 +1,12 @@
 #include "experiments/runner/run_config.hpp"
 
+#include "experiments/runner/faults_config.hpp"
 #include "experiments/tuning/fusion_file.hpp"
 #include "sim/sensors/identify.hpp"
 #include "sim/sensors/param_file.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -13,6 +15,22 @@ namespace armtwin::experiments {
 namespace {
 
 constexpr const char* kNodeKeys[2] = {"upper_arm", "forearm"};
+constexpr double kPi = 3.14159265358979323846;
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", s);
+  return buf;
+}
+
+// An error about the run's length, at [scenario] duration if the file gives it, else at [motion].
+[[noreturn]] void fail_run_length(const Scenario& sc, const std::string& why) {
+  if (const auto* meta = sc.source["scenario"].as_table(); meta && meta->contains("duration"))
+    TableReader(*meta, sc.path, "scenario").fail("duration", why);
+  if (const auto* motion = sc.source["motion"].as_table())
+    TableReader(*motion, sc.path, "motion").fail("", why);
+  TableReader(sc.source, sc.path, "").fail("", why);
+}
 
 }  // namespace
 
@@ -85,8 +103,10 @@ RunConfig load_run_config(const Scenario& sc) {
     tuning::FilterSettings fs{fw.algorithm, fw.fusion, fw.madgwick, fw.vqf};
     tuning::read_filter_settings(*f, fs);
     auto& m = fs.mahony_ekf.mahony;
-    m.declination_rad =
-        static_cast<float>(f->quantity("declination", Dimension::kAngle, m.declination_rad));
+    const double declination_rad = f->quantity("declination", Dimension::kAngle, m.declination_rad);
+    if (std::abs(declination_rad) > kPi + 1e-9)
+      f->fail("declination", "must be within [-180 deg, 180 deg]");
+    m.declination_rad = static_cast<float>(declination_rad);
     m.use_magnetometer = f->boolean("use_magnetometer", m.use_magnetometer);
     tuning::share_site(fs);
     fw.algorithm = fs.algorithm;
@@ -95,11 +115,52 @@ RunConfig load_run_config(const Scenario& sc) {
     fw.vqf = fs.vqf;
     const double calib = f->quantity("calibration", Dimension::kTime, fw.calibration_ticks * 1e-3);
     if (calib < 0) f->fail("calibration", "must not be negative");
+    if (calib > kMaxRunDurationS)
+      f->fail("calibration", seconds_text(calib) + " is longer than a run may last (at most " +
+                                 seconds_text(kMaxRunDurationS) + ")");
     fw.calibration_ticks = static_cast<uint32_t>(std::lround(calib * 1e3));
     fw.level_accel_calibration = f->boolean("level_calibration", fw.level_accel_calibration);
     f->finish();
   }
   sys.node[1].firmware = fw;
+  // The stuck-reading tests rely on sensor noise: a chip simulated without it repeats its counts
+  // exactly at rest, which is what a stuck chip does, so they are off for such a node.
+  for (auto& node : sys.node) {
+    const auto noiseless = [](const sim::sensors::InertialErrorParams& p) {
+      return !p.enable.white_noise || !(p.noise_density > 0);
+    };
+    if (noiseless(node.imu.gyro) || noiseless(node.imu.accel))
+      node.firmware.health.imu_stuck_samples = 0;
+    if (!node.mag.enable.noise || !(node.mag.noise_sigma_uT > 0))
+      node.firmware.health.mag_stuck_samples = 0;
+  }
+  (void)load_faults(sc, sys);  // [[faults]]
+  // Before its first estimate a node waits out the ICM-20602's reset and wake-up and then
+  // calibrates: a run that ends by then scores nothing.
+  const double run_s = run_duration_s(sc);
+  const double ready_s = static_cast<double>(fw.imu.reset_wait_us + fw.imu.wake_wait_us) * 1e-6 +
+                         static_cast<double>(fw.calibration_ticks) * 1e-3;
+  if (run_s <= ready_s) {
+    const std::string why = "the run (" + seconds_text(run_s) +
+                            ") ends before the nodes have booted and calibrated (" +
+                            seconds_text(ready_s) + "): nothing would be scored";
+    if (const auto* t = sc.source["fusion"].as_table(); t && t->contains("calibration"))
+      TableReader(*t, sc.path, "fusion").fail("calibration", why);
+    fail_run_length(sc, why);
+  }
+  // Nodes calibrated on a table must have finished before they are lifted (the runner stops a
+  // run that lifts a node still calibrating; this names the key before it starts).
+  if (sc.wear && sc.wear->calibration == sim::world::CalibrationPose::kTable &&
+      sc.wear->table_time_s <= ready_s) {
+    const auto* wear = sc.source["wear"].as_table();
+    if (wear) {
+      TableReader(*wear, sc.path, "wear")
+          .fail(wear->contains("table_time") ? "table_time" : "",
+                "table_time (" + seconds_text(sc.wear->table_time_s) +
+                    ") must cover the boot and the [fusion] calibration period (" +
+                    seconds_text(ready_s) + ")");
+    }
+  }
 
   // [clocks]: each node's oscillator (firmware/ports/host/node_clock.hpp), the slave's sync rate
   // and the master's joint-angle pairing.
@@ -113,6 +174,9 @@ RunConfig load_run_config(const Scenario& sc) {
       k.drift_ppm_per_s = c->number(r + "_drift_ppm_per_s", 0.0);
       k.random_walk_ppm_per_sqrt_s = c->number(r + "_random_walk_ppm_per_sqrt_s", 0.0);
       const double offset_s = c->quantity(r + "_offset", Dimension::kTime, 0.0);
+      if (offset_s > kMaxRunDurationS)
+        c->fail(r + "_offset", seconds_text(offset_s) + " is longer than a run may last (at most " +
+                                   seconds_text(kMaxRunDurationS) + ")");
       k.offset_ns = std::llround(offset_s * 1e9);
       for (const std::string& key : {r + "_ppm", r + "_ppm_std", r + "_drift_ppm_per_s",
                                      r + "_random_walk_ppm_per_sqrt_s"}) {
@@ -124,15 +188,8 @@ RunConfig load_run_config(const Scenario& sc) {
       if (k.random_walk_ppm_per_sqrt_s < 0)
         c->fail(r + "_random_walk_ppm_per_sqrt_s", "must not be negative");
       if (offset_s < 0) c->fail(r + "_offset", "must not be negative");
-      // Firmware that counts time on an oscillator with a tolerance pads the chips' start-up
-      // waits by it: a 100 ms wait on a 40 ppm fast clock ends 4 us before the ICM-20602's
-      // 100 ms reset, whose wake-up write the chip then ignores. 1 %: the HSI's tolerance.
-      if (!k.ideal()) {
-        auto& fwn = sys.node[n].firmware;
-        fwn.imu.reset_wait_us += fwn.imu.reset_wait_us / 100;
-        fwn.imu.wake_wait_us += fwn.imu.wake_wait_us / 100;
-        fwn.mag.mode_wait_us += (fwn.mag.mode_wait_us + 99) / 100;
-      }
+      // The firmware's own start-up waits cover a clock's tolerance (it polls the ICM-20602's
+      // reset bit and lengthens its other waits by 5 %: docs/firmware.md, "Node clocks").
     }
     if (c->has("sync_rate")) {
       const std::string v = c->string("sync_rate");
@@ -144,10 +201,12 @@ RunConfig load_run_config(const Scenario& sc) {
         if (!hz) c->fail("sync_rate", why + " (or \"off\")");
         const double tick_hz = 1e6 / sys.node[1].firmware.tick_us;
         const double every = tick_hz / *hz;
-        if (!(*hz > 0) || !(every >= 1) || std::abs(every - std::round(every)) > 1e-9 * every)
+        if (!(*hz > 0) || !(every >= 1) || std::abs(every - std::round(every)) > 1e-9 * every ||
+            every / tick_hz > kMaxRunDurationS)
           c->fail("sync_rate",
                   "must be \"off\" or the slave's 1000 Hz loop rate divided by a "
-                  "whole number of ticks (e.g. \"0.1 Hz\", \"1 Hz\", \"10 Hz\")");
+                  "whole number of ticks (e.g. \"0.1 Hz\", \"1 Hz\", \"10 Hz\"), at least "
+                  "once a day");
         sys.slave.sync_every_ticks = static_cast<uint32_t>(std::lround(every));
       }
     }
@@ -166,9 +225,15 @@ RunConfig load_run_config(const Scenario& sc) {
       const auto e = b ? parse_quantity(w[1], Dimension::kTime, &why) : std::nullopt;
       if (!b || !e) s->fail("window", why);
       if (!(*e > *b)) s->fail("window", "the end must come after the beginning");
+      if (*b < 0) s->fail("window", "the beginning must not be negative");
+      if (*b >= run_s)
+        s->fail("window", "begins at " + seconds_text(*b) + ", not before the run ends at " +
+                              seconds_text(run_s) + ": nothing would be scored");
       rc.window = Window{*b, *e};
     }
     rc.settle_band_rad = s->quantity("settle_band", Dimension::kAngle, rc.settle_band_rad);
+    if (!(rc.settle_band_rad > 0) || rc.settle_band_rad > kPi / 2)
+      s->fail("settle_band", "must be in (0 deg, 90 deg]");
     s->finish();
   }
   return rc;

@@ -133,7 +133,16 @@ std::optional<double> parse_quantity(std::string_view text, Dimension d, std::st
   }
   const std::string_view unit = trim(std::string_view(ptr, static_cast<size_t>(end - ptr)));
   for (const auto& u : kUnits) {
-    if (u.name == unit && u.dim == d) return value * u.to_si;
+    if (u.name != unit || u.dim != d) continue;
+    // Checked after the conversion: "1e307 G" is a finite number but 1e309 uT is not.
+    const double si = value * u.to_si;
+    if (!std::isfinite(si)) {
+      if (why)
+        *why = "\"" + std::string(text) + "\" is out of range (not a finite number in " +
+               (si_unit(d).empty() ? std::string("SI units") : std::string(si_unit(d))) + ")";
+      return std::nullopt;
+    }
+    return si;
   }
   if (why) {
     if (unit.empty()) {

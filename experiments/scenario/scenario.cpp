@@ -14,11 +14,65 @@ namespace armtwin::experiments {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+// The largest field_W [uT]: ten times the AK8975's range; the Earth's field is 25 to 65 uT.
+constexpr double kMaxFieldUT = 10000.0;
+// control_bandwidth times the physics step at most: the computed-torque PD loop (w = 2 pi f) is
+// stable up to about f dt = 0.1 (measured: stable at 500 Hz, unstable at 700 Hz with 0.25 ms);
+// 0.02 keeps a margin of five.
+constexpr double kMaxBandwidthTimesStep = 0.02;
+// The fastest steady strap creep [rad/s]: 10 deg/s turns the node a full circle in 36 s.
+constexpr double kMaxSlipRateRadS = 10.0 * std::numbers::pi / 180.0;
 
 std::string deg_text(double rad) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g deg", rad * kRadToDeg);
   return buf;
+}
+
+std::string seconds_text(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g s", s);
+  return buf;
+}
+
+std::string longer_than_a_run(double s) {
+  return seconds_text(s) + " is longer than a run may last (at most " +
+         seconds_text(kMaxRunDurationS) + ", one day)";
+}
+
+// A time key: not negative (`positive`: above 0) and no longer than a run may last.
+double read_time(TableReader& t, std::string_view key, std::optional<double> fallback,
+                 bool positive) {
+  const double v = t.quantity(key, Dimension::kTime, fallback);
+  if (positive ? !(v > 0) : v < 0)
+    t.fail(key, positive ? "must be positive" : "must not be negative");
+  if (v > kMaxRunDurationS) t.fail(key, longer_than_a_run(v));
+  return v;
+}
+
+// An integer key within [lo, hi], checked before it is narrowed.
+int read_int(TableReader& t, std::string_view key, int64_t fallback, int64_t lo, int64_t hi) {
+  const int64_t v = t.integer(key, fallback);
+  if (v < lo || v > hi)
+    t.fail(key, "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " +
+                    std::to_string(v));
+  return static_cast<int>(v);
+}
+
+// The scenario's name names its output directory out/<name>/: one plain path component.
+std::string why_not_a_plain_name(const std::string& name) {
+  if (name.empty()) return "must not be empty (it names the output directory out/<name>/)";
+  if (name == "." || name == "..")
+    return "\"" + name + "\" is not a name (it names the output directory out/<name>/)";
+  for (const char c : name) {
+    if (c == '/' || c == '\\')
+      return "\"" + name +
+             "\" holds a path separator; the name is one directory name inside out/, e.g. "
+             "\"elbow_10dps\"";
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      return "must not hold control characters (it names the output directory out/<name>/)";
+  }
+  return "";
 }
 
 // Joint angles from a table { joint = "angle" }, each checked against the arm's limits at its line.
@@ -54,10 +108,36 @@ void check_joint_range(TableReader& t, std::string_view key, double q, const mod
   }
 }
 
-models::NodeMount read_mount(TableReader t, models::NodeMount m) {
+// The most a node may sit off its site [m]: it is strapped on the segment, whose radius is a few
+// centimetres.
+constexpr double kMaxMountOffsetM = 0.2;
+
+// A node's mount. On the arm `segment_m` is the segment's length (proximal to distal joint) from
+// the URDF; on the rig (null) there is no segment and proximal_offset has no meaning.
+models::NodeMount read_mount(TableReader t, models::NodeMount m, const double* segment_m,
+                             const std::string& urdf) {
+  if (!segment_m && t.has("proximal_offset"))
+    t.fail("proximal_offset", "has no meaning on the rig (a node there is placed by offset)");
   m.proximal_offset_m = t.quantity("proximal_offset", Dimension::kLength, m.proximal_offset_m);
+  if (segment_m && (m.proximal_offset_m < 0 || m.proximal_offset_m > *segment_m)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%.6g m does not lie on the segment: it must be in [0 m, %.6g m], the segment's "
+                  "length in %s",
+                  m.proximal_offset_m, *segment_m, urdf.c_str());
+    t.fail("proximal_offset", buf);
+  }
   m.offset_m = t.vector3("offset", Dimension::kLength, m.offset_m);
+  if (m.offset_m.norm() > kMaxMountOffsetM) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "|offset| = %.6g m puts the node off the segment: at most %.6g m from its site",
+                  m.offset_m.norm(), kMaxMountOffsetM);
+    t.fail("offset", buf);
+  }
   m.misalignment_rpy_rad = t.vector3("misalignment_rpy", Dimension::kAngle, m.misalignment_rpy_rad);
+  if ((m.misalignment_rpy_rad.array().abs() > std::numbers::pi + 1e-12).any())
+    t.fail("misalignment_rpy", "each angle must be within [-180 deg, 180 deg]");
   t.finish();
   return m;
 }
@@ -68,19 +148,32 @@ models::RigParams read_rig(TableReader t, models::RigParams r) {
            : axis == "y" ? models::RigAxis::kY
                          : models::RigAxis::kZ;
   r.platform_mass_kg = t.quantity("platform_mass", Dimension::kMass, r.platform_mass_kg);
+  if (!(r.platform_mass_kg > 0)) t.fail("platform_mass", "must be positive");
   r.platform_size_m = t.vector3("platform_size", Dimension::kLength, r.platform_size_m);
+  if (!(r.platform_size_m.array() > 0).all())
+    t.fail("platform_size", "each of the three lengths must be positive");
   r.platform_inertia_kgm2 =
       t.quantity("platform_inertia", Dimension::kInertia, r.platform_inertia_kgm2);
+  if (t.has("platform_inertia") && !(r.platform_inertia_kgm2 > 0))
+    t.fail("platform_inertia", "must be positive (leave it out to take it from mass and size)");
   r.upper_arm_node_m = t.vector3("upper_arm_node", Dimension::kLength, r.upper_arm_node_m);
   r.forearm_node_m = t.vector3("forearm_node", Dimension::kLength, r.forearm_node_m);
+  for (const char* key : {"upper_arm_node", "forearm_node"}) {
+    const Eigen::Vector3d& p = key[0] == 'u' ? r.upper_arm_node_m : r.forearm_node_m;
+    const Eigen::Vector3d half = 0.5 * r.platform_size_m;
+    if ((p.array().abs() > half.array() + kMaxMountOffsetM).any())
+      t.fail(key,
+             "lies off the platform: |x|, |y|, |z| must be within half of platform_size "
+             "plus 0.2 m");
+  }
   if (auto s = t.sub("stepper")) {
     auto& p = r.stepper;
     p.full_step_deg =
         s->quantity("full_step", Dimension::kAngle, p.full_step_deg / kRadToDeg) * kRadToDeg;
-    p.microsteps = static_cast<int>(s->integer("microsteps", p.microsteps));
-    if (p.microsteps < 1 || p.microsteps > 256) s->fail("microsteps", "must be in 1..256");
-    p.rotor_teeth = static_cast<int>(s->integer("rotor_teeth", p.rotor_teeth));
-    if (p.rotor_teeth < 1) s->fail("rotor_teeth", "must be positive");
+    if (!(p.full_step_deg > 0) || p.full_step_deg > 90)
+      s->fail("full_step", "must be in (0 deg, 90 deg]");
+    p.microsteps = read_int(*s, "microsteps", p.microsteps, 1, 256);
+    p.rotor_teeth = read_int(*s, "rotor_teeth", p.rotor_teeth, 1, 1000);
     p.holding_torque_Nm = s->quantity("holding_torque", Dimension::kTorque, p.holding_torque_Nm);
     if (p.holding_torque_Nm <= 0) s->fail("holding_torque", "must be positive");
     p.rotor_inertia_kgm2 = s->quantity("rotor_inertia", Dimension::kInertia, p.rotor_inertia_kgm2);
@@ -110,52 +203,65 @@ sim::MotionSpec read_motion(TableReader t, sim::SceneKind scene, const models::A
     }
     return q;
   };
+  auto positive = [&](std::string_view key, double v) {
+    if (!(v > 0)) t.fail(key, "must be positive");
+    return v;
+  };
   sim::MotionSpec out;
   if (kind == "rest") {
     sim::Rest m;
-    m.duration_s = t.quantity("duration", Dimension::kTime, m.duration_s);
+    m.duration_s = read_time(t, "duration", m.duration_s, true);
     m.pose = joints("pose");
     out = m;
   } else if (kind == "hold") {
     sim::Hold m;
-    m.duration_s = t.quantity("duration", Dimension::kTime, m.duration_s);
+    m.duration_s = read_time(t, "duration", m.duration_s, true);
     m.q_rad = joints("joints");
     out = m;
   } else if (kind == "elbow_ramp") {
     sim::ElbowRamp m;
-    m.rate_rad_s = t.quantity("rate", Dimension::kAngularRate, m.rate_rad_s);
-    if (m.rate_rad_s <= 0) t.fail("rate", "must be positive");
+    m.rate_rad_s = positive("rate", t.quantity("rate", Dimension::kAngularRate, m.rate_rad_s));
     m.from_rad = t.quantity("from", Dimension::kAngle, m.from_rad);
     check_joint_range(t, "from", m.from_rad, *arm, "elbow_flexion");
     m.to_rad = t.quantity("to", Dimension::kAngle, m.to_rad);
     check_joint_range(t, "to", m.to_rad, *arm, "elbow_flexion");
-    m.hold_before_s = t.quantity("hold_before", Dimension::kTime, m.hold_before_s);
-    m.hold_after_s = t.quantity("hold_after", Dimension::kTime, m.hold_after_s);
-    m.blend_s = t.quantity("blend", Dimension::kTime, m.blend_s);
+    m.hold_before_s = read_time(t, "hold_before", m.hold_before_s, false);
+    m.hold_after_s = read_time(t, "hold_after", m.hold_after_s, false);
+    m.blend_s = read_time(t, "blend", m.blend_s, true);
     m.base_pose = joints("pose");
     out = m;
   } else if (kind == "random") {
     sim::SmoothRandom m;
-    m.seed = static_cast<uint64_t>(t.integer("seed", static_cast<int64_t>(scenario_seed)));
-    m.duration_s = t.quantity("duration", Dimension::kTime, m.duration_s);
+    const int64_t seed = t.integer("seed", static_cast<int64_t>(scenario_seed));
+    if (seed < 0) t.fail("seed", "must not be negative");
+    m.seed = static_cast<uint64_t>(seed);
+    m.duration_s = read_time(t, "duration", m.duration_s, true);
     m.bandwidth_hz = t.quantity("bandwidth", Dimension::kFrequency, m.bandwidth_hz);
-    m.max_rate_rad_s = t.quantity("max_rate", Dimension::kAngularRate, m.max_rate_rad_s);
+    if (!(m.bandwidth_hz >= 0.1)) t.fail("bandwidth", "must be at least 0.1 Hz");
+    m.max_rate_rad_s =
+        positive("max_rate", t.quantity("max_rate", Dimension::kAngularRate, m.max_rate_rad_s));
     m.margin_rad = t.quantity("margin", Dimension::kAngle, m.margin_rad);
-    m.components = static_cast<int>(t.integer("components", m.components));
-    if (m.components < 1 || m.components > 64) t.fail("components", "must be in 1..64");
+    if (m.margin_rad < 0) t.fail("margin", "must not be negative");
+    m.components = read_int(t, "components", m.components, 1, 32);
     m.fixed = joints("fixed");
-    m.lead_in_s = t.quantity("lead_in", Dimension::kTime, m.lead_in_s);
-    m.fade_in_s = t.quantity("fade_in", Dimension::kTime, m.fade_in_s);
+    m.lead_in_s = read_time(t, "lead_in", m.lead_in_s, false);
+    m.fade_in_s = read_time(t, "fade_in", m.fade_in_s, m.lead_in_s > 0);
+    if (m.lead_in_s >= m.duration_s)
+      t.fail(t.has("lead_in") ? "lead_in" : "duration", "lead_in must be shorter than duration");
     out = m;
   } else {
     sim::RigSwing m;
-    m.amplitude_rad = t.quantity("amplitude", Dimension::kAngle, m.amplitude_rad);
-    m.cycles = static_cast<int>(t.integer("cycles", m.cycles));
-    if (m.cycles < 1) t.fail("cycles", "must be at least 1");
-    m.dwell_s = t.quantity("dwell", Dimension::kTime, m.dwell_s);
-    m.max_step_rate_hz = t.quantity("max_step_rate", Dimension::kStepRate, m.max_step_rate_hz);
-    m.accel_steps_s2 = t.quantity("step_accel", Dimension::kStepAccel, m.accel_steps_s2);
-    m.lead_in_s = t.quantity("lead_in", Dimension::kTime, m.lead_in_s);
+    m.amplitude_rad =
+        positive("amplitude", t.quantity("amplitude", Dimension::kAngle, m.amplitude_rad));
+    if (m.amplitude_rad > std::numbers::pi + 1e-12)
+      t.fail("amplitude", deg_text(m.amplitude_rad) + " exceeds 180 deg");
+    m.cycles = read_int(t, "cycles", m.cycles, 1, 1'000'000);
+    m.dwell_s = read_time(t, "dwell", m.dwell_s, false);
+    m.max_step_rate_hz = positive(
+        "max_step_rate", t.quantity("max_step_rate", Dimension::kStepRate, m.max_step_rate_hz));
+    m.accel_steps_s2 =
+        positive("step_accel", t.quantity("step_accel", Dimension::kStepAccel, m.accel_steps_s2));
+    m.lead_in_s = read_time(t, "lead_in", m.lead_in_s, false);
     out = m;
   }
   t.finish();
@@ -202,12 +308,15 @@ std::vector<TableReader> tables_of(const toml::table& parent, const TableReader&
   return out;
 }
 
-// Start and stop of a time-limited disturbance ("stop" absent: the end of the run).
-void read_start_stop(TableReader& t, double& start_s, double& stop_s) {
-  start_s = t.quantity("start", Dimension::kTime, start_s);
-  if (start_s < 0) t.fail("start", "must not be negative");
+// Start and stop of a time-limited disturbance ("stop" absent: the end of the run); it must
+// start before the run of `run_s` ends, or it would never act.
+void read_start_stop(TableReader& t, double& start_s, double& stop_s, double run_s) {
+  start_s = read_time(t, "start", start_s, false);
+  if (start_s >= run_s)
+    t.fail("start", seconds_text(start_s) + " is not before the run ends at " +
+                        seconds_text(run_s) + ": the disturbance would never act");
   if (t.has("stop")) {
-    stop_s = t.quantity("stop", Dimension::kTime);
+    stop_s = read_time(t, "stop", std::nullopt, false);
     if (stop_s < start_s) t.fail("stop", "must not come before start");
   }
 }
@@ -220,7 +329,8 @@ Eigen::Vector3d read_axis(TableReader& t, std::string_view key, const Eigen::Vec
 }
 
 // [disturbances]: what disturbs the truth the chips see (sim/world, docs/world.md).
-sim::world::DisturbanceParams read_disturbances(const toml::table& table, TableReader t) {
+sim::world::DisturbanceParams read_disturbances(const toml::table& table, TableReader t,
+                                                double run_s, double rate_hz) {
   namespace w = sim::world;
   w::DisturbanceParams p;
   for (const auto& key : t.keys()) {
@@ -302,15 +412,25 @@ sim::world::DisturbanceParams read_disturbances(const toml::table& table, TableR
     if (x.peak_accel_mps2 < 0) k.fail("peak_accel", "must not be negative");
     x.peak_rate_rad_s = k.quantity("peak_rate", Dimension::kAngularRate, x.peak_rate_rad_s);
     if (x.peak_rate_rad_s < 0) k.fail("peak_rate", "must not be negative");
-    x.duration_s = k.quantity("duration", Dimension::kTime, x.duration_s);
-    if (x.duration_s <= 0) k.fail("duration", "must be positive");
+    x.duration_s = read_time(k, "duration", x.duration_s, true);
+    // Taps are added to the truth at its samples: a shorter one falls between them.
+    if (x.duration_s * rate_hz < 2) {
+      k.fail("duration", seconds_text(x.duration_s) +
+                             " is shorter than two truth samples (1 / [truth] rate = " +
+                             seconds_text(1 / rate_hz) + "): the tap would be missed");
+    }
+    if (x.rate_hz * x.duration_s > 1) {
+      k.fail("rate", "taps of " + seconds_text(x.duration_s) +
+                         " at this rate would overlap into a continuous shake: rate * duration "
+                         "must be at most 1 (use [disturbances.vibration])");
+    }
     x.amplitude_spread =
         k.quantity("amplitude_spread", Dimension::kDimensionless, x.amplitude_spread);
     if (x.amplitude_spread < 0 || x.amplitude_spread > 1)
       k.fail("amplitude_spread", "must be in [0, 1] (0 % to 100 %)");
     x.accel_axis_S = read_axis(k, "accel_axis", x.accel_axis_S);
     x.rate_axis_S = read_axis(k, "rate_axis", x.rate_axis_S);
-    read_start_stop(k, x.start_s, x.stop_s);
+    read_start_stop(k, x.start_s, x.stop_s, run_s);
     x.nodes = read_nodes(k);
     k.finish();
     p.tapping.push_back(x);
@@ -332,10 +452,21 @@ sim::world::DisturbanceParams read_disturbances(const toml::table& table, TableR
       if (*r < 0) v.fail("harmonics", "relative amplitudes must not be negative");
       x.harmonics.push_back(*r);
     }
+    // The vibration is added to the truth at its samples: its highest harmonic must stay below
+    // their Nyquist frequency, or it aliases into a slower, wrong one.
+    const double top_hz = x.frequency_hz * static_cast<double>(1 + x.harmonics.size());
+    if (top_hz >= 0.5 * rate_hz) {
+      char buf[220];
+      std::snprintf(buf, sizeof buf,
+                    "its highest harmonic (%.6g Hz) must lie below half the truth rate (%.6g Hz "
+                    "of [truth] rate): the truth samples it and it would alias",
+                    top_hz, 0.5 * rate_hz);
+      v.fail(x.harmonics.empty() ? "frequency" : "harmonics", buf);
+    }
     x.accel_axis_S = read_axis(v, "accel_axis", x.accel_axis_S);
     x.rate_axis_S = read_axis(v, "rate_axis", x.rate_axis_S);
     x.random_phase = v.boolean("random_phase", x.random_phase);
-    read_start_stop(v, x.start_s, x.stop_s);
+    read_start_stop(v, x.start_s, x.stop_s, run_s);
     x.nodes = read_nodes(v);
     v.finish();
     p.vibration.push_back(x);
@@ -379,7 +510,7 @@ double initial_rest_s(const sim::MotionSpec& motion, std::string* key) {
 
 // [wear]: the nodes strapped on the arm (sim/world/wear.hpp, docs/world.md "Worn nodes").
 sim::world::WearParams read_wear(const toml::table& table, TableReader t,
-                                 const sim::MotionSpec& motion) {
+                                 const sim::MotionSpec& motion, double run_s) {
   namespace w = sim::world;
   w::WearParams p;
   // Checked by hand: `slip` is an array of tables, which the reader's finish() cannot mark read.
@@ -404,6 +535,8 @@ sim::world::WearParams read_wear(const toml::table& table, TableReader t,
   };
   p.misalignment_std_rad = non_negative(
       "misalignment_std", t.quantity("misalignment_std", Dimension::kAngle, p.misalignment_std_rad));
+  if (p.misalignment_std_rad > std::numbers::pi)
+    t.fail("misalignment_std", "must be at most 180 deg (a spread of mounting angles)");
   p.tissue.enabled = t.boolean("tissue", p.tissue.enabled);
   p.tissue.frequency_hz = positive(
       "tissue_frequency", t.quantity("tissue_frequency", Dimension::kFrequency, p.tissue.frequency_hz));
@@ -414,14 +547,20 @@ sim::world::WearParams read_wear(const toml::table& table, TableReader t,
   p.tissue.translation = t.boolean("tissue_translation", p.tissue.translation);
   p.slip_rate_rad_s = t.quantity("slip_rate", Dimension::kAngularRate, p.slip_rate_rad_s);
   if (!std::isfinite(p.slip_rate_rad_s)) t.fail("slip_rate", "must be finite");
+  if (std::abs(p.slip_rate_rad_s) > kMaxSlipRateRadS)
+    t.fail("slip_rate",
+           "must be within +-10 deg/s: a strap creeps; faster is a loose node "
+           "(give it as [[wear.slip]])");
   for (TableReader s : tables_of(table, t, "slip")) {
     w::StrapSlip x;
     x.t_s = s.quantity("at", Dimension::kTime);
     if (!std::isfinite(x.t_s) || x.t_s < 0) s.fail("at", "must be finite and not negative");
+    if (x.t_s >= run_s)
+      s.fail("at", seconds_text(x.t_s) + " is not before the run ends at " + seconds_text(run_s) +
+                       ": the slip would never happen");
     x.angle_rad = s.quantity("angle", Dimension::kAngle);
     if (!std::isfinite(x.angle_rad)) s.fail("angle", "must be finite");
-    x.duration_s = s.quantity("duration", Dimension::kTime, x.duration_s);
-    if (!std::isfinite(x.duration_s) || x.duration_s <= 0) s.fail("duration", "must be positive");
+    x.duration_s = read_time(s, "duration", x.duration_s, true);
     s.finish();
     p.slips.push_back(x);
   }
@@ -462,12 +601,14 @@ Scenario read(toml::table root_table, const std::string& path) {
   auto meta = root.sub("scenario");
   if (!meta) root.fail("", "missing the [scenario] table");
   sc.name = meta->string("name", std::filesystem::path(path).stem().string());
+  if (const std::string why = why_not_a_plain_name(sc.name); !why.empty())
+    meta->fail(meta->has("name") ? "name" : "",
+               meta->has("name") ? why : "the file's stem as name: " + why);
   sc.description = meta->string("description", "");
   const int64_t seed = meta->integer("seed", 1);
   if (seed < 0) meta->fail("seed", "must not be negative");
   sc.seed = static_cast<uint64_t>(seed);
-  const double duration = meta->quantity("duration", Dimension::kTime, 0.0);
-  if (duration < 0) meta->fail("duration", "must not be negative");
+  const double duration = read_time(*meta, "duration", 0.0, false);
   meta->finish();
 
   auto& tc = sc.truth;
@@ -488,26 +629,51 @@ Scenario read(toml::table root_table, const std::string& path) {
     // The default model, found from the source tree when run from elsewhere.
     tc.arm_urdf_path = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
   }
+  // The truth generator's rules (sim/truth/truth_generator.cpp), checked here to name the key.
   tc.rate_hz = truth->quantity("rate", Dimension::kFrequency, tc.rate_hz);
-  if (tc.rate_hz <= 0) truth->fail("rate", "must be positive");
+  if (!(tc.rate_hz > 0)) truth->fail("rate", "must be positive");
+  const double period_ns = 1e9 / tc.rate_hz;
+  if (!(period_ns >= 1) || std::abs(period_ns - std::round(period_ns)) > 1e-6)
+    truth->fail("rate",
+                "the output period 1 / rate must be a whole number of nanoseconds "
+                "(e.g. \"1000 Hz\", \"500 Hz\", \"2000 Hz\")");
+  const double period_s = std::round(period_ns) * 1e-9;
   tc.physics_dt_s = truth->quantity("physics_dt", Dimension::kTime, tc.physics_dt_s);
+  if (truth->has("physics_dt") && !(tc.physics_dt_s > 0))
+    truth->fail("physics_dt", "must be positive (leave it out for the scene's default)");
+  const double dt_s = tc.physics_dt_s > 0                ? tc.physics_dt_s
+                      : tc.scene == sim::SceneKind::kRig ? 1e-4
+                                                         : 0.25e-3;
+  const double substeps = std::round(period_s / dt_s);
+  if (substeps < 1 || std::abs(substeps * dt_s - period_s) > 1e-9 * period_s) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "the physics step %.6g ms must divide the output period 1 / rate = %.6g ms "
+                  "into a whole number of steps",
+                  dt_s * 1e3, period_s * 1e3);
+    truth->fail(truth->has("physics_dt") ? "physics_dt" : "rate", buf);
+  }
   tc.m_W_uT = truth->vector3("field_W", Dimension::kMagneticField, tc.m_W_uT);
+  if (tc.m_W_uT.norm() > kMaxFieldUT) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "|field_W| = %.6g uT is no Earth field: at most %.6g uT (the Earth's is 25 to "
+                  "65 uT; the AK8975 saturates at 1229 uT)",
+                  tc.m_W_uT.norm(), kMaxFieldUT);
+    truth->fail("field_W", buf);
+  }
   tc.scene_options.magnetic_W_uT = tc.m_W_uT;
   tc.control_bandwidth_hz =
       truth->quantity("control_bandwidth", Dimension::kFrequency, tc.control_bandwidth_hz);
-  if (auto mounts = truth->sub("mount")) {
-    if (auto m = mounts->sub("upper_arm"))
-      tc.scene_options.upper_arm = read_mount(*m, tc.scene_options.upper_arm);
-    if (auto m = mounts->sub("forearm"))
-      tc.scene_options.forearm = read_mount(*m, tc.scene_options.forearm);
-    mounts->finish();
+  if (!(tc.control_bandwidth_hz > 0)) truth->fail("control_bandwidth", "must be positive");
+  if (tc.control_bandwidth_hz * dt_s > kMaxBandwidthTimesStep) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "%.6g Hz is too fast for the physics step of %.6g ms: at most 1 / (50 "
+                  "physics_dt) = %.6g Hz, or the tracking controller is not stable",
+                  tc.control_bandwidth_hz, dt_s * 1e3, kMaxBandwidthTimesStep / dt_s);
+    truth->fail("control_bandwidth", buf);
   }
-  if (auto rig = truth->sub("rig")) {
-    if (tc.scene != sim::SceneKind::kRig) rig->fail("", "[truth.rig] given but scene is \"arm\"");
-    tc.rig = read_rig(*rig, tc.rig);
-  }
-  truth->finish();
-
   std::optional<models::ArmModel> arm;
   if (tc.scene == sim::SceneKind::kArm) {
     try {
@@ -516,6 +682,27 @@ Scenario read(toml::table root_table, const std::string& path) {
       truth->fail("urdf", e.what());
     }
   }
+  if (auto mounts = truth->sub("mount")) {
+    // Segment lengths: proximal to distal joint, as models/scene.cpp places the node sites.
+    auto segment_m = [&](std::string_view distal) {
+      return arm->find_joint(distal)->X_PJ.translation().norm();
+    };
+    const double upper_m = arm ? segment_m("elbow_flexion") : 0.0;
+    const double fore_m = arm ? segment_m(models::kWristJoint) : 0.0;
+    if (auto m = mounts->sub("upper_arm"))
+      tc.scene_options.upper_arm =
+          read_mount(*m, tc.scene_options.upper_arm, arm ? &upper_m : nullptr, tc.arm_urdf_path);
+    if (auto m = mounts->sub("forearm"))
+      tc.scene_options.forearm =
+          read_mount(*m, tc.scene_options.forearm, arm ? &fore_m : nullptr, tc.arm_urdf_path);
+    mounts->finish();
+  }
+  if (auto rig = truth->sub("rig")) {
+    if (tc.scene != sim::SceneKind::kRig) rig->fail("", "[truth.rig] given but scene is \"arm\"");
+    tc.rig = read_rig(*rig, tc.rig);
+  }
+  truth->finish();
+
   auto motion = root.sub("motion");
   if (!motion) root.fail("", "missing the [motion] table");
   tc.motion = read_motion(*motion, tc.scene, arm ? &*arm : nullptr, sc.seed);
@@ -525,18 +712,39 @@ Scenario read(toml::table root_table, const std::string& path) {
   } catch (const std::invalid_argument& e) {
     motion->fail("", e.what());
   }
+  const double run_s = run_duration_s(sc);
+  if (!(run_s <= kMaxRunDurationS)) {
+    // Each time of the motion is within a day, so its sum or a slow rate made it this long.
+    motion->fail("", "the motion lasts " + seconds_text(run_s) +
+                         ", longer than a run may last (at most " + seconds_text(kMaxRunDurationS) +
+                         ", one day); shorten it or give [scenario] duration");
+  }
+  if (std::llround(run_s * tc.rate_hz) < 1) {
+    meta->fail(meta->has("duration") ? "duration" : "", "the run (" + seconds_text(run_s) +
+                                                            ") is shorter than one truth sample (" +
+                                                            seconds_text(period_s) + ")");
+  }
   if (auto wear = root.sub("wear"))
-    sc.wear = read_wear(*sc.source["wear"].as_table(), *wear, tc.motion);
+    sc.wear = read_wear(*sc.source["wear"].as_table(), *wear, tc.motion, run_s);
   if (auto d = root.sub("disturbances"))
-    sc.disturbances = read_disturbances(*sc.source["disturbances"].as_table(), *d);
-  // The stages after the truth (sensors, fusion, clocks, scoring) read their own tables; until
-  // then they are accepted here and checked by their loaders.
+    sc.disturbances =
+        read_disturbances(*sc.source["disturbances"].as_table(), *d, run_s, tc.rate_hz);
+  // The stages after the truth (sensors, fusion, clocks, scoring, faults) read their own tables;
+  // until then they are accepted here and checked by their loaders.
   for (const char* later : {"sensors", "fusion", "clocks", "scoring"}) (void)root.sub(later);
+  root.accept("faults");  // [[faults]]: experiments/runner/faults_config.hpp
   root.finish();
   return sc;
 }
 
 }  // namespace
+
+double run_duration_s(const Scenario& sc) {
+  const auto& tc = sc.truth;
+  return tc.duration_s > 0 ? tc.duration_s
+                           : sim::motion_duration_s(
+                                 tc.motion, tc.scene == sim::SceneKind::kRig ? &tc.rig : nullptr);
+}
 
 Scenario parse_scenario(std::string_view toml_text, const std::string& path) {
   toml::table t;

@@ -27,6 +27,13 @@ struct Scenario {
   toml::table source;  // the parsed file, kept for later stages (sensors, fusion) and for records
 };
 
+// The longest run a scenario may ask for [s]: one day (docs/scenarios.md). Every time of the
+// truth, the motion, the wear and the disturbances lies within it.
+inline constexpr double kMaxRunDurationS = 86400.0;
+
+// How long the run lasts [s]: [scenario] duration if given, else the motion's natural length.
+double run_duration_s(const Scenario& sc);
+
 // Reads and validates a scenario file: unknown keys, wrong units, joint angles outside the arm's
 // limits and impossible motions throw ScenarioError naming the file, line and key.
 Scenario load_scenario(const std::string& path);

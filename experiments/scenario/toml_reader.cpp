@@ -1,5 +1,6 @@
 #include "experiments/scenario/toml_reader.hpp"
 
+#include <cmath>
 #include <sstream>
 
 namespace armtwin::experiments {
@@ -105,7 +106,12 @@ double TableReader::number(std::string_view key, std::optional<double> fallback)
   if (!has(key) && fallback) return *fallback;
   const toml::node& n = require(key);
   if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
-  if (n.is_floating_point()) return n.as_floating_point()->get();
+  if (n.is_floating_point()) {
+    const double v = n.as_floating_point()->get();
+    if (!std::isfinite(v))
+      fail(key, std::string("must be a finite number, got ") + (std::isnan(v) ? "nan" : "inf"));
+    return v;
+  }
   fail(key, std::string("expected a number, got ") + type_name(n));
 }
 
@@ -155,6 +161,8 @@ Eigen::Vector3d TableReader::vector3(std::string_view key, Dimension d,
     } else if (d == Dimension::kDimensionless && (e.is_integer() || e.is_floating_point())) {
       v = e.is_integer() ? static_cast<double>(e.as_integer()->get())
                          : e.as_floating_point()->get();
+      if (!std::isfinite(*v))
+        fail(key, "element " + std::to_string(i) + " must be a finite number");
     } else {
       why = std::string("element ") + std::to_string(i) + " is " + type_name(e) +
             ", expected a quantity string";

@@ -28,6 +28,8 @@ class TableReader {
 
   bool has(std::string_view key) const;
   std::optional<TableReader> sub(std::string_view key);  // a sub-table, if present
+  // Marks a key as read whose value a later stage checks (e.g. an array of tables).
+  void accept(std::string_view key) { used_->insert(std::string(key)); }
   std::vector<std::string> keys() const;                 // in file order is not guaranteed
 
   std::string string(std::string_view key, std::optional<std::string> fallback = std::nullopt);

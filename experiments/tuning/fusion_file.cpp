@@ -110,7 +110,9 @@ const Key* find_key(const Key (&keys)[N], const std::string& name) {
 template <typename Key>
 float checked_value(TableReader& f, const Key& k) {
   const double v = k.kind == K::kNumber ? f.number(k.name) : f.quantity(k.name, k.dimension);
-  if (!std::isfinite(v)) f.fail(k.name, "must be a finite number");
+  // The firmware holds it as a float: 1e300 is finite as a double but not as a float.
+  if (!std::isfinite(static_cast<float>(v)))
+    f.fail(k.name, "must be a finite number (within a float's range, 3.4e38)");
   if (k.strict ? !(v > k.min) : !(v >= k.min))
     f.fail(k.name, std::string("must be ") + (k.strict ? "above " : "at least ") +
                        fmt_number(k.min));
@@ -179,7 +181,7 @@ void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
         break;
       case K::kVector: {
         const Eigen::Vector3d d = f.vector3(k.name, Dimension::kDimensionless);
-        if (!d.allFinite()) f.fail(k.name, "must be finite numbers");
+        if (!d.cast<float>().allFinite()) f.fail(k.name, "must be finite numbers");
         if ((d.array() <= 0).any()) f.fail(k.name, "covariances must be positive");
         *k.vector(p) = d.cast<float>();
         break;

@@ -195,7 +195,11 @@ class Reader {
   // A quantity "<number> <unit>"; bare numbers only for fractions (or when bare_si: fixed units).
   double quantity_of(const toml::node& n, std::string_view key, Dim d, bool bare_si) const {
     if (n.is_number()) {
-      if (bare_si || d == Dim::kFraction) return n.value<double>().value();
+      if (bare_si || d == Dim::kFraction) {
+        const double v = n.value<double>().value();
+        if (!std::isfinite(v)) fail_at(n, key, "must be a finite number");
+        return v;
+      }
       fail_at(n, key,
               "a bare number has no unit; write it as a string with one of: " + accepted(d));
     }
@@ -212,8 +216,13 @@ class Reader {
     if (ec != std::errc() || !std::isfinite(v))
       fail_at(n, key, "expected \"<number> <unit>\", got \"" + text + "\"");
     const std::string unit = normalise(std::string_view(ptr, static_cast<size_t>(e - ptr)));
-    for (const auto& u : kUnits)
-      if (u.dim == d && u.name == unit) return v * u.to_si;
+    for (const auto& u : kUnits) {
+      if (u.dim != d || u.name != unit) continue;
+      // Checked after the conversion: "1e307 G" is a finite number but 1e309 uT is not.
+      if (!std::isfinite(v * u.to_si))
+        fail_at(n, key, "\"" + text + "\" is out of range (not a finite number in SI units)");
+      return v * u.to_si;
+    }
     fail_at(n, key,
             "unit \"" + std::string(ptr, e) + "\" does not fit here; expected one of: " +
                 (accepted(d).empty() ? std::string("a plain number") : accepted(d)));

@@ -23,7 +23,8 @@ ScenarioError error_of(F&& f) {
   return ScenarioError("", 0, 0, "", "");
 }
 
-// Lines 1-9: a minimal scenario; the disturbances start on line 10.
+// Lines 1-9: a minimal scenario; the disturbances start on line 10. It lasts 10 s, so every
+// start below lies within the run.
 const char* kHead = R"([scenario]
 name = "d"
 
@@ -32,7 +33,7 @@ scene = "arm"
 
 [motion]
 kind = "rest"
-duration = "2 s"
+duration = "10 s"
 )";
 
 Scenario parse(const std::string& disturbances) {

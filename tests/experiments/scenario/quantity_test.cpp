@@ -43,5 +43,16 @@ TEST(Quantity, GivenMissingUnitOrNumberWhenParsedThenError) {
   EXPECT_FALSE(parse_quantity("", Dimension::kTime, &why));
 }
 
+// GIVEN a finite number whose unit's factor carries it past the largest double (1e307 G = 1e309 uT)
+// WHEN parsed THEN it is refused as out of range; one decade lower (1e306 G = 1e308 uT) is read
+TEST(Quantity, GivenANumberThatOverflowsInItsUnitWhenParsedThenOutOfRange) {
+  std::string why;
+  EXPECT_FALSE(parse_quantity("1e307 G", Dimension::kMagneticField, &why));
+  EXPECT_NE(why.find("\"1e307 G\" is out of range"), std::string::npos) << why;
+  EXPECT_NE(why.find("uT"), std::string::npos) << why;
+  EXPECT_DOUBLE_EQ(*parse_quantity("1e306 G", Dimension::kMagneticField, &why), 1e308);
+  EXPECT_FALSE(parse_quantity("1e307 min", Dimension::kTime, &why));  // 6e308 s
+}
+
 }  // namespace
 }  // namespace armtwin::experiments

@@ -115,6 +115,35 @@ cycles = 2
   EXPECT_EQ(std::get<sim::RigSwing>(sc.truth.motion).cycles, 2);
 }
 
+// GIVEN a ramp without [scenario] duration, then the same with one
+// WHEN parsed THEN the run lasts the motion's natural length, hold_before + (to - from) / rate +
+// blend + hold_after = 1 + 30 / 10 + 0.4 + 0.5 = 4.9 s, or the duration given
+TEST(Scenario, GivenARampWhenParsedThenTheRunLastsItsNaturalLengthOrTheDuration) {
+  const std::string ramp =
+      "[truth]\nscene = \"arm\"\n[motion]\nkind = \"elbow_ramp\"\nrate = \"10 deg/s\"\n"
+      "from = \"0 deg\"\nto = \"30 deg\"\nhold_before = \"1 s\"\nhold_after = \"0.5 s\"\n"
+      "blend = \"0.4 s\"\n";
+  EXPECT_NEAR(run_duration_s(parse_scenario("[scenario]\n" + ramp, "r.toml")), 4.9, 1e-9);
+  EXPECT_DOUBLE_EQ(
+      run_duration_s(parse_scenario("[scenario]\nduration = \"3 s\"\n" + ramp, "r.toml")), 3.0);
+}
+
+// GIVEN names that are not one plain directory name WHEN parsed THEN each is refused at the
+// name's line; a plain one with spaces and dots is kept
+TEST(Scenario, GivenANameThatIsNoPlainDirectoryNameWhenParsedThenRefused) {
+  auto with_name = [](const std::string& name) {
+    return parse_scenario("[scenario]\nname = \"" + name +
+                              "\"\n[truth]\nscene = \"arm\"\n[motion]\nkind = \"rest\"\n",
+                          "n.toml");
+  };
+  for (const std::string bad : {"", ".", "..", "../x", "a/b", "a\\\\b", "/abs", "tab\\there"}) {
+    const auto e = error_of([&] { with_name(bad); });
+    EXPECT_EQ(e.line(), 2) << bad << ": " << e.what();
+    EXPECT_EQ(e.key(), "scenario.name") << bad << ": " << e.what();
+  }
+  EXPECT_EQ(with_name("elbow 10.5 dps").name, "elbow 10.5 dps");
+}
+
 TEST(Scenario, GivenMissingFileWhenLoadedThenErrorNamesIt) {
   const auto e = error_of([&] { load_scenario("no/such/file.toml"); });
   EXPECT_EQ(e.file(), "no/such/file.toml");

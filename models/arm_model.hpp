@@ -12,6 +12,12 @@
 // Required links: "upper_arm" (child of shoulder_rotation), "forearm" (child of forearm_pronation),
 // and a joint "wrist" (any type, usually fixed) whose origin in "forearm" is the wrist centre.
 // Massless links between joints are allowed (they are merged when the MuJoCo scene is built).
+//
+// Physical bounds (docs/truth.md, "The arm URDF"): every <inertial> holds a mass in
+// [kMinLinkMass_kg, kMaxLinkMass_kg], a positive definite inertia whose principal moments satisfy
+// the triangle inequality and whose radii of gyration lie in [kMinGyration_m, kMaxGyration_m];
+// every origin is finite and within kMaxOrigin_m of its frame; revolute limits lie within
+// +-kMaxJointLimit_rad. Errors read "FILE:LINE: link 'forearm': <mass value="-1">: why".
 #pragma once
 
 #include <Eigen/Geometry>
@@ -38,12 +44,27 @@ inline constexpr std::string_view kUpperArmLink = "upper_arm";
 inline constexpr std::string_view kForearmLink = "forearm";
 inline constexpr std::string_view kWristJoint = "wrist";
 
+// A link with mass is a body segment: a human arm's weigh 0.3 to 5 kg (Winter Table 4.1: hand
+// 0.6 %, forearm 1.6 %, upper arm 2.8 % of body mass), an IMU node a few grams; 50 kg is ten times
+// the upper arm of a 180 kg subject. A massless link leaves out its <inertial>.
+inline constexpr double kMinLinkMass_kg = 1e-3;
+inline constexpr double kMaxLinkMass_kg = 50.0;
+// Radius of gyration sqrt(I / m) about each principal axis: arm segments have 3 to 11 cm; 1 mm is a
+// 3 mm thin rod's long axis, 1 m a body far larger than an arm.
+inline constexpr double kMinGyration_m = 1e-3;
+inline constexpr double kMaxGyration_m = 1.0;
+// Joint origins (segment lengths) and centres of mass: an arm segment is shorter than 1 m.
+inline constexpr double kMaxOrigin_m = 1.0;
+// A revolute joint's limits: one turn either way (more is a continuous joint).
+inline constexpr double kMaxJointLimit_rad = 6.283185307179586;
+
 // Mass properties of one URDF link (all in the link frame).
 struct LinkSpec {
   std::string name;
   double mass_kg = 0.0;
   Eigen::Isometry3d X_LC = Eigen::Isometry3d::Identity();    // inertial frame C in link frame L
   Eigen::Matrix3d inertia_C_kgm2 = Eigen::Matrix3d::Zero();  // about the COM, in frame C
+  int line = 0;  // of its <link> element in the URDF (0: not known)
   bool has_inertial() const { return mass_kg > 0.0; }
 };
 
@@ -56,6 +77,7 @@ struct JointSpec {
   Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  // joint frame in the parent link frame
   Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();       // unit axis in the joint frame
   double lower_rad = 0.0, upper_rad = 0.0;                 // limits (continuous: +-inf)
+  int line = 0;  // of its <joint> element in the URDF (0: not known)
 };
 
 // One arm segment as the scene and the docs need it.
@@ -81,7 +103,8 @@ struct ArmModel {
   int joint_index(std::string_view name) const;
 };
 
-// Parses and checks a URDF file; throws ModelError naming the file and what is missing.
+// Parses and checks a URDF file; throws ModelError naming the file, the line, the link or joint
+// and what is wrong or missing.
 ArmModel load_arm_urdf(const std::string& path);
 // Same from URDF text; `source_name` is used in error messages.
 ArmModel parse_arm_urdf(const std::string& urdf_xml, const std::string& source_name);

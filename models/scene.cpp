@@ -72,6 +72,11 @@ struct ArmEmitter {
   const SceneOptions& opt;
   std::ostringstream& x;
 
+  // "FILE:LINE: " of an element of the URDF.
+  std::string at(int line) const {
+    return arm.source_path + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": ";
+  }
+
   std::vector<const JointSpec*> children(const std::string& link) const {
     std::vector<const JointSpec*> out;
     for (const auto& j : arm.all_joints)
@@ -144,14 +149,14 @@ struct ArmEmitter {
     const auto next = children(child->name);
     if (next.empty()) {
       if (!pending.empty())
-        throw ModelError(arm.source_path + ": joint '" + pending.back().spec->name +
-                         "' moves only massless links (give link '" + child->name +
+        throw ModelError(at(pending.back().spec->line) + "joint '" + pending.back().spec->name +
+                         "': moves only massless links (give link '" + child->name +
                          "' an <inertial>)");
       return;
     }
     if (next.size() > 1)
-      throw ModelError(arm.source_path + ": massless link '" + child->name +
-                       "' has several child joints; give it an <inertial>");
+      throw ModelError(at(child->line) + "link '" + child->name +
+                       "': massless but has several child joints; give it an <inertial>");
     follow(*next.front(), X_BC, std::move(pending), depth);
   }
 };

@@ -142,27 +142,48 @@ void register_log_commands(CLI::App& app,
         const ImuLog log = read_trial(path, &f);
         // The Mahony-EKF's two outputs for the existing keys, the chosen filter's as `estimate`.
         const LogScore s = score_log(log, filter.mahony_ekf, nullptr, o->series);
-        const RmsSplit est = filter.algorithm == LogAlgorithm::kMahonyEkf ? s.after
-                             : filter.algorithm == LogAlgorithm::kMahony
-                                 ? s.before
-                                 : score_log_estimate(log, filter);
-        estimates.push_back(est);
+        // A log that has reference columns and scores no row would print as a perfect zero.
+        const bool mat = std::filesystem::path(path).extension() != ".csv" &&
+                         std::filesystem::path(path).extension() != ".CSV";
+        if (s.scored == 0 && (mat || f.has_reference())) {
+          throw std::runtime_error(
+              path + ": no row scored: " +
+              (log.has_reference
+                   ? std::string("every row with a reference orientation has '") +
+                         (mat ? std::string("movement") : f.scored) + "' = 0"
+                   : std::string("no row has a reference orientation (") +
+                         (mat ? std::string("opt_quat") : f.reference[0] + ", ...") +
+                         " nan or zero on every row)"));
+        }
         nlohmann::json j = to_json(s);
         j["algorithm"] = algorithm_name(filter.algorithm);
-        j["estimate"] = to_json(est);
+        if (s.scored == 0) {  // nothing to report, rather than RMS errors of zero
+          j.erase("before_correction_mahony");
+          j.erase("after_correction_mahony_ekf");
+        }
+        RmsSplit est;
+        if (s.scored > 0) {
+          est = filter.algorithm == LogAlgorithm::kMahonyEkf ? s.after
+                : filter.algorithm == LogAlgorithm::kMahony  ? s.before
+                                                             : score_log_estimate(log, filter);
+          estimates.push_back(est);
+          j["estimate"] = to_json(est);
+        }
         all["logs"][path] = j;
         if (!o->quiet)
           std::printf("%-44s %8lld %8lld  %s\n",
                       std::filesystem::path(path).filename().string().c_str(),
                       static_cast<long long>(s.samples), static_cast<long long>(s.scored),
-                      s.scored > 0 ? fmt(est).c_str() : "(no reference)");
+                      s.scored > 0 ? fmt(est).c_str() : "(no reference columns)");
       }
+      // The mean over the logs that were scored; none (a format without a reference): no mean.
       const RmsSplit mean = mean_of(estimates);
-      std::printf("%-44s %8s %8s  %s\n", "mean", "", "", fmt(mean).c_str());
+      std::printf("%-44s %8s %8s  %s\n", "mean", "", "",
+                  estimates.empty() ? "(nothing scored: no reference)" : fmt(mean).c_str());
       // One log: its object as before, with `estimate`; several: each under `logs`, and the mean.
       nlohmann::json out = logs.size() == 1 ? all["logs"][logs[0]] : all;
       if (logs.size() > 1) {
-        out["mean"]["estimate"] = to_json(mean);
+        if (!estimates.empty()) out["mean"]["estimate"] = to_json(mean);
         out["algorithm"] = algorithm_name(filter.algorithm);
       }
       if (!o->json.empty()) sim::io::write_file_atomically(o->json, out.dump(2) + "\n");

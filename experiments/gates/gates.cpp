@@ -64,8 +64,19 @@ GatesFile load_gates(const std::string& path) {
     if (g.metric.empty() || g.metric[0] != '/')
       r.fail("metric",
              "expected a JSON pointer into metrics.json, e.g. /nodes/forearm/after/total/rms_deg");
+    if (const toml::node* m = t->get("metric")) {
+      g.metric_line = static_cast<int>(m->source().begin.line);
+      g.metric_column = static_cast<int>(m->source().begin.column);
+    }
+    try {
+      (void)nlohmann::json::json_pointer(g.metric);
+    } catch (const std::exception& e) {
+      r.fail("metric", std::string("not a JSON pointer: ") + e.what());
+    }
     g.comparison = r.choice("comparison", {"<", "<=", ">", ">="}, "<=");
     g.threshold = r.number("threshold");
+    // nan fails every value and inf passes every value: neither is a gate.
+    if (!std::isfinite(g.threshold)) r.fail("threshold", "must be a finite number");
     g.abs = r.boolean("abs", false);
     g.why = r.string("why", "");
     g.fusion_file = r.has("fusion") ? resolve_path(r.string("fusion"), path) : default_fusion;
@@ -80,6 +91,67 @@ GatesFile load_gates(const std::string& path) {
     gf.gates.push_back(g);
   }
   return gf;
+}
+
+nlohmann::json metrics_schema(const Scenario& sc) {
+  RunResult r;
+  r.name = sc.name;
+  r.joints_scored = sc.truth.scene == sim::SceneKind::kArm;
+  if (sc.truth.scene == sim::SceneKind::kRig) {
+    r.rig_axis = static_cast<int>(sc.truth.rig.axis);
+    r.rig_moves.resize(1);
+  }
+  r.worn = sc.wear.has_value();
+  return r.to_json();
+}
+
+std::string check_metric_pointer(const nlohmann::json& schema, const std::string& pointer) {
+  nlohmann::json::json_pointer ptr;
+  try {
+    ptr = nlohmann::json::json_pointer(pointer);
+  } catch (const std::exception& e) {
+    return std::string("not a JSON pointer: ") + e.what();
+  }
+  // Only in some runs: said with the error, so a gate on the wrong kind of scenario is clear.
+  auto only_in = [](const std::string& key) -> std::string {
+    if (key == "rig") return " (/rig is written by rig scenarios only)";
+    if (key == "joints") return " (/joints is written by arm scenarios only)";
+    if (key == "wear") return " (/wear is written by scenarios with [wear] only)";
+    return "";
+  };
+  const nlohmann::json* at = &schema;
+  std::string path;
+  std::vector<std::string> tokens;
+  for (nlohmann::json::json_pointer p = ptr; !p.empty(); p = p.parent_pointer())
+    tokens.insert(tokens.begin(), p.back());
+  for (const std::string& t : tokens) {
+    const std::string here = path.empty() ? "/" : path;
+    // An empty table is filled from the run's own lists (counters by name): left to the check
+    // after the run.
+    if (at->is_object() && at->empty()) return "";
+    if (at->is_object()) {
+      if (!at->contains(t)) {
+        std::string keys;
+        for (const auto& [k, v] : at->items()) keys += (keys.empty() ? "" : ", ") + k;
+        return "no '" + t + "' under " + here + " (its keys: " + keys + ")" + only_in(t);
+      }
+      at = &(*at)[t];
+    } else if (at->is_array()) {
+      const bool index = !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+      if (!index) return "'" + t + "' under " + here + " is not an array index (0, 1, ...)";
+      if (at->empty()) return here + " is an empty array";
+      at = &(*at)[0];
+    } else {
+      return here + " is a single value; nothing lies under it";
+    }
+    path += "/" + t;
+  }
+  if (!at->is_number())
+    return path + " is " +
+           (at->is_object() ? "a table of " + std::to_string(at->size()) +
+                                  " keys; name one of them"
+                            : std::string("not a number (") + at->type_name() + ")");
+  return "";
 }
 
 std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt) {
@@ -107,6 +179,19 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
     scs.push_back(std::move(sc));
     rcs.push_back(rc);
   }
+  // Every metric against the keys its run can write, before spending time on physics.
+  std::vector<nlohmann::json> schemas;
+  for (const auto& sc : scs) schemas.push_back(metrics_schema(sc));
+  for (const auto& g : file.gates) {
+    const Key k{g.scenario_path, g.seed ? static_cast<int64_t>(*g.seed) : -1, g.fusion_file};
+    const std::string why = check_metric_pointer(schemas[run_of.at(k)], g.metric);
+    if (!why.empty())
+      throw ScenarioError(file.path, g.metric_line, g.metric_column,
+                          "gate[" + std::to_string(g.index) + "].metric",
+                          "\"" + g.metric + "\": " + why + ", in the metrics.json of " +
+                              scs[run_of.at(k)].name +
+                              " (checked before any run; docs/metrics.md lists the keys)");
+  }
   std::vector<nlohmann::json> metrics(runs.size());
   tuning::parallel_for(runs.size(), opt.jobs, [&](size_t i) {
     const RunResult r = run_scenario(scs[i], rcs[i], RunOutputs{});
@@ -117,15 +202,10 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
   for (const auto& g : file.gates) {
     const Key k{g.scenario_path, g.seed ? static_cast<int64_t>(*g.seed) : -1, g.fusion_file};
     const auto& j = metrics[run_of.at(k)];
-    nlohmann::json::json_pointer ptr;
-    try {
-      ptr = nlohmann::json::json_pointer(g.metric);
-    } catch (const std::exception& e) {
-      throw ScenarioError(file.path, g.line, 0, "gate[" + std::to_string(g.index) + "].metric",
-                          std::string("bad JSON pointer: ") + e.what());
-    }
+    const nlohmann::json::json_pointer ptr(g.metric);
     if (!j.contains(ptr) || !j.at(ptr).is_number())
-      throw ScenarioError(file.path, g.line, 0, "gate[" + std::to_string(g.index) + "].metric",
+      throw ScenarioError(file.path, g.metric_line, g.metric_column,
+                          "gate[" + std::to_string(g.index) + "].metric",
                           "\"" + g.metric + "\" is not a number in the metrics.json of " +
                               scs[run_of.at(k)].name + " (docs/metrics.md lists the keys)");
     GateResult r;

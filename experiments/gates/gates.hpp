@@ -21,7 +21,8 @@ struct Gate {
   std::string fusion_file;       // optional [fusion] file applied to the run
   std::optional<uint64_t> seed;  // optional seed override
   int line = 0;                  // where it is defined
-  int index = 0;                 // position in the file
+  int metric_line = 0, metric_column = 0;  // where its metric is
+  int index = 0;                           // position in the file
 };
 
 struct GatesFile {
@@ -29,8 +30,21 @@ struct GatesFile {
   std::vector<Gate> gates;
 };
 
-// Throws ScenarioError (file, line, key) on bad input.
+// Throws ScenarioError (file, line, key) on bad input: among others a threshold that is not a
+// finite number (nan fails and inf passes every value) and a metric that is not a JSON pointer.
 GatesFile load_gates(const std::string& path);
+
+// Every key a run of `sc` can write to metrics.json, with a number (or a string, array, bool)
+// where the run writes one: the runner's own RunResult::to_json with the parts that depend on
+// the scenario switched on as the run switches them (joints on the arm, the rig's moves on the
+// rig, one move standing for all, the misalignments with [wear]).
+nlohmann::json metrics_schema(const Scenario& sc);
+
+// Empty if `pointer` names a number in `schema` (array indices match its first element) or
+// leads into a table the schema has empty (one the run fills from its own lists, such as the
+// nodes' counters by name, checked after the run); else why not, naming the first token that
+// does not match and the keys that would.
+std::string check_metric_pointer(const nlohmann::json& schema, const std::string& pointer);
 
 struct GateResult {
   Gate gate;
@@ -45,8 +59,10 @@ struct GatesOptions {
   bool quiet = false;
 };
 
-// Runs each distinct (scenario, seed, fusion) once, in parallel, and checks every gate. A metric
-// missing from metrics.json throws ScenarioError naming the gates file, line and key.
+// Runs each distinct (scenario, seed, fusion) once, in parallel, and checks every gate. Before any
+// run, each metric is checked against metrics_schema of its scenario; a metric still missing from
+// the run's metrics.json (a move index beyond the run's moves) throws after the runs. Both throw
+// ScenarioError naming the gates file, line and key.
 std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt);
 
 std::string gates_table(const std::vector<GateResult>& results);

@@ -185,6 +185,9 @@ ImuLog read_broad_mat(const std::string& path) {
   const double rate_hz = rate.values[0];
   if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
     f.fail("sampling_rate", "must be a positive number of Hz, found " + std::to_string(rate_hz));
+  if (rate_hz > kMaxLogRate_hz)
+    f.fail("sampling_rate", std::to_string(rate_hz) + " Hz is above " +
+                                std::to_string(kMaxLogRate_hz) + " Hz (not an IMU's rate)");
 
   ImuLog log;
   log.path = path;
@@ -203,10 +206,27 @@ ImuLog read_broad_mat(const std::string& path) {
     if (!s.omega_S.allFinite())
       f.fail("imu_gyr", "row " + std::to_string(k + 1) + " is not finite");
     if (!s.f_S.allFinite()) f.fail("imu_acc", "row " + std::to_string(k + 1) + " is not finite");
+    // The CSV reader's physical bounds (imu_log.hpp); nan is "none" for mag and position.
+    const std::string row = "row " + std::to_string(k + 1) + ": ";
+    if (!(s.omega_S.lpNorm<Eigen::Infinity>() <= kMaxLogGyro_rad_s))
+      f.fail("imu_gyr", row + "beyond +-" + std::to_string(kMaxLogGyro_rad_s) + " rad/s");
+    if (!(s.f_S.lpNorm<Eigen::Infinity>() <= kMaxLogAccel_mps2))
+      f.fail("imu_acc", row + "beyond +-" + std::to_string(kMaxLogAccel_mps2) + " m/s^2");
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isnan(s.m_S[i]) && !(std::abs(s.m_S[i]) <= kMaxLogMag_uT))
+        f.fail("imu_mag", row + "beyond +-" + std::to_string(kMaxLogMag_uT) + " uT (nan: none)");
+      if (!std::isnan(s.p_ref_W[i]) && !(std::abs(s.p_ref_W[i]) <= kMaxLogPosition_m))
+        f.fail("opt_pos", row + "beyond +-" + std::to_string(kMaxLogPosition_m) + " m (nan: none)");
+    }
     s.has_mag = s.m_S.allFinite();
-    // The same rule as the CSV reader: a nan or degenerate quaternion means "no reference here".
+    // The same rule as the CSV reader: nan or all zero means "no reference here", any other
+    // quaternion is normalised unless too short to be a rotation.
     Eigen::Quaterniond q(quat.at(k, 0), quat.at(k, 1), quat.at(k, 2), quat.at(k, 3));
-    s.has_reference = q.coeffs().allFinite() && q.norm() > 0.5;
+    const double norm = q.norm();
+    if (q.coeffs().allFinite() && norm != 0.0 && !(norm > kMinLogQuatNorm))
+      f.fail("opt_quat", row + "norm " + std::to_string(norm) +
+                             ", too short to be a rotation (nan or all zero for no reference)");
+    s.has_reference = q.coeffs().allFinite() && norm > kMinLogQuatNorm && std::isfinite(norm);
     s.q_ref_WS = s.has_reference ? q.normalized() : Eigen::Quaterniond::Identity();
     s.has_position = s.p_ref_W.allFinite();
     if (!s.has_position) s.p_ref_W.setZero();

@@ -17,6 +17,13 @@ namespace {
 // Quaternion taking NED vectors to ENU: a half turn about (x + y)/sqrt 2.
 const Eigen::Quaterniond kQ_EnuNed(0.0, std::sqrt(0.5), std::sqrt(0.5), 0.0);
 
+// Shortest readable text of a number in a message.
+std::string num_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
 std::string lower_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -49,6 +56,7 @@ ImuLogFormat load_imu_log_format(const std::string& path) {
       for (size_t i = 0; i < dst.size(); ++i) dst[i] = v[i];
     };
     f.time = c->string("time", f.time);
+    if (f.time.empty()) c->fail("time", "must name the time column");
     names("gyro", f.gyro, false);
     names("accel", f.accel, false);
     names("mag", f.mag, true);
@@ -57,14 +65,42 @@ ImuLogFormat load_imu_log_format(const std::string& path) {
     f.position_required = c->has("position");
     names("position", f.position, true);
     f.scored = c->string("scored", f.scored);
+    // A column holds one quantity: one named twice would silently feed two inputs the same data.
+    std::vector<std::pair<std::string, const char*>> used{{f.time, "time"}};
+    auto use = [&](const char* key, const auto& cols) {
+      for (const auto& name : cols) {
+        if (name.empty()) continue;
+        for (const auto& [other, other_key] : used) {
+          if (other != name) continue;
+          // Blamed on a key the file gives (the other may be a default).
+          const bool same = std::string(other_key) == key;
+          const char* blamed = c->has(key) || !c->has(other_key) ? key : other_key;
+          const char* also = blamed == key ? other_key : key;
+          c->fail(blamed, "column '" + name + "' is named twice" +
+                              (same ? std::string()
+                                    : std::string(" (also in columns.") + also + ")") +
+                              "; a column holds one quantity");
+        }
+        used.emplace_back(name, key);
+      }
+    };
+    use("gyro", f.gyro);
+    use("accel", f.accel);
+    use("mag", f.mag);
+    use("reference", f.reference);
+    use("position", f.position);
+    use("scored", std::array<std::string, 1>{f.scored});
     c->finish();
   }
   if (auto u = root.sub("units")) {
-    // A unit is a positive, finite multiplier: zero would silently erase the column.
+    // A unit is a positive, finite multiplier: zero would silently erase the column, a tiny or
+    // huge one turn every reading into noise or overflow.
     auto unit = [&](const char* key, Dimension d) {
       const double v = u->quantity(key, d, 1.0);
       if (!(v > 0.0) || !std::isfinite(v))
         u->fail(key, "one unit of the column must be a positive quantity");
+      if (v < kMinLogUnit || v > kMaxLogUnit)
+        u->fail(key, "one unit of the column must lie within 1e-9 to 1e9 of s, rad/s, uT or m");
       return v;
     };
     f.time_to_s = unit("time", Dimension::kTime);
@@ -101,6 +137,17 @@ ImuLogReader::ImuLogReader(const std::string& path, const ImuLogFormat& format)
     : path_(path), format_(format) {
   file_ = std::fopen(path.c_str(), "rb");
   if (!file_) throw std::runtime_error(path + ": cannot open the log");
+  // A constructor that throws runs no destructor: close the file here if the header is rejected.
+  struct CloseUnlessKept {
+    std::FILE*& file;
+    bool keep = false;
+    ~CloseUnlessKept() {
+      if (!keep) {
+        std::fclose(file);
+        file = nullptr;
+      }
+    }
+  } guard{file_};
   if (!sim::io::read_line(file_, line_))
     throw std::runtime_error(path + ":1: empty file, expected a header row");
   line_no_ = 1;
@@ -131,6 +178,15 @@ ImuLogReader::ImuLogReader(const std::string& path, const ImuLogFormat& format)
       for (int i = 0; i < 3; ++i) col_pos_[i] = find(format_.position[i]);
   }
   col_scored_ = format_.scored.empty() ? -1 : find(format_.scored);
+  // A name the format reads must be one column: which of two the first match picks is a guess.
+  std::vector<std::string> read{format_.time, format_.scored};
+  for (const auto* group : {&format_.gyro, &format_.accel, &format_.mag, &format_.position})
+    read.insert(read.end(), group->begin(), group->end());
+  read.insert(read.end(), format_.reference.begin(), format_.reference.end());
+  for (const std::string& name : read)
+    if (!name.empty() && std::count(header_.begin(), header_.end(), name) > 1)
+      fail(name, "appears more than once in the header");
+  guard.keep = true;
 }
 
 ImuLogReader::~ImuLogReader() {
@@ -169,6 +225,7 @@ bool ImuLogReader::next(ImuLogSample& out) {
   };
   out.line = line_no_;
   out.t_s = finite(col_time_, "time") * format_.time_to_s;
+  if (!std::isfinite(out.t_s)) fail(format_.time, "time overflows in the unit conversion");
   if (rows_ > 0) {
     const double dt = out.t_s - t_prev_s_;
     if (!(dt > 0.0)) fail(format_.time, "time does not increase");
@@ -193,23 +250,63 @@ bool ImuLogReader::next(ImuLogSample& out) {
     out.f_S[i] = sign * a[src] * format_.accel_to_mps2;
     out.m_S[i] = sign * m[src] * format_.mag_to_uT;
   }
+  // A finite reading can overflow in the unit conversion (1e308 in g).
+  for (int i = 0; i < 3; ++i) {
+    const auto src = static_cast<size_t>(format_.axes[static_cast<size_t>(i)].second);
+    if (!std::isfinite(out.omega_S[i]))
+      fail(header_[static_cast<size_t>(col_gyro_[src])],
+           "gyroscope value overflows in the unit conversion");
+    if (!std::isfinite(out.f_S[i]))
+      fail(header_[static_cast<size_t>(col_accel_[src])],
+           "accelerometer value overflows in the unit conversion");
+  }
+  // Physical bounds (imu_log.hpp): a reading beyond them is a corrupt cell or a wrong unit.
+  for (int i = 0; i < 3; ++i) {
+    const auto src = static_cast<size_t>(format_.axes[static_cast<size_t>(i)].second);
+    if (std::abs(out.omega_S[i]) > kMaxLogGyro_rad_s)
+      fail(header_[static_cast<size_t>(col_gyro_[src])],
+           "angular rate " + num_text(out.omega_S[i]) + " rad/s beyond +-" +
+               num_text(kMaxLogGyro_rad_s) + " rad/s (a wrong units.gyro?)");
+    if (std::abs(out.f_S[i]) > kMaxLogAccel_mps2)
+      fail(header_[static_cast<size_t>(col_accel_[src])],
+           "specific force " + num_text(out.f_S[i]) + " m/s^2 beyond +-" +
+               num_text(kMaxLogAccel_mps2) + " m/s^2 (a wrong units.accel?)");
+    // nan is "no magnetometer on this row"; anything else must be a reading.
+    if (format_.has_mag() && !std::isnan(out.m_S[i]) && !(std::abs(out.m_S[i]) <= kMaxLogMag_uT))
+      fail(header_[static_cast<size_t>(col_mag_[src])],
+           "magnetic field " + num_text(out.m_S[i]) + " uT beyond +-" +
+               num_text(kMaxLogMag_uT) + " uT (nan for no reading; a wrong units.mag?)");
+  }
   out.has_mag = format_.has_mag() && out.m_S.allFinite();
   out.has_reference = false;
   out.q_ref_WS = Eigen::Quaterniond::Identity();
   if (format_.has_reference()) {
     Eigen::Quaterniond q(num(col_ref_[0]), num(col_ref_[1]), num(col_ref_[2]), num(col_ref_[3]));
-    if (q.coeffs().allFinite() && q.norm() > 0.5) {
+    const double norm = q.norm();  // infinite for huge finite components: unusable, as nan
+    // nan or all zero: no reference on this row; any other is normalised, but one too short to
+    // be a rotation rounded or scaled is a corrupt row, not a missing reference.
+    if (q.coeffs().allFinite() && norm != 0.0 && !(norm > kMinLogQuatNorm))
+      fail(header_[static_cast<size_t>(col_ref_[0])],
+           "reference quaternion of norm " + num_text(norm) +
+               ", too short to be a rotation (nan or all zero for no reference)");
+    if (q.coeffs().allFinite() && norm > kMinLogQuatNorm && std::isfinite(norm)) {
       q.normalize();
       out.q_ref_WS = format_.reference_ned ? kQ_EnuNed * q : q;
       out.has_reference = true;
     }
   }
-  out.has_position = col_pos_[0] >= 0 && p.allFinite();
-  out.p_ref_W = Eigen::Vector3d::Zero();
-  if (out.has_position) {
-    p *= format_.position_to_m;
-    out.p_ref_W = format_.reference_ned ? Eigen::Vector3d(kQ_EnuNed * p) : p;
-  }
+  // Checked after the unit and the frame: either can overflow a huge finite value.
+  p *= format_.position_to_m;
+  const Eigen::Vector3d p_W = format_.reference_ned ? Eigen::Vector3d(kQ_EnuNed * p) : p;
+  out.has_position = col_pos_[0] >= 0 && p_W.allFinite();
+  out.p_ref_W = out.has_position ? p_W : Eigen::Vector3d::Zero();
+  if (out.has_position && !(p_W.lpNorm<Eigen::Infinity>() <= kMaxLogPosition_m))
+    fail(header_[static_cast<size_t>(col_pos_[0])],
+         "reference position beyond +-" + num_text(kMaxLogPosition_m) +
+             " m (nan for no position; a wrong units.position?)");
+  if (col_scored_ >= 0 && !std::isfinite(num(col_scored_)))
+    fail(header_[static_cast<size_t>(col_scored_)],
+         "the scored flag must be a finite number (0: not scored)");
   out.scored = col_scored_ < 0 || num(col_scored_) != 0.0;
   return true;
 }
@@ -226,6 +323,12 @@ ImuLog read_imu_log(const std::string& path, const ImuLogFormat& format) {
   }
   if (log.rows.size() < 2) throw std::runtime_error(path + ": fewer than two rows");
   log.rate_hz = static_cast<double>(log.rows.size() - 1) / (log.rows.back().t_s - log.rows[0].t_s);
+  if (!(log.rate_hz <= kMaxLogRate_hz))
+    throw std::runtime_error(path + ":" + std::to_string(log.rows.back().line) + ": column '" +
+                             format.time + "': " + num_text(log.rate_hz) +
+                             " rows per second on average, above " +
+                             num_text(kMaxLogRate_hz) +
+                             " (not an IMU's rate; a wrong units.time?)");
   return log;
 }
 

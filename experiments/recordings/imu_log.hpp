@@ -65,6 +65,19 @@ struct ImuLogSample {
 
 // The longest time step between two rows a log may have; a longer one is a corrupt time column.
 inline constexpr double kMaxLogStep_s = 10.0;
+// Physical bounds of a row, after the format's units (docs/recordings.md): an IMU samples at up to
+// tens of kHz; MEMS gyros measure up to 4000 deg/s (70 rad/s), high-g accelerometers 400 g,
+// magnetometers saturate below 5 mT; a motion-capture volume spans metres. A reading beyond five
+// or more times those is a corrupt cell or a wrong unit.
+inline constexpr double kMaxLogRate_hz = 100e3;      // rows per second over the whole log
+inline constexpr double kMaxLogGyro_rad_s = 350.0;   // each axis (20,000 deg/s)
+inline constexpr double kMaxLogAccel_mps2 = 1e4;     // each axis (1,000 g)
+inline constexpr double kMaxLogMag_uT = 1e4;         // each axis (10 mT)
+inline constexpr double kMaxLogPosition_m = 1e3;     // each axis
+inline constexpr double kMinLogQuatNorm = 0.5;  // a reference quaternion's, before normalising
+// One unit of a column ([units]) in s, rad/s, uT or m.
+inline constexpr double kMinLogUnit = 1e-9;
+inline constexpr double kMaxLogUnit = 1e9;
 
 // Streams a log row by row; a malformed row throws with file, line and column name. Time must
 // increase from row to row by at most kMaxLogStep_s.

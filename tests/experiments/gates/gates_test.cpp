@@ -129,7 +129,7 @@ TEST(GatesCli, GivenAMetricNotInMetricsJsonWhenRunThenExit2NamingFileLineAndKey)
                                 "threshold = 1\n");
   std::string out, err;
   EXPECT_EQ(run_cli({"gates", p, "-q"}, &out, &err), 2);
-  EXPECT_THAT(err, HasSubstr(p + ":1"));
+  EXPECT_THAT(err, HasSubstr(p + ":3"));  // the metric's line
   EXPECT_THAT(err, HasSubstr("gate[0].metric"));
   EXPECT_EQ(run_cli({"gates", dir() + "/does_not_exist.toml", "-q"}, &out, &err), 2);
 }
@@ -143,6 +143,47 @@ TEST(GatesCli, GivenAllGatesPassWhenRunThenExit0) {
   std::string out, err;
   EXPECT_EQ(run_cli({"gates", p, "-q"}, &out, &err), 0) << out << err;
   EXPECT_THAT(out, HasSubstr("1 gates: 1 passed, 0 failed"));
+}
+
+// Every numeric leaf of a JSON value as a pointer, e.g. /nodes/forearm/after/total/rms_deg.
+void numeric_pointers(const nlohmann::json& j, const std::string& at, std::vector<std::string>& out) {
+  if (j.is_number()) out.push_back(at);
+  if (j.is_object())
+    for (const auto& [k, v] : j.items()) numeric_pointers(v, at + "/" + k, out);
+  if (j.is_array())
+    for (size_t i = 0; i < j.size(); ++i) numeric_pointers(j[i], at + "/" + std::to_string(i), out);
+}
+
+// GIVEN real runs of an arm and a rig scenario WHEN every number their metrics.json holds is
+// checked against the schema the gates check before running THEN none is refused, and a
+// misspelt key and a key of the other scene are.
+TEST(MetricsSchema, GivenRealRunsWhenEveryMetricIsCheckedThenTheSchemaAcceptsAllAndOnlyThose) {
+  const std::string rig = write("rig.toml", R"(
+[scenario]
+name = "rig_short"
+seed = 4
+[truth]
+scene = "rig"
+[motion]
+kind = "rig_swing"
+cycles = 1
+lead_in = "1 s"
+)");
+  for (const std::string& path : {short_scenario(), rig}) {
+    const Scenario s = load_scenario(path);
+    const nlohmann::json metrics = run_scenario(s, load_run_config(s), RunOutputs{}).to_json();
+    std::vector<std::string> pointers;
+    numeric_pointers(metrics, "", pointers);
+    ASSERT_GT(pointers.size(), 100u) << path;
+    const nlohmann::json schema = metrics_schema(s);
+    for (const auto& p : pointers) EXPECT_EQ(check_metric_pointer(schema, p), "") << path << p;
+    EXPECT_NE(check_metric_pointer(schema, "/nodes/forearm/after/total/rms_dg"), "");
+    const bool on_rig = s.truth.scene == sim::SceneKind::kRig;
+    EXPECT_EQ(check_metric_pointer(schema, "/rig/moves/0/forearm/after/overshoot_deg").empty(),
+              on_rig);
+    EXPECT_EQ(check_metric_pointer(schema, "/joints/relative/elbow_flexion/rms_deg").empty(),
+              !on_rig);
+  }
 }
 
 }  // namespace

@@ -173,7 +173,7 @@ TrialRealism run_trial(const std::string& path, const RealismOptions& o,
   tr.disturbance = fit_disturbances(log, traj, tr.derivation, tr.category, fit_options);
 
   const std::string dir = o.out_dir.empty() ? "" : o.out_dir + "/" + tr.name;
-  if (!dir.empty()) fs::create_directories(dir);
+  if (!dir.empty()) sim::io::prepare_output_dir(dir);
   SyntheticSetup setup = synthetic_setup(tr.sensor, tr.disturbance, traj, dir, tr.name);
   setup.clock_offset_s = tr.derivation.clock_offset_s;
 

@@ -187,7 +187,7 @@ std::string format_table(const std::vector<TrialRealism>& trials) {
 
 void write_realism_report(const std::vector<TrialRealism>& trials, const RealismOptions& o) {
   const std::string& out = o.out_dir;
-  fs::create_directories(out);
+  sim::io::prepare_output_dir(out);
   sim::io::write_file_atomically(out + "/realism.json", to_json(trials).dump(2) + "\n");
 
   std::vector<std::string> plots;

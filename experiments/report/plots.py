@@ -16,7 +16,7 @@ it are relative to OUT_DIR. Job types:
       "y", "yerr"}]}: a summary figure (ours beside the paper's).
   ekf_sweep: {"csv", "png", "title"}: the EKF sweep's change of overshoot and error std over its
       R and Q grid (sweep_plot.py).
-Files are written to a temporary name and renamed.
+Files are written to a temporary name and renamed (atomic_save.py).
 """
 import csv
 import json
@@ -28,6 +28,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from atomic_save import save_figure  # noqa: E402
 from sweep_plot import plot_ekf_sweep  # noqa: E402
 
 NODES = [("ua", "upper arm"), ("fa", "forearm")]
@@ -40,10 +41,8 @@ METADATA = {"Software": None}  # keep the PNGs byte-identical between runs
 
 
 def save(fig, path):
-    tmp = path + ".tmp.png"
-    fig.savefig(tmp, dpi=90, metadata=METADATA)
+    save_figure(fig, path, dpi=90, metadata=METADATA)
     plt.close(fig)
-    os.replace(tmp, path)
 
 
 def read_series(path):

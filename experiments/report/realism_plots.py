@@ -10,6 +10,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from atomic_save import save_figure  # noqa: E402
 
 
 def read(path):
@@ -37,7 +38,7 @@ def main():
     axes[-1, 0].set_xlabel("t [s]")
     fig.suptitle(title, fontsize=10)
     fig.tight_layout()
-    fig.savefig(out_png, dpi=90)
+    save_figure(fig, out_png, dpi=90)
 
 
 if __name__ == "__main__":

@@ -393,7 +393,7 @@ void save_stream(const SensorStream& s, const std::string& path) {
       w.raw(tr.rpy_rad, sizeof tr.rpy_rad);
     }
   }
-  if (!w.ok()) throw std::runtime_error("cannot write " + path + ".tmp");
+  if (!w.ok()) throw std::runtime_error("cannot write " + file.tmp_path());
   file.commit();
 }
 

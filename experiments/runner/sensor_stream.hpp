@@ -154,7 +154,8 @@ StreamScore evaluate_stream(const SensorStream& s,
                             const MahonyCache* cache = nullptr);
 
 // The replay evaluate_stream scores, tick by tick: calls on_tick(k, output) for node `node` on
-// every tick the runner scores (running, fusion updated), in order, whatever the window. With a
+// every tick the fusion updated while running, in order, whatever the window: the ticks the
+// runner scores, except a faulted node's held ticks, which carry no sample to replay. With a
 // cache (of this stream and these Mahony parameters, else std::invalid_argument) only the EKF runs.
 void replay_stream(const SensorStream& s, int node, const fusion::MahonyEkfParams<float>& params,
                    const std::function<void(size_t k, const ReplayOutput& out)>& on_tick,

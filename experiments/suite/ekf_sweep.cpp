@@ -178,7 +178,7 @@ EkfSweepResult run_ekf_sweep(const std::vector<const SensorStream*>& streams,
 }
 
 nlohmann::json write_ekf_sweep(const EkfSweepResult& r, const std::string& dir) {
-  std::filesystem::create_directories(dir);
+  sim::io::prepare_output_dir(dir);
   auto column = [&](auto get, const std::vector<EkfSweepFigures>* after) {
     std::vector<double> v;
     for (size_t i = 0; i < r.streams.size(); ++i)

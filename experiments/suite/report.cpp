@@ -94,8 +94,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
   const auto& runs = *in.runs;
   const auto& tabs = *in.tables;
   const std::string& out = in.out_dir;
-  fs::create_directories(out + "/tables");
-  fs::create_directories(out + "/plots");
+  sim::io::prepare_output_dir(out + "/tables");
+  sim::io::prepare_output_dir(out + "/plots");
 
   nlohmann::json summary;
   summary["suite"] = fs::path(def.path).filename().string();
@@ -197,6 +197,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     if (in.stills && !fs::create_directories(out + "/stills", ec) && ec) {
       still_notes.push_back("no stills: cannot create " + out + "/stills: " + ec.message());
     } else if (in.stills) {
+      sim::io::remove_stale_temporaries(out + "/stills");
       for (size_t k = 0; k < tabs.size(); ++k) {
         const Experiment& e = def.experiments[tabs[k].experiment];
         const RunRecord* pick = nullptr;

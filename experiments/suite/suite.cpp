@@ -483,7 +483,7 @@ SuiteResult run_suite(const SuiteOptions& opt) {
 
   SuiteResult res;
   res.out_dir = opt.out_dir;
-  fs::create_directories(opt.out_dir);
+  sim::io::prepare_output_dir(opt.out_dir);
   if (!opt.fusion_file.empty()) {
     sim::io::copy_file_atomically(opt.fusion_file, opt.out_dir + "/fusion.toml");
     res.notes.push_back("every run's [fusion] is adjusted by " + opt.fusion_file +
@@ -545,7 +545,7 @@ SuiteResult run_suite(const SuiteOptions& opt) {
           if (e.points.size() > 1) j.rec.dir.append("/").append(slug(e.points[pi].label));
           j.rec.dir.append("/seed_").append(std::to_string(s));
           const std::string dir = opt.out_dir + "/" + j.rec.dir;
-          fs::create_directories(dir);
+          sim::io::prepare_output_dir(dir);
           j.scenario_path = dir + "/scenario.toml";
           sim::io::write_file_atomically(
               j.scenario_path, generate_scenario_text(def, ei, pi, s, opt.short_run, algorithm));

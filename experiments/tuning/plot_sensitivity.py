@@ -11,6 +11,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "report"))
+from atomic_save import save_figure  # noqa: E402
+
 
 def main(src, dst):
     rows = list(csv.DictReader(open(src)))
@@ -35,9 +38,7 @@ def main(src, dst):
         ax.legend(loc="best", fontsize=8)
     fig.suptitle(os.path.basename(os.path.dirname(os.path.abspath(src))) or "sensitivity")
     fig.tight_layout()
-    tmp = dst + ".tmp.png"
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, dst)
+    save_figure(fig, dst, dpi=110)
 
 
 if __name__ == "__main__":

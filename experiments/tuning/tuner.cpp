@@ -780,7 +780,7 @@ std::string stream_file_name(const StreamRef& r) {
 std::vector<SensorStream> streams_for(const std::vector<StreamRef>& refs, const std::string& dir,
                                       int jobs, bool quiet) {
   std::vector<SensorStream> out(refs.size());
-  std::filesystem::create_directories(dir);
+  sim::io::prepare_output_dir(dir);
   parallel_for(refs.size(), jobs, [&](size_t i) {
     const std::string file = dir + "/" + stream_file_name(refs[i]);
     if (std::filesystem::exists(file)) {
@@ -925,7 +925,7 @@ std::string trace_csv(const TuneDefinition& def, const std::vector<TraceRow>& ro
 TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   const std::string out = opt.out_dir.empty() ? "out/tune/" + def.name : opt.out_dir;
   const std::string stream_dir = opt.stream_dir.empty() ? out + "/streams" : opt.stream_dir;
-  std::filesystem::create_directories(out);
+  sim::io::prepare_output_dir(out);
   const auto train = streams_for(def.train, stream_dir, opt.jobs, opt.quiet);
   const auto held = streams_for(def.held_out, stream_dir, opt.jobs, opt.quiet);
   const Caches train_caches = caches_for(def, train, opt.cache_mahony, opt.jobs);

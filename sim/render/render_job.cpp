@@ -146,11 +146,11 @@ RenderJobResult run_render_job(const RenderJob& job) {
   AnyView view(job, reader.joint_names());
   RenderJobResult res;
   const std::filesystem::path out(job.out_dir);
-  std::filesystem::create_directories(out);
+  io::prepare_output_dir(out.string());
   std::optional<FrameSequence> seq;
   if (job.png_frames) {
     res.frames_dir = (out / "frames").string();
-    std::filesystem::create_directories(res.frames_dir);
+    io::prepare_output_dir(res.frames_dir);
     seq.emplace(res.frames_dir, job.every_n);
   }
   // The first two rows give the sample period, hence the video's frame rate.

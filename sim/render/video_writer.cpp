@@ -1,5 +1,6 @@
 #include "sim/render/video_writer.hpp"
 
+#include "sim/io/text_io.hpp"
 #include "sim/render/osmesa_context.hpp"
 
 #include <signal.h>
@@ -62,7 +63,7 @@ std::string video_encoder() {
 }
 
 VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps_num, int fps_den)
-    : path_(path), tmp_path_(path + ".tmp"), width_(width), height_(height) {
+    : path_(path), width_(width), height_(height) {
   if (width <= 0 || height <= 0 || width % 2 || height % 2)
     throw RenderError(path + ": video size " + std::to_string(width) + "x" +
                       std::to_string(height) + " must be positive and even (yuv420p)");
@@ -73,7 +74,12 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, int fps
                     std::to_string(fps_num) + "/" + std::to_string(fps_den) + " -i - -c:v " +
                     encoder_ + " -pix_fmt yuv420p";
   cmd += encoder_ == "libx264" ? " -preset veryfast -crf 20" : " -q:v 3";
-  cmd += " -f mp4 " + shell_quote(tmp_path_);
+  try {
+    file_ = std::make_unique<io::AtomicFile>(path);
+  } catch (const std::runtime_error& e) {  // also std::filesystem::filesystem_error
+    throw RenderError(path + ": " + e.what());
+  }
+  cmd += " -f mp4 " + shell_quote(file_->tmp_path());
   pipe_ = popen(cmd.c_str(), "w");
   if (!pipe_) throw RenderError(path + ": cannot start ffmpeg: " + std::strerror(errno));
 }
@@ -82,8 +88,8 @@ VideoWriter::~VideoWriter() {
   if (pipe_) {
     SigpipeGuard guard;
     pclose(pipe_);
-    std::remove(tmp_path_.c_str());
   }
+  file_.reset();  // without close(): removes the temporary file
 }
 
 void VideoWriter::write(const Image& f) {
@@ -106,15 +112,17 @@ void VideoWriter::close() {
     status = pclose(pipe_);
   }
   pipe_ = nullptr;
+  const std::unique_ptr<io::AtomicFile> file = std::move(file_);
   if (status != 0 || frames_ == 0) {
-    std::remove(tmp_path_.c_str());
     throw RenderError(path_ + ": ffmpeg failed (exit status " +
                       std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ", " +
                       std::to_string(frames_) + " frames)");
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp_path_, path_, ec);
-  if (ec) throw RenderError(path_ + ": rename from " + tmp_path_ + " failed: " + ec.message());
+  try {
+    file->commit();
+  } catch (const std::runtime_error& e) {
+    throw RenderError(e.what());
+  }
 }
 
 std::string frame_path(const std::string& dir, int64_t index, const std::string& prefix) {

@@ -5,7 +5,12 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <memory>
 #include <string>
+
+namespace armtwin::sim::io {
+class AtomicFile;
+}  // namespace armtwin::sim::io
 
 namespace armtwin::sim::render {
 
@@ -13,8 +18,8 @@ namespace armtwin::sim::render {
 std::string video_encoder();
 
 // Pipes frames to `ffmpeg -f rawvideo -pix_fmt rgb24 -s WxH -r FPS -i - -c:v <encoder>
-// -pix_fmt yuv420p` writing "<path>.tmp" (mp4 container); close() renames it to `path`.
-// Destroyed without close(), it discards the temporary file.
+// -pix_fmt yuv420p` writing "<path>.tmp" (mp4 container) of a sim::io::AtomicFile; close()
+// renames it to `path`. Destroyed without close(), it discards the temporary file.
 class VideoWriter {
  public:
   // fps as a rational (fps_num / fps_den frames per second); width and height even [px].
@@ -29,8 +34,9 @@ class VideoWriter {
   const std::string& encoder() const { return encoder_; }
 
  private:
-  std::string path_, tmp_path_, encoder_;
+  std::string path_, encoder_;
   int width_, height_;
+  std::unique_ptr<io::AtomicFile> file_;  // the temporary ffmpeg writes; null after close()
   std::FILE* pipe_ = nullptr;
   int64_t frames_ = 0;
 };

@@ -12,12 +12,17 @@ the axes that resolve B; the vertical line is the shortest fitted tau.
 """
 import argparse
 import math
+import os
 import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..",
+                                "experiments", "report"))
+from atomic_save import save_figure  # noqa: E402
 
 PATHS = ("gyro", "accel")
 AXES = "xyz"
@@ -101,7 +106,7 @@ def main():
     if args.title:
         fig.suptitle(args.title)
     fig.tight_layout()
-    fig.savefig(args.png, dpi=120)
+    save_figure(fig, args.png, dpi=120)
 
 
 if __name__ == "__main__":

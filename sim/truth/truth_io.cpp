@@ -59,24 +59,17 @@ std::vector<std::string> truth_csv_columns(const std::vector<std::string>& joint
 }
 
 TruthCsvWriter::TruthCsvWriter(const std::string& path, const std::vector<std::string>& joints)
-    : path_(path), tmp_path_(path + ".tmp"), joint_count_(static_cast<int>(joints.size())) {
+    : path_(path), joint_count_(static_cast<int>(joints.size())) {
   if (joint_count_ > kMaxJoints) throw std::invalid_argument(path + ": too many joints");
-  file_ = std::fopen(tmp_path_.c_str(), "wb");
-  if (!file_)
-    throw std::runtime_error(tmp_path_ + ": cannot create (" + std::strerror(errno) + ")");
-  std::setvbuf(file_, nullptr, _IOFBF, 1 << 16);
+  file_ = std::make_unique<io::AtomicFile>(path);
+  std::setvbuf(file_->get(), nullptr, _IOFBF, 1 << 16);
   line_.clear();
   for (const auto& c : truth_csv_columns(joints)) line_ += (line_.empty() ? "" : ",") + c;
   line_ += '\n';
-  std::fwrite(line_.data(), 1, line_.size(), file_);
+  file_->write(line_);
 }
 
-TruthCsvWriter::~TruthCsvWriter() {
-  if (file_) {
-    std::fclose(file_);
-    std::remove(tmp_path_.c_str());
-  }
-}
+TruthCsvWriter::~TruthCsvWriter() = default;
 
 void TruthCsvWriter::write(const TruthSample& s) {
   if (!file_) throw std::logic_error(path_ + ": write after commit");
@@ -92,24 +85,14 @@ void TruthCsvWriter::write(const TruthSample& s) {
   for (int i = 0; i < joint_count_; ++i) line_ += ',', append(line_, s.q_joint[i]);
   for (int i = 0; i < joint_count_; ++i) line_ += ',', append(line_, s.qd_joint[i]);
   line_ += '\n';
-  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size())
-    throw std::runtime_error(tmp_path_ + ": write failed (" + std::strerror(errno) + ")");
+  file_->write(line_);
   ++rows_;
 }
 
 void TruthCsvWriter::commit() {
   if (!file_) return;
-  const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
-  const bool closed = std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (!ok || !closed) {
-    std::remove(tmp_path_.c_str());
-    throw std::runtime_error(tmp_path_ + ": write failed");
-  }
-  if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
-    std::remove(tmp_path_.c_str());
-    throw std::runtime_error(path_ + ": cannot rename from .tmp (" + std::strerror(errno) + ")");
-  }
+  const std::unique_ptr<io::AtomicFile> f = std::move(file_);
+  f->commit();
 }
 
 TruthCsvReader::TruthCsvReader(const std::string& path) : path_(path) {

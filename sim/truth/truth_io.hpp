@@ -11,15 +11,21 @@
 #include "sim/truth/truth_sample.hpp"
 
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace armtwin::sim {
 
+namespace io {
+class AtomicFile;
+}  // namespace io
+
 std::vector<std::string> truth_csv_columns(const std::vector<std::string>& joint_names);
 
-// Streams rows into "<path>.tmp" and renames it to `path` on commit(); destroyed without commit,
-// it removes the temporary file, so an earlier output is never half-overwritten.
+// Streams rows into "<path>.tmp" and renames it to `path` on commit() (sim::io::AtomicFile);
+// destroyed without commit, it removes the temporary file, so an earlier output is never
+// half-overwritten.
 class TruthCsvWriter {
  public:
   TruthCsvWriter(const std::string& path, const std::vector<std::string>& joint_names);
@@ -31,8 +37,8 @@ class TruthCsvWriter {
   int64_t rows() const { return rows_; }
 
  private:
-  std::string path_, tmp_path_;
-  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::unique_ptr<io::AtomicFile> file_;  // null after commit
   int joint_count_ = 0;
   int64_t rows_ = 0;
   std::string line_;

@@ -1,0 +1,2 @@
+armtwin_add_test(NAME test_sim_io SOURCES atomic_file_test.cpp
+                 LIBS armtwin::sim_io LABELS sim io)

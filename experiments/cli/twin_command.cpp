@@ -52,6 +52,8 @@ struct TwinOpts {
   std::string http = "9760";
   bool no_http = false, no_render = false, quiet = false, tcp_once = false, align_heading = false;
   double duration_s = 0.0, idle_timeout_s = 0.0, fps = 10.0;
+  tw::TcpParams tcp_params;
+  uint64_t expect_frames = 0;
 };
 
 void print_counters(const tw::IngestCounters& c) {
@@ -64,6 +66,27 @@ void print_counters(const tw::IngestCounters& c) {
       c.link.garbage_bytes);
 }
 
+void print_delivery(const tw::DeliveryReport& d) {
+  const auto u = [](uint64_t v) { return static_cast<unsigned long long>(v); };
+  if (d.received == 0) {
+    std::printf("delivery: no frames received\n");
+  } else {
+    std::printf("delivery: %llu of %llu frames the device sent%s: %llu missing (%s%llu before the "
+                "first, %llu inside, ",
+                u(d.received), u(d.expected()),
+                d.expected_frames ? " (--expect-frames)" : " up to the last received",
+                u(d.missing()), d.before_first_exact ? "" : "at least ", u(d.missing_before_first),
+                u(d.missing_inside));
+    if (d.missing_after_last)
+      std::printf("%llu after the last)\n", u(*d.missing_after_last));
+    else
+      std::printf("after the last unknown without --expect-frames)\n");
+  }
+  if (d.kernel_drops)
+    std::printf("kernel: %llu datagrams dropped on the socket (receive buffer full)\n",
+                u(*d.kernel_drops));
+}
+
 int run_twin(const TwinOpts& o) {
   namespace fs = std::filesystem;
   const int chosen = !o.udp.empty() + !o.tcp.empty() + !o.serial.empty() + !o.replay.empty();
@@ -73,7 +96,7 @@ int run_twin(const TwinOpts& o) {
   }
   std::unique_ptr<tw::ByteSource> source;
   if (!o.tcp.empty()) {
-    source = std::make_unique<tw::TcpSource>(tw::parse_endpoint(o.tcp), o.tcp_once);
+    source = std::make_unique<tw::TcpSource>(tw::parse_endpoint(o.tcp), o.tcp_once, o.tcp_params);
   } else if (!o.serial.empty()) {
     source = std::make_unique<tw::SerialSource>(o.serial, o.baud);
   } else if (!o.replay.empty()) {
@@ -95,6 +118,8 @@ int run_twin(const TwinOpts& o) {
   }
 
   tw::LiveFeed feed;
+  if (o.expect_frames > 0) feed.set_expected_frames(o.expect_frames);
+  auto* udp = dynamic_cast<tw::UdpSource*>(source.get());
   std::unique_ptr<tw::WebView> web;
   if (!o.no_http) {
     tw::WebViewParams wp;
@@ -132,7 +157,7 @@ int run_twin(const TwinOpts& o) {
 
   tw::SessionClock clock;
   std::vector<uint8_t> buf;
-  int64_t last_data_ns = -1, last_print_ns = 0;
+  int64_t last_data_ns = -1, last_print_ns = 0, last_feed_ns = 0;
   const char* why_end = "interrupted";
   while (!g_stop) {
     int64_t rx_ns = 0;
@@ -145,6 +170,13 @@ int run_twin(const TwinOpts& o) {
     if (st == tw::ReadStatus::kData) {
       session.on_bytes(buf.data(), buf.size(), rx_ns);
       last_data_ns = now;
+    }
+    // The viewer's counters and the kernel's drops on a timer of their own: they stay current
+    // when the stream stops.
+    if (now - last_feed_ns > 250'000'000) {
+      last_feed_ns = now;
+      feed.set_counters(session.counters());
+      if (udp) feed.set_kernel_drops(udp->kernel_drops());
     }
     if (o.duration_s > 0 && now > static_cast<int64_t>(o.duration_s * 1e9)) {
       why_end = "duration reached";
@@ -165,10 +197,12 @@ int run_twin(const TwinOpts& o) {
   }
   if (!o.quiet) std::fputc('\n', stderr);
   if (mirror) mirror->stop();
+  if (udp) feed.set_kernel_drops(udp->kernel_drops());
   const tw::IngestCounters c = session.finish();
   if (web) web->stop();
   std::printf("armtwin twin: %s; %s\n", why_end, sp.source.c_str());
   print_counters(c);
+  print_delivery(feed.status().delivery);
   std::string files;
   for (const char* f :
        {tw::kRawLogFile, tw::kFramesFile, tw::kMirrorFile, tw::kStatsFile, tw::kScenarioFile})
@@ -238,7 +272,19 @@ void register_twin_commands(CLI::App& app,
     sub->add_option("--udp", o->udp,
                     "Listen for UDP datagrams on [HOST:]PORT (default 9750 on 127.0.0.1)");
     sub->add_option("--tcp", o->tcp, "Listen for a TCP byte stream on [HOST:]PORT");
-    sub->add_flag("--tcp-once", o->tcp_once, "With --tcp: end when the first client disconnects");
+    sub->add_flag("--tcp-once", o->tcp_once,
+                  "With --tcp: end when the first client that sent bytes disconnects");
+    sub->add_option("--tcp-max-clients", o->tcp_params.max_clients,
+                    "With --tcp: connections served at once; more are closed at once")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    sub->add_option("--tcp-client-timeout", o->tcp_params.idle_timeout_s,
+                    "With --tcp: drop a client that sent nothing for this long [s]")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    sub->add_option("--expect-frames", o->expect_frames,
+                    "Frames the device sent in all (e.g. `frames` of the device's device.json): "
+                    "losses after the last frame received are counted against it");
     sub->add_option("--serial", o->serial, "Read a serial device (e.g. /dev/ttyUSB0)");
     sub->add_option("--baud", o->baud, "Serial baud rate; plain capture files are timed at it")
         ->capture_default_str();

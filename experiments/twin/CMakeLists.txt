@@ -5,7 +5,8 @@ add_library(armtwin_experiments_twin_ingest
   ingest.cpp
   live_feed.cpp)
 add_library(armtwin::experiments_twin_ingest ALIAS armtwin_experiments_twin_ingest)
-target_link_libraries(armtwin_experiments_twin_ingest PUBLIC armtwin::root armtwin::firmware Threads::Threads)
+target_link_libraries(armtwin_experiments_twin_ingest PUBLIC armtwin::root armtwin::firmware Threads::Threads
+                      nlohmann_json::nlohmann_json)
 
 # Sources, recording, the MuJoCo mirror, the simulated device and scoring.
 add_library(armtwin_experiments_twin

@@ -7,12 +7,17 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/uio.h>
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -127,6 +132,9 @@ UdpSource::UdpSource(const Endpoint& bind_to) : host_(bind_to.host) {
   // Room for a few seconds of frames while the receiver is busy writing.
   const int rcvbuf = 4 << 20;
   ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf);
+  // Each datagram then carries the socket's drop count so far.
+  const int yes = 1;
+  ::setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &yes, sizeof yes);
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
     const std::string why = errno_text();
     ::close(fd_);
@@ -143,14 +151,49 @@ UdpSource::~UdpSource() {
 ReadStatus UdpSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) {
   if (!wait_readable(fd_, timeout_ms)) return ReadStatus::kTimeout;
   out.resize(65536);
-  const ssize_t n = ::recv(fd_, out.data(), out.size(), 0);
+  iovec iov{out.data(), out.size()};
+  alignas(cmsghdr) char control[CMSG_SPACE(sizeof(uint32_t))];
+  msghdr msg{};
+  msg.msg_iov = &iov;
+  msg.msg_iovlen = 1;
+  msg.msg_control = control;
+  msg.msg_controllen = sizeof control;
+  const ssize_t n = ::recvmsg(fd_, &msg, 0);
   rx_ns = clock_.now_ns();
   if (n < 0) {
     if (errno == EINTR || errno == EAGAIN) return ReadStatus::kTimeout;
     throw std::runtime_error(describe() + ": recv: " + errno_text());
   }
+  for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c))
+    if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+      std::memcpy(&ovfl_drops_, CMSG_DATA(c), sizeof ovfl_drops_);
+      have_ovfl_ = true;
+    }
   out.resize(static_cast<std::size_t>(n));
   return n > 0 ? ReadStatus::kData : ReadStatus::kTimeout;
+}
+
+std::optional<uint64_t> UdpSource::kernel_drops() const {
+  // /proc/net/udp: "sl local rem st tx:rx tr:when retrnsmt uid timeout inode ref pointer drops";
+  // the socket is the line with its inode. It also counts drops after the last datagram read.
+  struct stat st {};
+  if (::fstat(fd_, &st) == 0) {
+    std::ifstream in("/proc/net/udp");
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      std::istringstream f(line);
+      std::string field[13];
+      for (auto& x : field) f >> x;
+      if (!f) continue;
+      if (field[9] == std::to_string(st.st_ino)) {
+        const uint64_t proc_drops = std::strtoull(field[12].c_str(), nullptr, 10);
+        return std::max<uint64_t>(proc_drops, have_ovfl_ ? ovfl_drops_ : 0);
+      }
+    }
+  }
+  if (have_ovfl_) return ovfl_drops_;
+  return std::nullopt;
 }
 
 std::string UdpSource::describe() const {
@@ -158,14 +201,21 @@ std::string UdpSource::describe() const {
 }
 
 // ---- TCP ----
-TcpSource::TcpSource(const Endpoint& listen_on, bool once) : host_(listen_on.host), once_(once) {
+TcpSource::TcpSource(const Endpoint& listen_on, bool once, const TcpParams& params)
+    : host_(listen_on.host), once_(once), params_(params) {
+  if (params_.max_clients < 1)
+    throw std::invalid_argument("tcp: max_clients must be at least 1, got " +
+                                std::to_string(params_.max_clients));
+  if (!(params_.idle_timeout_s > 0))
+    throw std::invalid_argument("tcp: idle timeout must be positive, got " +
+                                std::to_string(params_.idle_timeout_s) + " s");
   const sockaddr_in a = ipv4_address(listen_on);
-  listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   if (listen_fd_ < 0) throw std::runtime_error("tcp socket: " + errno_text());
   const int yes = 1;
   ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 ||
-      ::listen(listen_fd_, 1) != 0) {
+      ::listen(listen_fd_, 16) != 0) {
     const std::string why = errno_text();
     ::close(listen_fd_);
     throw std::runtime_error("tcp://" + listen_on.host + ":" + std::to_string(listen_on.port) +
@@ -175,31 +225,86 @@ TcpSource::TcpSource(const Endpoint& listen_on, bool once) : host_(listen_on.hos
 }
 
 TcpSource::~TcpSource() {
-  if (client_fd_ >= 0) ::close(client_fd_);
+  for (const Client& c : clients_) ::close(c.fd);
   if (listen_fd_ >= 0) ::close(listen_fd_);
 }
 
+void TcpSource::drop(std::size_t i) {
+  if (clients_[i].sent) sender_left_ = true;
+  ::close(clients_[i].fd);
+  clients_.erase(clients_.begin() + static_cast<std::ptrdiff_t>(i));
+}
+
+void TcpSource::sweep(int timeout_ms) {
+  const auto idle_ns = static_cast<int64_t>(params_.idle_timeout_s * 1e9);
+  // Wake in time for the next idle deadline.
+  int64_t now = clock_.now_ns();
+  for (const Client& c : clients_) {
+    const int64_t left_ms = (c.last_ns + idle_ns - now) / 1'000'000 + 1;
+    timeout_ms = static_cast<int>(std::clamp<int64_t>(left_ms, 0, timeout_ms));
+  }
+  std::vector<pollfd> p;
+  p.push_back({listen_fd_, POLLIN, 0});
+  for (const Client& c : clients_) p.push_back({c.fd, POLLIN, 0});
+  int r;
+  do {
+    r = ::poll(p.data(), p.size(), std::max(timeout_ms, 0));
+  } while (r < 0 && errno == EINTR);
+  if (r < 0) throw std::runtime_error(describe() + ": poll: " + errno_text());
+  // Every client with bytes first, each stamped as it is taken; then the idle and the gone.
+  std::vector<bool> gone(clients_.size(), false);
+  for (std::size_t i = 0; i < clients_.size(); ++i) {
+    if (p[i + 1].revents == 0) continue;
+    Chunk chunk;
+    chunk.bytes.resize(65536);
+    const ssize_t n = ::recv(clients_[i].fd, chunk.bytes.data(), chunk.bytes.size(), MSG_DONTWAIT);
+    chunk.rx_ns = clock_.now_ns();
+    if (n > 0) {
+      chunk.bytes.resize(static_cast<std::size_t>(n));
+      clients_[i].last_ns = chunk.rx_ns;
+      clients_[i].sent = true;
+      ready_.push_back(std::move(chunk));
+    } else if (n == 0 || (errno != EINTR && errno != EAGAIN)) {
+      gone[i] = true;  // peer closed or reset
+    }
+  }
+  now = clock_.now_ns();
+  for (std::size_t i = clients_.size(); i-- > 0;) {
+    if (gone[i]) {
+      drop(i);
+    } else if (now - clients_[i].last_ns > idle_ns) {
+      ++idle_dropped_;
+      drop(i);
+    }
+  }
+  if (p[0].revents != 0) {
+    for (;;) {
+      const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
+      if (fd < 0) break;  // EAGAIN: none left (or a connection reset before it was taken)
+      if (static_cast<int>(clients_.size()) >= params_.max_clients) {
+        ::close(fd);
+        ++refused_;
+        continue;
+      }
+      clients_.push_back({fd, clock_.now_ns(), false});
+      ++connections_;
+    }
+  }
+}
+
 ReadStatus TcpSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) {
-  if (client_fd_ < 0) {
-    if (once_ && connections_ > 0) return ReadStatus::kEnd;
-    if (!wait_readable(listen_fd_, timeout_ms)) return ReadStatus::kTimeout;
-    client_fd_ = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-    if (client_fd_ < 0) return ReadStatus::kTimeout;
-    ++connections_;
-    return ReadStatus::kTimeout;  // data comes on the next call
+  // A look at the sockets on every call, even with chunks waiting, so that bytes are stamped
+  // when they came; the queue is bounded by taking no more while it holds a round per client.
+  if (ready_.size() < 2 * static_cast<std::size_t>(params_.max_clients))
+    sweep(ready_.empty() ? timeout_ms : 0);
+  if (!ready_.empty()) {
+    out.swap(ready_.front().bytes);
+    rx_ns = ready_.front().rx_ns;
+    ready_.pop_front();
+    return ReadStatus::kData;
   }
-  if (!wait_readable(client_fd_, timeout_ms)) return ReadStatus::kTimeout;
-  out.resize(65536);
-  const ssize_t n = ::recv(client_fd_, out.data(), out.size(), 0);
-  rx_ns = clock_.now_ns();
-  if (n <= 0) {
-    if (n < 0 && (errno == EINTR || errno == EAGAIN)) return ReadStatus::kTimeout;
-    ::close(client_fd_);  // peer gone (or reset): wait for the next one
-    client_fd_ = -1;
-    return once_ ? ReadStatus::kEnd : ReadStatus::kTimeout;
-  }
-  out.resize(static_cast<std::size_t>(n));
-  return ReadStatus::kData;
+  if (once_ && sender_left_) return ReadStatus::kEnd;
+  return ReadStatus::kTimeout;
 }
 
 std::string TcpSource::describe() const {

@@ -7,7 +7,9 @@
 #include <netinet/in.h>
 
 #include <cstdint>
+#include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,31 +53,70 @@ class UdpSource final : public ByteSource {
   ReadStatus read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) override;
   std::string describe() const override;
   int port() const { return port_; }
+  const SessionClock& clock() const { return clock_; }
+  // Datagrams the kernel dropped on this socket (receive buffer full) since it was opened: the
+  // socket's drop counter in /proc/net/udp, read now, or else the last one SO_RXQ_OVFL gave
+  // with a datagram; empty where Linux exposes neither.
+  std::optional<uint64_t> kernel_drops() const;
 
  private:
   int fd_ = -1;
   std::string host_;
   int port_ = 0;
+  bool have_ovfl_ = false;
+  uint32_t ovfl_drops_ = 0;  // SO_RXQ_OVFL of the latest datagram
   SessionClock clock_;
 };
 
-// Serves one client at a time; when it disconnects, the next may connect (once = false) or the
-// source ends (once = true).
+struct TcpParams {
+  int max_clients = 4;           // connections served at once; one more is closed at once [-]
+  double idle_timeout_s = 10.0;  // a client that sends nothing for this long is dropped [s]
+};
+
+// Serves up to max_clients connections at once, polled together: each chunk is one client's
+// bytes, stamped when the source took them from the kernel, and handed out in that order, so a
+// client that connects and sends nothing (or stalls) never holds up another one's bytes or their
+// receive times; it is dropped after idle_timeout_s. One device streams at a time: a second one
+// sending at once mixes its chunks with the first one's. once = true: the source ends when a
+// client that sent bytes has gone (a silent one leaving does not end it).
 class TcpSource final : public ByteSource {
  public:
-  TcpSource(const Endpoint& listen_on, bool once);
+  TcpSource(const Endpoint& listen_on, bool once, const TcpParams& params = {});
   ~TcpSource() override;
   ReadStatus read(std::vector<uint8_t>& out, int timeout_ms, int64_t& rx_ns) override;
   std::string describe() const override;
   int port() const { return port_; }
-  int connections() const { return connections_; }
+  const SessionClock& clock() const { return clock_; }
+  int connections() const { return connections_; }  // accepted in all
+  int clients() const { return static_cast<int>(clients_.size()); }  // connected now
+  uint64_t refused() const { return refused_; }        // closed at once: max_clients reached
+  uint64_t idle_dropped() const { return idle_dropped_; }
 
  private:
-  int listen_fd_ = -1, client_fd_ = -1;
+  struct Client {
+    int fd = -1;
+    int64_t last_ns = 0;  // connected or last bytes [ns, session clock]
+    bool sent = false;
+  };
+  struct Chunk {
+    std::vector<uint8_t> bytes;
+    int64_t rx_ns = 0;
+  };
+  // One poll over the listening socket and every client, waiting at most timeout_ms: takes what
+  // each client has, accepts, drops the idle.
+  void sweep(int timeout_ms);
+  void drop(std::size_t i);
+
+  int listen_fd_ = -1;
   std::string host_;
   int port_ = 0;
   bool once_;
+  TcpParams params_;
+  std::vector<Client> clients_;
+  std::deque<Chunk> ready_;  // taken from the kernel, not yet handed out
+  bool sender_left_ = false;
   int connections_ = 0;
+  uint64_t refused_ = 0, idle_dropped_ = 0;
   SessionClock clock_;
 };
 

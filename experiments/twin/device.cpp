@@ -162,7 +162,7 @@ DeviceResult run_device(const Scenario& sc, const RunConfig& rc, FrameSink& sink
   firmware::host::SimulatedSystem system(rc.system);
   std::optional<sim::TruthCsvWriter> truth_csv;
   if (!opt.out_dir.empty()) {
-    std::filesystem::create_directories(opt.out_dir);
+    sim::io::prepare_output_dir(opt.out_dir);
     truth_csv.emplace(opt.out_dir + "/truth.csv", gen.joint_names());
   }
   DeviceResult r;

@@ -1,6 +1,9 @@
 #include "experiments/twin/live_feed.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <utility>
 
@@ -8,6 +11,12 @@ namespace armtwin::experiments::twin {
 
 namespace {
 constexpr double kRadToDeg = 57.29577951308232;
+
+int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
 
 // z-y-x (roll, pitch, yaw) of a w-x-y-z quaternion [deg].
 void rpy_deg(const float* q, float* out) {
@@ -42,6 +51,88 @@ LivePoint to_live_point(const TwinSample& s, int64_t t0_device_us) {
   return p;
 }
 
+uint64_t DeliveryReport::expected() const {
+  if (expected_frames) return *expected_frames;
+  return received == 0 ? 0 : last_seq + 1;
+}
+
+uint64_t DeliveryReport::missing() const {
+  const uint64_t e = expected();
+  return e > received ? e - received : 0;
+}
+
+void DeliveryTally::add(uint16_t seq, int64_t t_device_us) {
+  const double period_us = params_.frame_period_s * 1e6;
+  if (!have_) {
+    have_ = true;
+    r_.first_seq = r_.last_seq = seq;
+    r_.first_t_device_us = t_device_us;
+    r_.received = 1;
+    // Frames the device can have sent before this one by its clock (one per period from
+    // power-up): room for first_seq + 65536 leaves the number of sequence wraps open.
+    const double sendable_before =
+        std::floor(static_cast<double>(std::max<int64_t>(t_device_us, 0)) / period_us);
+    r_.before_first_exact = static_cast<double>(seq) + 65536.0 > sendable_before;
+    last_seq16_ = seq;
+    last_t_us_ = t_device_us;
+    return;
+  }
+  const auto step16 = static_cast<uint16_t>(seq - last_seq16_);
+  const int64_t dt_us = t_device_us - last_t_us_;
+  uint64_t step = step16;
+  // An outage longer than half the sequence range: the device clock says how many wraps.
+  const double by_clock = static_cast<double>(dt_us) / period_us;
+  if (by_clock > 32768.0) {
+    const double wraps = std::round((by_clock - static_cast<double>(step16)) / 65536.0);
+    step += static_cast<uint64_t>(std::max(wraps, 0.0)) * 65536;
+  } else if (step16 >= 32768) {
+    step = 0;
+  }
+  if (step == 0) {
+    ++r_.out_of_order;  // a repeat or a step back: the newest forward one stays the reference
+    return;
+  }
+  r_.last_seq += step;
+  ++r_.received;
+  last_seq16_ = seq;
+  last_t_us_ = t_device_us;
+}
+
+DeliveryReport DeliveryTally::report() const {
+  DeliveryReport d = r_;
+  if (d.received == 0) {
+    d.first_seq = d.last_seq = 0;
+    d.missing_before_first = 0;
+  } else {
+    d.missing_before_first = d.first_seq;
+    d.missing_inside = d.last_seq - d.first_seq + 1 - d.received;
+  }
+  if (params_.expected_frames > 0) {
+    d.expected_frames = params_.expected_frames;
+    const uint64_t through_last = d.received == 0 ? 0 : d.last_seq + 1;
+    d.missing_after_last =
+        params_.expected_frames > through_last ? params_.expected_frames - through_last : 0;
+  }
+  return d;
+}
+
+nlohmann::json delivery_json(const DeliveryReport& d) {
+  using nlohmann::json;
+  const auto opt = [](const std::optional<uint64_t>& v) { return v ? json(*v) : json(nullptr); };
+  return json{{"received", d.received},
+              {"expected", d.expected()},
+              {"missing", d.missing()},
+              {"missing_before_first", d.missing_before_first},
+              {"before_first_exact", d.before_first_exact},
+              {"missing_inside", d.missing_inside},
+              {"missing_after_last", opt(d.missing_after_last)},
+              {"expected_frames", opt(d.expected_frames)},
+              {"kernel_drops", opt(d.kernel_drops)},
+              {"out_of_order", d.out_of_order},
+              {"first_seq", d.first_seq},
+              {"last_seq", d.last_seq}};
+}
+
 LiveFeed::LiveFeed(std::size_t capacity) : ring_(std::max<std::size_t>(capacity, 1)) {}
 
 void LiveFeed::publish(const TwinSample& s) {
@@ -53,6 +144,8 @@ void LiveFeed::publish(const TwinSample& s) {
   const LivePoint p = to_live_point(s, t0_us_);
   ring_[published_ % ring_.size()] = p;
   ++published_;
+  last_publish_ns_ = steady_ns();
+  delivery_.add(s.seq, s.t_device_us);
   // Rate over the last second of device time still held in the ring: the window's first point
   // only moves forward, so this is O(1) per frame on average.
   const uint64_t oldest = published_ - std::min<uint64_t>(published_, ring_.size());
@@ -77,6 +170,16 @@ void LiveFeed::set_source(const std::string& source) {
 void LiveFeed::set_running(bool running) {
   std::lock_guard<std::mutex> lock(mu_);
   status_.running = running;
+}
+
+void LiveFeed::set_expected_frames(uint64_t n) {
+  std::lock_guard<std::mutex> lock(mu_);
+  delivery_.set_expected_frames(n);
+}
+
+void LiveFeed::set_kernel_drops(std::optional<uint64_t> drops) {
+  std::lock_guard<std::mutex> lock(mu_);
+  status_.delivery.kernel_drops = drops;
 }
 
 void LiveFeed::publish_image(std::shared_ptr<const std::vector<uint8_t>> png,
@@ -120,7 +223,15 @@ LiveImage LiveFeed::image() const {
 
 LiveStatus LiveFeed::status() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return status_;
+  LiveStatus s = status_;
+  const std::optional<uint64_t> kernel_drops = status_.delivery.kernel_drops;
+  s.delivery = delivery_.report();
+  s.delivery.kernel_drops = kernel_drops;
+  if (published_ > 0) {
+    s.frame_age_s = static_cast<double>(steady_ns() - last_publish_ns_) * 1e-9;
+    if (*s.frame_age_s > 1.0) s.rate_hz = 0.0;
+  }
+  return s;
 }
 
 }  // namespace armtwin::experiments::twin

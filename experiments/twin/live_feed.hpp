@@ -7,9 +7,12 @@
 
 #include "experiments/twin/ingest.hpp"
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,6 +33,55 @@ struct LivePoint {
 
 LivePoint to_live_point(const TwinSample& s, int64_t t0_device_us);
 
+// Frames the device sent against frames accepted, from the frames' own sequence numbers (16-bit,
+// +1 per frame, 0 for the device's first host frame after power-up) and device clock. A loss
+// after the last frame received leaves no trace in the frames: it is known only against a count
+// of frames sent given from elsewhere (expected_frames), and at the host through the kernel's
+// drop counter (UdpSource::kernel_drops).
+struct DeliveryParams {
+  double frame_period_s = 2e-3;  // the device's host-frame period [s]
+  uint64_t expected_frames = 0;  // frames the device sent in all, when known; 0: unknown
+};
+
+struct DeliveryReport {
+  uint64_t received = 0;      // frames whose sequence moved forward (the first included)
+  uint64_t out_of_order = 0;  // accepted frames whose sequence repeated or went back (not counted)
+  uint64_t first_seq = 0;     // sequence of the first frame received, as sent (16 bits)
+  uint64_t last_seq = 0;      // of the last, unwrapped from first_seq (may exceed 65535)
+  int64_t first_t_device_us = 0;
+  // The device numbers its first frame 0, so first_seq frames came before the first received;
+  // exact unless the device clock at the first frame leaves room for 65,536 more (a wrap).
+  uint64_t missing_before_first = 0;
+  bool before_first_exact = true;
+  uint64_t missing_inside = 0;                  // holes between the first and the last received
+  std::optional<uint64_t> missing_after_last;   // expected_frames - (last_seq + 1); empty: unknown
+  std::optional<uint64_t> expected_frames;      // as given
+  std::optional<uint64_t> kernel_drops;         // datagrams the host's kernel dropped (UDP)
+  // Frames sent up to the last one received (last_seq + 1), or expected_frames when given.
+  uint64_t expected() const;
+  // expected() - received.
+  uint64_t missing() const;
+};
+
+class DeliveryTally {
+ public:
+  explicit DeliveryTally(const DeliveryParams& params = {}) : params_(params) {}
+  // One accepted frame: its sequence number and unwrapped device time [us].
+  void add(uint16_t seq, int64_t t_device_us);
+  DeliveryReport report() const;
+  void set_expected_frames(uint64_t n) { params_.expected_frames = n; }
+
+ private:
+  DeliveryParams params_;
+  bool have_ = false;
+  uint16_t last_seq16_ = 0;
+  int64_t last_t_us_ = 0;
+  DeliveryReport r_;
+};
+
+// delivery in stats.json and /api/status (keys: docs/twin.md).
+nlohmann::json delivery_json(const DeliveryReport& d);
+
 struct LiveImage {
   uint64_t id = 0;            // 1, 2, ... (0: none yet)
   uint64_t sample_index = 0;  // the frame it shows
@@ -42,6 +94,10 @@ struct LiveStatus {
   double rate_hz = 0.0;  // accepted frames per second over the last second of device time
   bool running = true;   // false once the source has ended
   uint64_t images = 0;   // images published
+  // Wall time since the last frame was published [s]; empty before the first. The rate is 0
+  // once this passes 1 s: no frame came in the last second.
+  std::optional<double> frame_age_s;
+  DeliveryReport delivery;
 };
 
 class LiveFeed {
@@ -53,6 +109,8 @@ class LiveFeed {
   void set_counters(const IngestCounters& c);
   void set_source(const std::string& source);
   void set_running(bool running);
+  void set_expected_frames(uint64_t n);
+  void set_kernel_drops(std::optional<uint64_t> drops);
   // Mirror side.
   void publish_image(std::shared_ptr<const std::vector<uint8_t>> png, uint64_t sample_index);
 
@@ -73,6 +131,8 @@ class LiveFeed {
   uint64_t rate_first_ = 0;  // first point of the rate's one-second window
   bool have_t0_ = false;
   int64_t t0_us_ = 0;
+  int64_t last_publish_ns_ = 0;  // steady clock
+  DeliveryTally delivery_;
   LiveStatus status_;
   LiveImage image_;
 };

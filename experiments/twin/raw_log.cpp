@@ -118,6 +118,11 @@ bool RawLogReader::next(RawChunk& out) {
                              ": chunk length " + std::to_string(n) + " outside 1.." +
                              std::to_string(kRawMaxChunkBytes));
   out.rx_ns = get_i64(h);
+  // Receive times count from the session's start; a negative one would overflow the replay's and
+  // the recording's time differences.
+  if (out.rx_ns < 0)
+    throw std::runtime_error(path_ + ": byte offset " + std::to_string(offset_) +
+                             ": receive time " + std::to_string(out.rx_ns) + " ns is negative");
   out.bytes.resize(n);
   if (std::fread(out.bytes.data(), 1, n, file_) != n) {
     truncated_ = true;

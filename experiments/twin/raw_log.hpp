@@ -48,8 +48,9 @@ struct RawChunk {
 };
 
 // Reads chunks one at a time. A file cut short after a chunk header (a killed session's .part)
-// ends cleanly at the last complete chunk and sets truncated(); anything else malformed throws
-// std::runtime_error naming the file and byte offset.
+// ends cleanly at the last complete chunk and sets truncated(); anything else malformed (a chunk
+// length outside 1..kRawMaxChunkBytes, a negative receive time) throws std::runtime_error naming
+// the file and byte offset.
 class RawLogReader {
  public:
   explicit RawLogReader(const std::string& path);

@@ -22,6 +22,7 @@ add_custom_command(
 add_library(armtwin_experiments_twin_web web_view.cpp ${ARMTWIN_WEB_PAGE_CPP})
 add_library(armtwin::experiments_twin_web ALIAS armtwin_experiments_twin_web)
 # httplib stays PRIVATE: web_view.hpp does not include it, so users need none of its flags.
+# experiments_twin for the session's node_status_json: /api/status carries what stats.json does.
 target_link_libraries(armtwin_experiments_twin_web
   PUBLIC armtwin::experiments_twin_ingest
-  PRIVATE armtwin::httplib nlohmann_json::nlohmann_json)
+  PRIVATE armtwin::experiments_twin armtwin::httplib nlohmann_json::nlohmann_json)

@@ -1,7 +1,14 @@
 #include "experiments/twin/web/web_view.hpp"
 
+#include "experiments/twin/session.hpp"
+
+#include <dirent.h>
+#include <fcntl.h>
 #include <httplib.h>
+#include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -10,7 +17,13 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstdlib>
 #include <cstring>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -88,6 +101,10 @@ json counters_json(const IngestCounters& c) {
                 {"out_of_order", c.link.out_of_order}}}};
 }
 
+json server_json(const WebViewCounters& c) {
+  return json{{"connections", c.accepted}, {"refused", c.refused}, {"timed_out", c.timed_out}};
+}
+
 // Column arrays, one entry per point; point k has index first + k (the feed's indices are
 // consecutive). Angles [deg], t [s] since the session's first frame.
 json points_json(const std::vector<LivePoint>& points) {
@@ -125,6 +142,210 @@ json points_json(const std::vector<LivePoint>& points) {
   return out;
 }
 
+int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// Keeps every connection's time to a whole request bounded, and their number. httplib 0.11
+// reads a request on a worker with a time-out per read only, so a header sent a line at a time
+// holds the worker for ever; and it hands the accepted socket only to a private function. So
+// the guard finds each new connection's socket itself, when the listening thread queues it (the
+// one socket on the server's port it has not seen), keeps a duplicate of it (the socket then
+// lives, and its descriptor number means it, until the guard lets go), and a watchdog thread
+// shuts down the sockets of connections whose request is late: the worker's read returns and
+// it closes the connection.
+class ConnectionGuard {
+ public:
+  enum class Phase { kQueued, kReading, kHandling };
+  struct Conn {
+    int watch_fd = -1;
+    uint64_t inode = 0;
+    Phase phase = Phase::kQueued;
+    int64_t request_since_ns = 0;  // accepted, or the previous answer sent
+    int64_t worker_since_ns = 0;   // a worker took it, or the previous answer sent
+    bool cut = false;
+  };
+  using ConnPtr = std::shared_ptr<Conn>;
+
+  explicit ConnectionGuard(const WebViewParams& p) : params_(p) {}
+  ~ConnectionGuard() { stop_watchdog(); }
+
+  void set_port(int port) { port_ = port; }
+  void start_watchdog() { watchdog_ = std::thread([this] { watch(); }); }
+  void stop_watchdog() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    if (watchdog_.joinable()) watchdog_.join();
+  }
+  // From now on every connection not being answered is closed at once (the server is stopping).
+  void close_all_waiting() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stopping_ = true;
+    }
+    cv_.notify_all();
+  }
+
+  // On the listening thread, right after an accept: the new connection (null if not found),
+  // and whether it is one too many.
+  ConnPtr admit(bool& refuse) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++counters_.accepted;
+    refuse = false;
+    auto c = find_new_socket();
+    if (!c) return c;
+    refuse = static_cast<int>(conns_.size()) >= std::max(1, params_.max_connections);
+    c->request_since_ns = c->worker_since_ns = steady_ns();
+    conns_.push_back(c);
+    if (refuse) ++counters_.refused;
+    return c;
+  }
+  // Answers 503 and closes the connection's socket for reading and writing (its worker function
+  // then finds it at an end at once).
+  static void refuse(const Conn& c) {
+    static const std::string body =
+        "{\"error\":\"too many connections to the live view; try again\"}";
+    const std::string res = "HTTP/1.1 503 Service Unavailable\r\nContent-Type: application/json\r\n"
+                            "Retry-After: 1\r\nConnection: close\r\nContent-Length: " +
+                            std::to_string(body.size()) + "\r\n\r\n" + body;
+    (void)::send(c.watch_fd, res.data(), res.size(), MSG_DONTWAIT | MSG_NOSIGNAL);
+    // What the client sent is read first: closing over unread bytes would reset the connection
+    // and could take the 503 with it.
+    char sink[4096];
+    while (::recv(c.watch_fd, sink, sizeof sink, MSG_DONTWAIT) > 0) {
+    }
+    ::shutdown(c.watch_fd, SHUT_RDWR);
+  }
+  void set_phase(const ConnPtr& c, Phase phase) {
+    if (!c) return;
+    std::lock_guard<std::mutex> lock(mu_);
+    const int64_t now = steady_ns();
+    if (phase == Phase::kReading) {
+      // A worker took it (the request clock keeps running from the accept), or an answer went.
+      c->worker_since_ns = now;
+      if (c->phase == Phase::kHandling) c->request_since_ns = now;
+    }
+    c->phase = phase;
+  }
+  void release(const ConnPtr& c) {
+    if (!c) return;
+    std::lock_guard<std::mutex> lock(mu_);
+    conns_.remove(c);
+    ::close(c->watch_fd);
+  }
+  WebViewCounters counters() const {
+    std::lock_guard<std::mutex> lock(mu_);
+    return counters_;
+  }
+
+ private:
+  // The socket on port_ that is connected (not listening) and not one the guard holds.
+  ConnPtr find_new_socket() {
+    if (port_ <= 0) return nullptr;
+    std::set<uint64_t> known;
+    for (const ConnPtr& c : conns_) known.insert(c->inode);
+    DIR* d = ::opendir("/proc/self/fd");
+    if (!d) return nullptr;
+    ConnPtr found;
+    while (dirent* e = ::readdir(d)) {
+      char* end = nullptr;
+      const long fd = std::strtol(e->d_name, &end, 10);
+      if (end == e->d_name || *end != '\0' || fd == ::dirfd(d)) continue;
+      struct stat st {};
+      if (::fstat(static_cast<int>(fd), &st) != 0 || !S_ISSOCK(st.st_mode)) continue;
+      if (known.count(st.st_ino) != 0) continue;
+      sockaddr_storage a{};
+      socklen_t len = sizeof a;
+      if (::getsockname(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&a), &len) != 0) continue;
+      int local_port = -1;
+      if (a.ss_family == AF_INET) local_port = ntohs(reinterpret_cast<sockaddr_in*>(&a)->sin_port);
+      if (a.ss_family == AF_INET6) local_port = ntohs(reinterpret_cast<sockaddr_in6*>(&a)->sin6_port);
+      if (local_port != port_) continue;
+      int listening = 1;
+      len = sizeof listening;
+      if (::getsockopt(static_cast<int>(fd), SOL_SOCKET, SO_ACCEPTCONN, &listening, &len) != 0 ||
+          listening != 0)
+        continue;
+      const int watch = ::fcntl(static_cast<int>(fd), F_DUPFD_CLOEXEC, 0);
+      if (watch < 0) break;
+      found = std::make_shared<Conn>();
+      found->watch_fd = watch;
+      found->inode = st.st_ino;
+      break;
+    }
+    ::closedir(d);
+    return found;
+  }
+
+  void watch() {
+    std::unique_lock<std::mutex> lock(mu_);
+    while (!quit_) {
+      const int64_t now = steady_ns();
+      bool queued = false;
+      for (const ConnPtr& c : conns_) queued = queued || (c->phase == Phase::kQueued && !c->cut);
+      const int64_t request_ns = int64_t{params_.request_timeout_ms} * 1'000'000;
+      const int64_t busy_ns = int64_t{params_.busy_request_timeout_ms} * 1'000'000;
+      for (const ConnPtr& c : conns_) {
+        if (c->cut || c->phase == Phase::kHandling) continue;
+        const bool late = stopping_ || now - c->request_since_ns > request_ns ||
+                          (queued && c->phase == Phase::kReading &&
+                           now - c->worker_since_ns > busy_ns);
+        if (!late) continue;
+        ::shutdown(c->watch_fd, SHUT_RDWR);
+        c->cut = true;
+        ++counters_.timed_out;
+      }
+      cv_.wait_for(lock, std::chrono::milliseconds(20));
+    }
+  }
+
+  const WebViewParams& params_;
+  int port_ = 0;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  std::list<ConnPtr> conns_;
+  WebViewCounters counters_;
+  bool quit_ = false, stopping_ = false;
+  std::thread watchdog_;
+};
+
+// The connection the current worker serves (the route handlers mark its phases).
+thread_local ConnectionGuard::ConnPtr tl_conn;
+
+// httplib's thread pool, with every connection registered in the guard and refused ones closed
+// on the listening thread, never queued.
+class GuardedPool final : public httplib::TaskQueue {
+ public:
+  GuardedPool(ConnectionGuard& guard, int threads) : guard_(guard), pool_(threads) {}
+  void enqueue(std::function<void()> fn) override {
+    bool refuse = false;
+    ConnectionGuard::ConnPtr c = guard_.admit(refuse);
+    if (refuse) {
+      ConnectionGuard::refuse(*c);
+      fn();  // finds the socket closed: returns at once, closing it
+      guard_.release(c);
+      return;
+    }
+    pool_.enqueue([this, c, fn = std::move(fn)] {
+      guard_.set_phase(c, ConnectionGuard::Phase::kReading);
+      tl_conn = c;
+      fn();
+      tl_conn = nullptr;
+      guard_.release(c);
+    });
+  }
+  void shutdown() override { pool_.shutdown(); }
+
+ private:
+  ConnectionGuard& guard_;
+  httplib::ThreadPool pool_;
+};
+
 std::string host_port(const std::string& host, int port) {
   const bool v6 = host.find(':') != std::string::npos;
   return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
@@ -133,7 +354,7 @@ std::string host_port(const std::string& host, int port) {
 
 struct WebView::Impl {
   Impl(const LiveFeed& f, WebViewParams p)
-      : feed(f), params(std::move(p)), page(page_with_title(params.title)) {}
+      : feed(f), params(std::move(p)), page(page_with_title(params.title)), guard(params) {}
 
   void add_routes();
   void points(const httplib::Request& req, httplib::Response& res) const;
@@ -141,6 +362,7 @@ struct WebView::Impl {
   const LiveFeed& feed;
   const WebViewParams params;
   const std::string page;
+  ConnectionGuard guard;
   httplib::Server server;
   std::thread thread;
   std::atomic<bool> listen_returned{false};
@@ -171,7 +393,13 @@ void WebView::Impl::add_routes() {
                         {"latest_t_s", have_latest ? json(rounded(latest.t_s, 1e6)) : json(nullptr)},
                         {"capacity", feed.capacity()},
                         {"max_points_per_response", kMaxPointsPerResponse},
-                        {"counters", counters_json(s.counters)}});
+                        {"frame_age_s", s.frame_age_s ? json(rounded(*s.frame_age_s, 1e3))
+                                                      : json(nullptr)},
+                        {"counters", counters_json(s.counters)},
+                        {"delivery", delivery_json(s.delivery)},
+                        {"node_status", s.counters.accepted > 0 ? node_status_json(s.counters)
+                                                                 : json(nullptr)},  // stats.json's
+                        {"server", server_json(guard.counters())}});
   });
 
   server.Get("/api/points", [this](const httplib::Request& req, httplib::Response& res) {
@@ -244,7 +472,16 @@ WebView::WebView(const LiveFeed& feed, WebViewParams params)
     : impl_(std::make_unique<Impl>(feed, std::move(params))) {
   Impl& m = *impl_;
   const int threads = std::max(1, m.params.threads);
-  m.server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  m.server.new_task_queue = [&m, threads] { return new GuardedPool(m.guard, threads); };
+  // A whole request has arrived: the connection is being answered, not waited for.
+  m.server.set_pre_routing_handler([&m](const httplib::Request&, httplib::Response&) {
+    m.guard.set_phase(tl_conn, ConnectionGuard::Phase::kHandling);
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  // The answer went out: the connection waits for its next request (keep-alive).
+  m.server.set_logger([&m](const httplib::Request&, const httplib::Response&) {
+    m.guard.set_phase(tl_conn, ConnectionGuard::Phase::kReading);
+  });
   m.server.set_write_timeout(std::max(1, m.params.write_timeout_s), 0);
   m.server.set_read_timeout(5, 0);
   // The page polls over one connection; an idle one frees its worker after 2 s.
@@ -282,6 +519,8 @@ void WebView::start() {
   }
   m.port = bound;
   m.started = true;
+  m.guard.set_port(bound);
+  m.guard.start_watchdog();
   m.thread = std::thread([&m] {
     m.server.listen_after_bind();
     m.listen_returned = true;
@@ -292,6 +531,7 @@ void WebView::start() {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   if (!m.server.is_running() && m.listen_returned) {
     m.thread.join();
+    m.guard.stop_watchdog();
     throw std::runtime_error("web view: the server on " + where + " stopped at once");
   }
 }
@@ -299,9 +539,13 @@ void WebView::start() {
 void WebView::stop() {
   Impl& m = *impl_;
   if (!m.thread.joinable()) return;
+  m.guard.close_all_waiting();  // a slow client must not hold up the workers' join
   m.server.stop();
   m.thread.join();
+  m.guard.stop_watchdog();
 }
+
+WebViewCounters WebView::counters() const { return impl_->guard.counters(); }
 
 bool WebView::running() const { return impl_->thread.joinable() && impl_->server.is_running(); }
 

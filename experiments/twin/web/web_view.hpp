@@ -6,7 +6,11 @@
 // kMaxPointsPerResponse points (or the status, or a shared_ptr to the PNG), and formats and sends
 // the response after the lock is released. The receiver's publish() therefore waits at most for
 // one bounded copy, however slow or numerous the viewers; a viewer that stops reading stalls only
-// the httplib worker thread sending to it, until the write time-out frees it.
+// the httplib worker thread sending to it, until the write time-out frees it. A client that
+// connects and sends its request slowly or not at all is closed when request_timeout_ms have
+// passed without a whole request (sooner while others wait for a worker), and connections beyond
+// max_connections are answered 503 at once, so a fresh viewer is served under slow and many
+// clients.
 #pragma once
 
 #include "experiments/twin/live_feed.hpp"
@@ -21,8 +25,22 @@ struct WebViewParams {
   std::string host = "127.0.0.1";  // listen address; another one only when asked
   int port = 9760;                 // TCP port (0: any free port, see WebView::port())
   std::string title = "armtwin live";  // shown in the page's title and heading
-  int threads = 4;                 // worker threads serving requests [-]
+  int threads = 8;                 // worker threads serving requests [-]
   int write_timeout_s = 5;         // a viewer that stops reading is dropped after this [s]
+  int max_connections = 32;        // connections held at once (waiting or served); more get a 503
+  // A request must have arrived whole this long after its connection was accepted, or after the
+  // previous answer on it (keep-alive), or the connection is closed: a client sending its
+  // header slowly (a slow-loris) holds a worker no longer than this [ms].
+  int request_timeout_ms = 2000;
+  // The same while connections wait for a worker, counted from when a worker took the connection
+  // or answered on it: under load, idle and slow connections give way to the waiting ones [ms].
+  int busy_request_timeout_ms = 250;
+};
+
+struct WebViewCounters {
+  uint64_t accepted = 0;   // connections seen
+  uint64_t refused = 0;    // answered 503 and closed: max_connections were held
+  uint64_t timed_out = 0;  // closed because no whole request came in time
 };
 
 class WebView {
@@ -43,6 +61,7 @@ class WebView {
   void stop();
 
   bool running() const;
+  WebViewCounters counters() const;
   int port() const;         // the bound port once started (the one chosen when params.port = 0)
   std::string url() const;  // "http://127.0.0.1:9760/"
 

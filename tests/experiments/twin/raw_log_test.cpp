@@ -19,7 +19,7 @@ TEST(RawLog, GivenChunksWritten_WhenReadBack_ThenTheSameBytesAndTimesComeOut) {
   {
     RawLogWriter w(path);
     w.append(a.data(), a.size(), 1000);
-    w.append(b.data(), b.size(), -5);  // times are stored as they are
+    w.append(b.data(), b.size(), 5);  // times are stored as they are, even going backwards
     // THEN until close only the .part file exists
     EXPECT_TRUE(std::filesystem::exists(path + ".part"));
     EXPECT_FALSE(std::filesystem::exists(path));
@@ -33,7 +33,7 @@ TEST(RawLog, GivenChunksWritten_WhenReadBack_ThenTheSameBytesAndTimesComeOut) {
   EXPECT_EQ(c.rx_ns, 1000);
   EXPECT_EQ(c.bytes, a);
   ASSERT_TRUE(r.next(c));
-  EXPECT_EQ(c.rx_ns, -5);
+  EXPECT_EQ(c.rx_ns, 5);
   EXPECT_EQ(c.bytes, b);
   EXPECT_FALSE(r.next(c));
   EXPECT_FALSE(r.truncated());

@@ -2,6 +2,7 @@
 // checked through the DOM it dumps (the page keeps its state in data-* attributes and ids) and a
 // screenshot. Chromium missing is a failure, not a skip: .ci/install installs it.
 #include "experiments/twin/web/web_view.hpp"
+#include "firmware/node/health.hpp"
 #include "sim/render/image.hpp"
 #include "web_test_util.hpp"
 
@@ -265,6 +266,49 @@ TEST_F(WebBrowser, GivenALiveFeed_WhenThePageIsScreenshot_ThenThePlotsAndTheArmA
     }
   EXPECT_GT(line, 1000) << "no plot line drawn; see " << shot;
   EXPECT_GT(bar, 500) << "arm image not shown; see " << shot;
+}
+
+TEST(WebBrowserStale, GivenAStreamThatStopped_WhenThePageRuns_ThenItSaysForHowLongAndShowsTheCountersAndNodeStatus) {
+  ASSERT_TRUE(fs::exists(chromium_binary())) << chromium_binary() << " not found";
+  const fs::path dir = test_dir();
+  // GIVEN a feed whose stream stopped: 500 frames, the final counters, the master reporting its
+  // magnetometer absent (running 6-axis), and then nothing for 2.5 s
+  LiveFeed feed(1000);
+  feed.set_source("synthetic://stopped");
+  for (uint64_t i = 0; i < 500; ++i) feed.publish(synthetic_sample(i, kElbowDeg));
+  IngestCounters c;
+  c.link.frames = 500;
+  c.accepted = 500;
+  c.bytes = 500 * 110;
+  namespace node = firmware::node;
+  c.node[0].status = node::health_mask(node::HealthBit::kMagAbsent) |
+                     node::health_mask(node::HealthBit::kFallback6Axis);
+  feed.set_counters(c);
+  WebViewParams p;
+  p.port = 0;
+  WebView view(feed, p);
+  view.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  // WHEN Chromium loads the page
+  const BrowserRun r = chromium(dir, view.url(), "--dump-dom");
+  ASSERT_EQ(r.exit_code, 0) << "chromium failed; its log:\n" << log_tail(dir);
+  const std::string& dom = r.out;
+  std::ofstream(dir / "dom.html") << dom;
+  SCOPED_TRACE("DOM in " + (dir / "dom.html").string());
+  // THEN it says for how long no data came (at least the 2.5 s waited), counting on its own
+  std::smatch m;
+  const std::string state = text_of(dom, "state");
+  ASSERT_TRUE(std::regex_match(state, m, std::regex("no data for ([0-9]+) s"))) << state;
+  EXPECT_GE(std::stoi(m[1].str()), 2);
+  EXPECT_GE(to_int(body_attr(dom, "data-status-polls")), 2);
+  // and the final counters, and each node's status word with its bits by name
+  EXPECT_EQ(text_of(dom, "frames"), "500");
+  EXPECT_EQ(text_of(dom, "delivery"), "500 / 500");
+  EXPECT_NE(body_attr(dom, "data-nodes").find("forearm"), std::string::npos);
+  EXPECT_NE(dom.find("mag_absent, fallback_6axis"), std::string::npos);
+  EXPECT_EQ(body_attr(dom, "data-errors"), "0") << "page error: " << text_of(dom, "error");
+  view.stop();
+  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
 }  // namespace

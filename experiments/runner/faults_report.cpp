@@ -30,6 +30,7 @@ constexpr HealthField kHealthFields[] = {
     {"gyro_saturated_samples", &fn::HealthCounters::gyro_saturated_samples},
     {"acc_gated_samples", &fn::HealthCounters::acc_gated_samples},
     {"held_ticks", &fn::HealthCounters::held_ticks},
+    {"filter_reseeds", &fn::HealthCounters::filter_reseeds},
     {"mag_bus_errors", &fn::HealthCounters::mag_bus_errors},
     {"mag_timeouts", &fn::HealthCounters::mag_timeouts},
     {"mag_data_errors", &fn::HealthCounters::mag_data_errors},

@@ -354,8 +354,9 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
       const auto& truth = s.node[static_cast<size_t>(n)];
       // The tick calibration ends on runs no fusion update (its outputs are still the defaults):
       // a node counts from its first update on.
-      // A held estimate (no usable IMU sample this tick) is what the node shows, so it is scored.
-      if (core.phase() != firmware::node::NodePhase::kRunning || !(o.updated || o.valid)) {
+      // Scored: every tick with a valid estimate, a held one (no usable IMU sample this tick)
+      // included, as that is what the node shows; a filter not yet started has none.
+      if (core.phase() != firmware::node::NodePhase::kRunning || !o.valid) {
         all_running = false;
         continue;
       }

@@ -182,6 +182,10 @@ struct HealthParams {
   uint32_t mag_reinit_every_ticks = 1000;
   // Master: no slave Euler frame for this long means the link is lost [us].
   uint32_t slave_lost_us = 20000;
+  // After the estimate was held this long, it is stale (the body kept moving): the filter
+  // restarts from the next accelerometer and magnetometer samples instead of converging from it
+  // at the correction gain's pace (0: never) [ticks].
+  uint32_t reseed_after_hold_ticks = 100;
 };
 
 // One bit's history. Ticks are the node's 1 kHz tick numbers (0 before the loop runs).
@@ -215,6 +219,7 @@ struct HealthCounters {
   uint32_t link_lost_frames = 0;  // master: sequence gaps on the slave link
   uint32_t slave_resets = 0;      // master: slave restarts seen
   uint32_t nonfinite_trips = 0;   // fusion guard resets
+  uint32_t filter_reseeds = 0;    // filter restarts after a long hold (a stale estimate)
 };
 
 // Sum of the fault counters, saturated to 16 bits: the compact count the frames carry.

@@ -39,6 +39,7 @@ Status NodeCore::power_up(uint32_t boots_before) {
   imu_lost_ = false;
   acc_gate_ = gyro_stuck_ = false;
   acc_same_ = gyro_same_ = mag_same_ = 0;
+  held_run_ticks_ = 0;
   first_tick_ = true;
   imu_ok_ = false;
   sample_ = NodeSample{};
@@ -283,7 +284,10 @@ void NodeCore::sample_mag(uint32_t tick, uint64_t t_us) {
 
 void NodeCore::update() {
   out_.updated = false;
-  if (!imu_ok_) return;  // no usable sample: the estimate is held
+  if (!imu_ok_) {  // no usable sample: the estimate is held
+    if (phase_ == NodePhase::kRunning) ++held_run_ticks_;
+    return;
+  }
   if (phase_ == NodePhase::kCalibrating) {
     for (int i = 0; i < 3; ++i) {
       sum_gyro_[i] += imu_raw_.raw[4 + i];
@@ -294,6 +298,16 @@ void NodeCore::update() {
     if (++calib_n_ >= params_.calibration_ticks) finish_calibration();
     return;
   }
+  const uint32_t reseed_after = params_.health.reseed_after_hold_ticks;
+  if (reseed_after > 0 && held_run_ticks_ >= reseed_after) {
+    fusion_.reset();
+    mahony_.reset();
+    madgwick_.reset();
+    vqf_.reset();
+    ++health_.counters().filter_reseeds;
+    raise(HealthBit::kHolding, HealthAction::kResetFilter);
+  }
+  held_run_ticks_ = 0;
   for (int i = 0; i < 3; ++i) {
     sample_.omega_S[i] = imu_raw_.omega_S[i] - gyro_bias_[i];
     sample_.f_S[i] = imu_raw_.f_S[i] - accel_offset_[i];

@@ -199,6 +199,7 @@ class NodeCore {
   uint64_t mag_last_us_ = 0;  // node time of the last usable magnetometer sample [us]
   uint32_t mag_next_reinit_tick_ = 0;
   drivers::Ak8975Counters mag_seen_{};  // the driver's counters at the last tick
+  uint32_t held_run_ticks_ = 0;         // running ticks held in a row (no usable IMU sample)
   uint32_t guard_seen_ = 0;             // the filter's guard resets at the last tick
 };
 

@@ -225,6 +225,36 @@ TEST(NodeFaults, GivenAnImuThatStopsAnsweringWhenRunThenItHoldsReinitialisesAndC
   EXPECT_GE(r.imu.resets, 2);  // power-up and the reinitialisation
 }
 
+TEST(NodeFaults, GivenALongHoldWhileTheBodyTiltedWhenTheImuAnswersThenTheFilterRestartsAtTheNewTilt) {
+  // GIVEN a level node running
+  RunningRig r;
+  r.run(500);
+  // WHEN the chip stops answering for 1 s, while the body rolls by 30 deg
+  r.imu.dead = true;
+  r.run(1000);
+  const double roll = 30.0 * kDeg;
+  r.imu_base[1] = static_cast<int16_t>(std::lround(4096 * std::sin(roll)));
+  r.imu_base[2] = static_cast<int16_t>(std::lround(4096 * std::cos(roll)));
+  r.imu.dead = false;
+  r.run(800);
+  // THEN the held estimate is dropped: the filter starts again from the accelerometer, so the
+  // roll is 30 deg at once (converging from 0 at the Mahony gain would take seconds)
+  EXPECT_EQ(r.counters().filter_reseeds, 1u);
+  EXPECT_EQ(r.action(HealthBit::kHolding), HealthAction::kResetFilter);
+  EXPECT_NEAR(r.core.output().rpy_mahony[0], roll, 0.5 * kDeg);
+  EXPECT_TRUE(r.core.output().valid);
+}
+
+TEST(NodeFaults, GivenAShortHoldWhenTheImuAnswersThenTheFilterRunsOnFromItsEstimate) {
+  // GIVEN a running node WHEN three failed bursts in a tick hold its estimate for one tick
+  RunningRig r;
+  r.imu.fail_bursts = 3;  // the read and both retries
+  r.run(10);
+  // THEN a hold shorter than reseed_after_hold_ticks does not restart the filter
+  EXPECT_EQ(r.counters().filter_reseeds, 0u);
+  EXPECT_GE(r.counters().held_ticks, 1u);
+}
+
 TEST(NodeFaults,
      GivenStuckRegistersWhenTheyRepeat50SamplesThenTheSampleIsIgnoredAndTheEstimateHeld) {
   RunningRig r;

@@ -123,17 +123,6 @@ RunConfig load_run_config(const Scenario& sc) {
     f->finish();
   }
   sys.node[1].firmware = fw;
-  // The stuck-reading tests rely on sensor noise: a chip simulated without it repeats its counts
-  // exactly at rest, which is what a stuck chip does, so they are off for such a node.
-  for (auto& node : sys.node) {
-    const auto noiseless = [](const sim::sensors::InertialErrorParams& p) {
-      return !p.enable.white_noise || !(p.noise_density > 0);
-    };
-    if (noiseless(node.imu.gyro) || noiseless(node.imu.accel))
-      node.firmware.health.imu_stuck_samples = 0;
-    if (!node.mag.enable.noise || !(node.mag.noise_sigma_uT > 0))
-      node.firmware.health.mag_stuck_samples = 0;
-  }
   (void)load_faults(sc, sys);  // [[faults]]
   // Before its first estimate a node waits out the ICM-20602's reset and wake-up and then
   // calibrates: a run that ends by then scores nothing.

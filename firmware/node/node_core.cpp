@@ -299,7 +299,9 @@ void NodeCore::update() {
     return;
   }
   const uint32_t reseed_after = params_.health.reseed_after_hold_ticks;
-  if (reseed_after > 0 && held_run_ticks_ >= reseed_after) {
+  // Only from a usable accelerometer sample: without one the restarted filter would have no
+  // estimate at all, and the held one is better than none.
+  if (reseed_after > 0 && held_run_ticks_ >= reseed_after && !acc_gate_) {
     fusion_.reset();
     mahony_.reset();
     madgwick_.reset();

@@ -128,11 +128,30 @@ void on_host_frame(const link::DecodedFrame& f, void* user) {
 }
 }  // namespace
 
+namespace {
+
+// The firmware's stuck-reading tests rely on sensor noise: a chip simulated without it repeats
+// its counts exactly at rest, which is what a stuck chip does, so they are off for such a chip.
+SimulatedSystemParams with_stuck_tests_for_chips(SimulatedSystemParams p) {
+  for (auto& node : p.node) {
+    const auto noiseless = [](const sim::sensors::InertialErrorParams& e) {
+      return !e.enable.white_noise || !(e.noise_density > 0);
+    };
+    if (noiseless(node.imu.gyro) || noiseless(node.imu.accel))
+      node.firmware.health.imu_stuck_samples = 0;
+    if (!node.mag.enable.noise || !(node.mag.noise_sigma_uT > 0))
+      node.firmware.health.mag_stuck_samples = 0;
+  }
+  return p;
+}
+
+}  // namespace
+
 SimulatedSystem::SimulatedSystem(const SimulatedSystemParams& params)
-    : params_(params), host_decoder_(&on_host_frame, &host_frames_) {
+    : params_(with_stuck_tests_for_chips(params)), host_decoder_(&on_host_frame, &host_frames_) {
   for (int i = 0; i < 2; ++i) {
-    rig_[i] =
-        std::make_unique<NodeRig>(params.node[i], sim::sensors::node_seed(params.seed, i), this, i);
+    rig_[i] = std::make_unique<NodeRig>(params_.node[i], sim::sensors::node_seed(params_.seed, i),
+                                        this, i);
     if (params.record) {
       rig_[i]->rec.resize(record::kFileHeaderBytes);
       record::write_file_header(rig_[i]->rec.data(), static_cast<uint8_t>(i));

@@ -11,3 +11,6 @@ armtwin_add_test(NAME experiments_broad_gates_test
   LIBS armtwin::experiments
   LABELS gates)
 target_compile_definitions(experiments_broad_gates_test PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
+# The reader under fuzzing (docs/fuzzing.md).
+add_subdirectory(fuzz)

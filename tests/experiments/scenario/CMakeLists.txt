@@ -10,3 +10,6 @@ armtwin_add_test(NAME experiments_scenario_fast_motion_test
 armtwin_add_test(NAME experiments_scenario_wear_test
   SOURCES wear_scenario_test.cpp
   LIBS armtwin::experiments)
+
+# The reader under fuzzing (docs/fuzzing.md).
+add_subdirectory(fuzz)

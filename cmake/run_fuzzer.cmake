@@ -1,11 +1,12 @@
-# Runs the twin's fuzz target for a bounded, deterministic run; fails if it finds anything.
+# Runs a fuzz target for a bounded, deterministic run; fails if it finds anything.
 #   cmake -DFUZZER=... -DCORPUS=... -DWORK=... -DRUNS=... -DMAX_LEN=... -P run_fuzzer.cmake
 # With -DPROBLEM=... (configure found no usable clang++/libFuzzer) it fails with that message.
 if(DEFINED PROBLEM)
-  message(FATAL_ERROR "twin_ingest_fuzz cannot run: ${PROBLEM}")
+  message(FATAL_ERROR "${NAME} cannot run: ${PROBLEM}")
 endif()
+get_filename_component(name "${FUZZER}" NAME)
 if(NOT EXISTS "${FUZZER}")
-  message(FATAL_ERROR "${FUZZER} is missing: cmake --build <build> --target twin_ingest_fuzzer")
+  message(FATAL_ERROR "${FUZZER} is missing: cmake --build <build> --target ${name}")
 endif()
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}/corpus" "${WORK}/artifacts")

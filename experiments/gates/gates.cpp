@@ -212,7 +212,10 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
     r.gate = g;
     r.value = j.at(ptr).get<double>();
     if (g.abs) r.value = std::abs(r.value);
-    r.passed = std::isfinite(r.value) && compare(r.value, g.comparison, g.threshold);
+    if (const auto f = j.find("failures"); f != j.end() && f->is_array() && !f->empty())
+      r.run_failure = f->front().get<std::string>();
+    r.passed = r.run_failure.empty() && std::isfinite(r.value) &&
+               compare(r.value, g.comparison, g.threshold);
     r.margin = g.comparison[0] == '<' ? g.threshold - r.value : r.value - g.threshold;
     out.push_back(r);
   }
@@ -241,6 +244,7 @@ std::string gates_table(const std::vector<GateResult>& results) {
     s += buf;
     if (!r.passed) {
       ++failed;
+      if (!r.run_failure.empty()) s += "       ^ the run failed: " + r.run_failure + "\n";
       if (!r.gate.why.empty()) s += "       ^ " + r.gate.why + "\n";
     }
   }

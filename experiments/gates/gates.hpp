@@ -51,6 +51,9 @@ struct GateResult {
   double value = 0.0;
   bool passed = false;
   double margin = 0.0;  // how far inside the threshold (negative: by how much it failed)
+  // Why the scenario's run failed (metrics.json "failures"), empty if it did not: such a gate
+  // fails whatever its value, since errors over no estimate read as perfect.
+  std::string run_failure;
 };
 
 struct GatesOptions {

@@ -121,6 +121,39 @@ TEST(GatesCli, GivenAPassingAndAFailingGateWhenRunThenExit1AndTheTableShowsBothW
   EXPECT_NEAR(results[1].margin, -rms / 2, 1e-6 * rms);  // rms/2 - rms
 }
 
+TEST(GatesCli, GivenAScenarioWhoseForearmHasNoImuWhenGatedThenTheGateFailsWithTheRunsReason) {
+  // GIVEN the short rest with the forearm's IMU absent: the forearm never gives an attitude, so
+  // its error statistics are over no sample (0, which a "< threshold" gate would pass)
+  const std::string sc = write("no_imu.toml", R"(
+[scenario]
+name = "rest_no_imu"
+seed = 3
+[truth]
+scene = "arm"
+[motion]
+kind = "rest"
+duration = "2.6 s"
+[scoring]
+window = ["1.3 s", "10 s"]
+[[faults]]
+node = "forearm"
+chip = "icm20602"
+kind = "absent"
+)");
+  const std::string p = write("no_imu_gates.toml", "[[gate]]\nscenario = \"" + sc +
+                                                       "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\n"
+                                                       "threshold = 5.0\n");
+  // WHEN the gates run
+  std::string out, err;
+  EXPECT_EQ(run_cli({"gates", p, "-q"}, &out, &err), 1);
+  // THEN the gate fails, naming the run's failure
+  EXPECT_THAT(out, HasSubstr("FAIL"));
+  EXPECT_THAT(out, HasSubstr("the run failed: the forearm node never produced an attitude"));
+  const auto results = run_gates(load_gates(p), GatesOptions{0, "", true});
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].passed);
+}
+
 TEST(GatesCli, GivenAMetricNotInMetricsJsonWhenRunThenExit2NamingFileLineAndKey) {
   const std::string sc = short_scenario();
   const std::string p =

@@ -623,6 +623,10 @@ SuiteResult run_suite(const SuiteOptions& opt) {
         out.on_tick = recorder->on_tick();
       }
       j.rec.result = run_scenario(sc, rc, out, truth);
+      // A failed run's statistics are over no estimate: no table may show them as a result.
+      if (j.rec.result.faults.failed())
+        throw std::runtime_error("the run failed: " + j.rec.result.faults.failures.front() +
+                                 " (" + out.dir + "/metrics.json)");
       if (sweep) {
         EkfSweepParams p = sweep_params;
         p.settle_band_rad = rc.settle_band_rad;

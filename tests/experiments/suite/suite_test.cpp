@@ -297,6 +297,33 @@ TEST(Suite, GivenAShortSuiteWhenRunThenEveryArtefactIsWrittenAndConsistent) {
   fs::remove_all(d);
 }
 
+TEST(Suite, GivenAnExperimentWhoseForearmHasNoImuWhenRunThenTheSuiteFailsNamingTheRunsReason) {
+  // GIVEN a suite of one static experiment whose scenario leaves the forearm without an IMU
+  const fs::path d = temp_dir("failed_run");
+  write(d / "no_imu.toml",
+        "[scenario]\nname = \"no_imu\"\nseed = 1\n[truth]\nscene = \"arm\"\n[motion]\n"
+        "kind = \"rest\"\nduration = \"3 s\"\n[[faults]]\nnode = \"forearm\"\n"
+        "chip = \"icm20602\"\nkind = \"absent\"\n");
+  write(d / "suite.toml", "[suite]\nseeds = 1\nshort_seeds = 1\n[[experiment]]\nid = \"static\"\n"
+                          "kind = \"static\"\ntitle = \"Static\"\nscenario = \"" +
+                              (d / "no_imu.toml").string() + "\"\n");
+  SuiteOptions o;
+  o.definition = (d / "suite.toml").string();
+  o.short_run = true;
+  o.out_dir = (d / "out").string();
+  o.progress = 0;
+  o.revision = "test";
+  // WHEN it runs THEN it stops with the run's reason instead of tabulating errors over nothing
+  try {
+    (void)run_suite(o);
+    FAIL() << "a failed run was tabulated";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("the run failed: the forearm node never produced an attitude"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Suite, GivenTheSameCommandTwiceWhenRunThenTheSummaryIsByteIdentical) {
   const fs::path d = temp_dir("determinism");
   write(d / "tiny.toml", tiny_suite());

@@ -349,7 +349,11 @@ SensorStream record_stream(const Scenario& sc, const RunConfig& rc, const Record
   StreamRecorder recorder(sc, rc);
   RunOutputs outputs;
   outputs.on_tick = recorder.on_tick();
-  run_scenario(sc, rc, outputs, truth);
+  const RunResult r = run_scenario(sc, rc, outputs, truth);
+  // A stream of a failed run would score as perfect over the ticks it lacks.
+  if (r.faults.failed())
+    throw std::runtime_error(sc.path + ": the run failed: " + r.faults.failures.front() +
+                             "; its sensor stream cannot be scored");
   return recorder.take();
 }
 

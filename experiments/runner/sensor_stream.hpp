@@ -72,7 +72,8 @@ class StreamRecorder {
 };
 
 // Runs the scenario through run_scenario (physics or a stored truth, worn nodes, disturbances,
-// chips, firmware) and records the stream of every tick.
+// chips, firmware) and records the stream of every tick; a run that failed (docs/faults.md)
+// throws std::runtime_error with its reason.
 SensorStream record_stream(const Scenario& sc, const RunConfig& rc,
                            const RecordedTruth* truth = nullptr);
 

@@ -206,5 +206,23 @@ TEST_F(StreamVsRunner, GivenTheCalibrationWhenRecordedThenTheNodesStartAfterBoot
   }
 }
 
+TEST(RecordStream, GivenAScenarioWhoseForearmHasNoImuWhenRecordedThenItThrowsTheRunsReason) {
+  // GIVEN a rest whose forearm IMU is absent: the run fails, its stream would hold no forearm tick
+  const Scenario sc = parse_scenario(
+      "[scenario]\nname = \"no_imu\"\nseed = 1\n[truth]\nscene = \"arm\"\n[motion]\n"
+      "kind = \"rest\"\nduration = \"3 s\"\n[[faults]]\nnode = \"forearm\"\n"
+      "chip = \"icm20602\"\nkind = \"absent\"\n",
+      "no_imu.toml");
+  // WHEN its stream is recorded THEN the reason comes out instead of a stream that scores as perfect
+  try {
+    (void)record_stream(sc, load_run_config(sc));
+    FAIL() << "a failed run's stream was returned";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("the forearm node never produced an attitude"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace armtwin::experiments

@@ -47,7 +47,8 @@ inline std::string fuzz_scratch_path(const std::string& name) {
 inline void write_scratch(const std::string& path, const void* data, std::size_t size) {
   std::FILE* f = std::fopen(path.c_str(), "wb");
   if (!f) throw std::logic_error(path + ": cannot create the scratch file");
-  const bool ok = std::fwrite(data, 1, size, f) == size;
+  // An empty input may come with a null pointer, which fwrite must not be given.
+  const bool ok = size == 0 || std::fwrite(data, 1, size, f) == size;
   if (std::fclose(f) != 0 || !ok) throw std::logic_error(path + ": cannot write the scratch file");
 }
 

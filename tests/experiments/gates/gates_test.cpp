@@ -25,9 +25,9 @@ std::string write(const std::string& name, const std::string& text) {
   return ::armtwin::test::write_test_file("gates_test", name, text);
 }
 
-// 2.6 s at rest; scored after the level start.
-std::string short_scenario() {
-  return write("rest.toml", R"(
+// 2.6 s at rest; scored after the level start. `extra` is appended (e.g. [[faults]]).
+std::string short_scenario(const std::string& file = "rest.toml", const std::string& extra = "") {
+  return write(file, R"(
 [scenario]
 name = "rest_short"
 seed = 3
@@ -38,7 +38,7 @@ kind = "rest"
 duration = "2.6 s"
 [scoring]
 window = ["1.3 s", "10 s"]
-)");
+)" + extra);
 }
 
 // Runs `armtwin <args>` through the same registration the executable uses.
@@ -124,18 +124,7 @@ TEST(GatesCli, GivenAPassingAndAFailingGateWhenRunThenExit1AndTheTableShowsBothW
 TEST(GatesCli, GivenAScenarioWhoseForearmHasNoImuWhenGatedThenTheGateFailsWithTheRunsReason) {
   // GIVEN the short rest with the forearm's IMU absent: the forearm never gives an attitude, so
   // its error statistics are over no sample (0, which a "< threshold" gate would pass)
-  const std::string sc = write("no_imu.toml", R"(
-[scenario]
-name = "rest_no_imu"
-seed = 3
-[truth]
-scene = "arm"
-[motion]
-kind = "rest"
-duration = "2.6 s"
-[scoring]
-window = ["1.3 s", "10 s"]
-[[faults]]
+  const std::string sc = short_scenario("no_imu.toml", R"([[faults]]
 node = "forearm"
 chip = "icm20602"
 kind = "absent"

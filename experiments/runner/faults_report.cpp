@@ -31,6 +31,7 @@ constexpr HealthField kHealthFields[] = {
     {"acc_gated_samples", &fn::HealthCounters::acc_gated_samples},
     {"held_ticks", &fn::HealthCounters::held_ticks},
     {"filter_reseeds", &fn::HealthCounters::filter_reseeds},
+    {"calibration_restarts", &fn::HealthCounters::calibration_restarts},
     {"mag_bus_errors", &fn::HealthCounters::mag_bus_errors},
     {"mag_timeouts", &fn::HealthCounters::mag_timeouts},
     {"mag_data_errors", &fn::HealthCounters::mag_data_errors},

@@ -34,8 +34,9 @@ enum class HealthBit : uint8_t {
   kReinitialising = 21,     // the IMU is being reset and configured again
   kImuConfigMismatch = 22,  // the IMU's configuration did not read back as written
   kNoAttitude = 23,         // no estimate (the IMU never came up): angles in the frames invalid
+  kCalibrationMotion = 24,  // the node turned during its zero-drift calibration
 };
-inline constexpr int kHealthBitCount = 24;
+inline constexpr int kHealthBitCount = 25;
 
 inline constexpr uint32_t health_mask(HealthBit b) {
   return 1u << static_cast<uint8_t>(b);
@@ -104,6 +105,8 @@ inline const char* health_bit_name(HealthBit b) {
       return "imu_config_mismatch";
     case HealthBit::kNoAttitude:
       return "no_attitude";
+    case HealthBit::kCalibrationMotion:
+      return "calibration_motion";
   }
   return "?";
 }
@@ -126,6 +129,7 @@ enum class HealthAction : uint8_t {
   kIgnore = 8,         // the sensor's samples not used
   kResetFilter = 9,    // the filter restarted from a safe state
   kResync = 10,        // the slave's clock estimate restarted
+  kRecalibrate = 11,   // the zero-drift calibration started again
 };
 
 inline const char* health_action_name(HealthAction a) {
@@ -152,6 +156,8 @@ inline const char* health_action_name(HealthAction a) {
       return "reset_filter";
     case HealthAction::kResync:
       return "resync";
+    case HealthAction::kRecalibrate:
+      return "recalibrate";
   }
   return "?";
 }
@@ -186,6 +192,14 @@ struct HealthParams {
   // restarts from the next accelerometer and magnetometer samples instead of converging from it
   // at the correction gain's pace (0: never) [ticks].
   uint32_t reseed_after_hold_ticks = 100;
+  // The zero-drift calibration takes the mean gyro reading as the bias, so the node must not
+  // turn meanwhile (after a reset mid-run it may be moving). A mean above this on any axis cannot
+  // be zero drift (the ICM-20602's zero-rate offset is +-1 deg/s, its drift 0.01 deg/s/K): the
+  // node turned, and the period starts again. Motion whose mean stays below it (a tap, a tremor,
+  // a swing that returns) leaves the bias within it (0: no test) [rad/s].
+  float calibration_mean_max_rad_s = 0.0524f;  // 3 deg/s
+  // Restarts before a moving calibration is accepted, flagged (the node must come up) [periods].
+  uint32_t calibration_max_restarts = 10;
 };
 
 // One bit's history. Ticks are the node's 1 kHz tick numbers (0 before the loop runs).
@@ -220,6 +234,7 @@ struct HealthCounters {
   uint32_t slave_resets = 0;      // master: slave restarts seen
   uint32_t nonfinite_trips = 0;   // fusion guard resets
   uint32_t filter_reseeds = 0;    // filter restarts after a long hold (a stale estimate)
+  uint32_t calibration_restarts = 0;  // zero-drift calibrations begun again (the node turned)
 };
 
 // Sum of the fault counters, saturated to 16 bits: the compact count the frames carry.
@@ -228,7 +243,7 @@ inline uint16_t fault_events(const HealthCounters& c) {
                      c.acc_saturated_samples + c.gyro_saturated_samples + c.mag_bus_errors +
                      c.mag_timeouts + c.mag_data_errors + c.mag_overflows + c.mag_stuck_samples +
                      c.link_crc_errors + c.link_timeouts + c.link_lost_frames + c.slave_resets +
-                     c.nonfinite_trips + c.boots;
+                     c.nonfinite_trips + c.calibration_restarts + c.boots;
   return s > 0xFFFF ? uint16_t{0xFFFF} : static_cast<uint16_t>(s);
 }
 

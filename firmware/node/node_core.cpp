@@ -45,10 +45,7 @@ Status NodeCore::power_up(uint32_t boots_before) {
   sample_ = NodeSample{};
   out_ = NodeOutput{};
   out_.algorithm = params_.algorithm;
-  for (int i = 0; i < 3; ++i) {
-    sum_gyro_[i] = sum_accel_[i] = 0;
-    sum_mag_[i] = gyro_bias_[i] = accel_offset_[i] = Real(0);
-  }
+  for (int i = 0; i < 3; ++i) gyro_bias_[i] = accel_offset_[i] = Real(0);
   fusion_.reset();
   mahony_.reset();
   madgwick_.reset();
@@ -60,8 +57,8 @@ Status NodeCore::power_up(uint32_t boots_before) {
   mag_seen_ = mag_.counters();
   // Never silently use a missing or wrong magnetometer: whichever filter runs, 6-axis.
   setup_filters(mag_status_ == Status::kOk);
-  calib_n_ = 0;
-  calib_mag_n_ = 0;
+  calib_restarts_ = 0;
+  start_calibration();
   phase_ = imu_status_ == Status::kOk ? NodePhase::kCalibrating : NodePhase::kFault;
   return imu_status_;
 }
@@ -122,11 +119,7 @@ void NodeCore::step_imu_reinit(uint32_t tick, uint64_t t_us) {
   acc_same_ = gyro_same_ = 0;
   if (phase_ == NodePhase::kFault) {
     // First time up: calibrate as at power-up.
-    calib_n_ = calib_mag_n_ = 0;
-    for (int i = 0; i < 3; ++i) {
-      sum_gyro_[i] = sum_accel_[i] = 0;
-      sum_mag_[i] = Real(0);
-    }
+    start_calibration();
     phase_ = NodePhase::kCalibrating;
   }
   imu_lost_ = false;
@@ -374,15 +367,42 @@ void NodeCore::set_output(const fusion::EulerAngles<Real>& before,
   out_.updated = true;
 }
 
+void NodeCore::start_calibration() {
+  calib_n_ = calib_mag_n_ = 0;
+  for (int i = 0; i < 3; ++i) {
+    sum_gyro_[i] = sum_accel_[i] = 0;
+    sum_mag_[i] = Real(0);
+  }
+}
+
 void NodeCore::finish_calibration() {
-  // Zero drift: the mean gyro reading over the static period, subtracted from now on.
-  const Real n = static_cast<Real>(calib_n_);
   // The same scale factors the driver applies, so bias and sample agree to the bit.
   const Real gyro_scale = Real(0.017453292519943295) / drivers::Icm20602::kGyroLsbPerDps;
+  // A node that turned during the period would take its mean rate as the bias: begin again.
+  const Real n = static_cast<Real>(calib_n_);
+  const Real mean_max = params_.health.calibration_mean_max_rad_s;
+  Real mean_rad_s[3];
+  bool turned = false;
+  for (int i = 0; i < 3; ++i) {
+    mean_rad_s[i] = static_cast<Real>(sum_gyro_[i]) / n * gyro_scale;
+    turned = turned ||
+             (mean_max > Real(0) && (mean_rad_s[i] > mean_max || -mean_rad_s[i] > mean_max));
+  }
+  if (turned) {
+    const bool retry = calib_restarts_ < params_.health.calibration_max_restarts;
+    raise(HealthBit::kCalibrationMotion, retry ? HealthAction::kRecalibrate : HealthAction::kReport);
+    if (retry) {
+      ++calib_restarts_;
+      ++health_.counters().calibration_restarts;
+      start_calibration();
+      return;
+    }
+  }
+  // Zero drift: the mean gyro reading over the static period, subtracted from now on.
   const Real accel_scale = params_.imu.gravity / drivers::Icm20602::kAccelLsbPerG;
   fusion::Vec3<Real> f_mean, m_mean = fusion::Vec3<Real>::Zero();
   for (int i = 0; i < 3; ++i) {
-    gyro_bias_[i] = static_cast<Real>(sum_gyro_[i]) / n * gyro_scale;
+    gyro_bias_[i] = mean_rad_s[i];
     f_mean[i] = static_cast<Real>(sum_accel_[i]) / n * accel_scale;
     if (calib_mag_n_ > 0) m_mean[i] = sum_mag_[i] / static_cast<Real>(calib_mag_n_);
   }

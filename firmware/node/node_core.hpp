@@ -132,6 +132,7 @@ class NodeCore {
   }
 
  private:
+  void start_calibration();
   void finish_calibration();
   // Sets up every filter from params_; use_mag false: each with its magnetometer switched off.
   void setup_filters(bool use_mag);
@@ -201,6 +202,7 @@ class NodeCore {
   drivers::Ak8975Counters mag_seen_{};  // the driver's counters at the last tick
   uint32_t held_run_ticks_ = 0;         // running ticks held in a row (no usable IMU sample)
   uint32_t guard_seen_ = 0;             // the filter's guard resets at the last tick
+  uint32_t calib_restarts_ = 0;  // calibration periods begun again (the node turned)
 };
 
 }  // namespace armtwin::firmware::node

@@ -88,6 +88,9 @@ std::vector<FaultCase> cases() {
        "", ""},
       {"ForearmReset", f("forearm", "node", "reset", "start = \"1.6 s\"\n"), "node.reset",
        "forearm", "reset_seen"},
+      // 1.6 s is on the move (30 deg/s until 2.8 s): the calibration after the boot is refused
+      {"ForearmResetOnTheMove", f("forearm", "node", "reset", "start = \"1.6 s\"\n"),
+       "node.reset", "forearm", "calibration_motion"},
       {"MasterReset", f("upper_arm", "node", "reset", "start = \"1.6 s\"\n"), "node.reset",
        "upper_arm", "reset_seen"},
   };

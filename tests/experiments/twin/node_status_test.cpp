@@ -92,7 +92,7 @@ TEST(TwinNodeStatus, GivenAStatusWordWhenNamedThenEveryBitHasItsNameInBitOrder) 
   const auto all = status_flag_names(0xFFFFFFFFu);
   ASSERT_EQ(all.size(), static_cast<std::size_t>(node::kHealthBitCount));  // unused bits dropped
   EXPECT_EQ(all.front(), "imu_absent");
-  EXPECT_EQ(all.back(), "no_attitude");
+  EXPECT_EQ(all.back(), "calibration_motion");
 }
 
 }  // namespace

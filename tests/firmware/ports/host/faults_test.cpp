@@ -110,12 +110,13 @@ struct SystemRun {
   std::vector<int64_t> frame_t_ns;  // the sample at which each frame was taken
 };
 
-// `samples` 1 kHz samples of a slow turn; `each` is called after every step.
+// `samples` 1 kHz samples of a slow turn from `turn_start_s` on; `each` is called after every
+// step.
 template <class F>
-SystemRun run(SimulatedSystem& sys, int64_t samples, F each) {
+SystemRun run(SimulatedSystem& sys, int64_t samples, F each, double turn_start_s = 1.5) {
   SyntheticNodeMotion up, fore;
   up.amplitude_rad = fore.amplitude_rad = 0.3;
-  up.t_start_s = fore.t_start_s = 1.5;
+  up.t_start_s = fore.t_start_s = turn_start_s;
   SystemRun r;
   for (int64_t k = 0; k < samples; ++k) {
     const sim::TruthSample s = synthetic_sample(up, fore, k);
@@ -129,18 +130,22 @@ SystemRun run(SimulatedSystem& sys, int64_t samples, F each) {
   return r;
 }
 
-// GIVEN the forearm node reset at 2.5 s WHEN the system runs 5 s THEN it resets once: it is
-// calibrating again 50 ms later (a power-on: boot and zero-drift calibration), running again at
-// the end; the master keeps sending host frames throughout, and the slave's time stamps in them
-// start again from the slave's power-on.
+// GIVEN the forearm node reset at 2.5 s, at rest (the turn starts at 4 s: a node reset on the
+// move calibrates only once it is still, NodeFaults' calibration tests) WHEN the system runs 5 s
+// THEN it resets once: it is calibrating again 50 ms later (a power-on: boot and zero-drift
+// calibration), running again at the end; the master keeps sending host frames throughout, and
+// the slave's time stamps in them start again from the slave's power-on.
 TEST(NodeReset, GivenTheForearmResetMidRunWhenRunThenItBootsAgainAndTheMasterKeepsSending) {
   auto p = params();
   p.node[1].reset_at_ns = {2500 * kMs};
   SimulatedSystem sys(p);
   node::NodePhase phase_after = node::NodePhase::kOff;
-  const SystemRun r = run(sys, 5000, [&](int64_t t) {
-    if (t == 2550 * kMs) phase_after = sys.core(sim::Node::kForearm).phase();
-  });
+  const SystemRun r = run(
+      sys, 5000,
+      [&](int64_t t) {
+        if (t == 2550 * kMs) phase_after = sys.core(sim::Node::kForearm).phase();
+      },
+      4.0);
   EXPECT_EQ(sys.resets(sim::Node::kForearm), 1u);
   EXPECT_EQ(sys.resets(sim::Node::kUpperArm), 0u);
   EXPECT_NE(phase_after, node::NodePhase::kRunning);
@@ -161,13 +166,14 @@ TEST(NodeReset, GivenTheForearmResetMidRunWhenRunThenItBootsAgainAndTheMasterKee
   EXPECT_NEAR(first_after * 1e-6, 2.0, 0.05);
 }
 
-// GIVEN the upper-arm (master) node reset at 2.5 s WHEN the system runs 5 s THEN no host frame
-// arrives for its boot and calibration (over 1 s), then they come again.
+// GIVEN the upper-arm (master) node reset at 2.5 s, at rest (the turn starts at 4 s) WHEN the
+// system runs 5 s THEN no host frame arrives for its boot and calibration (over 1 s), then they
+// come again.
 TEST(NodeReset, GivenTheMasterResetMidRunWhenRunThenHostFramesPauseAndResume) {
   auto p = params();
   p.node[0].reset_at_ns = {2500 * kMs};
   SimulatedSystem sys(p);
-  const SystemRun r = run(sys, 5000, [](int64_t) {});
+  const SystemRun r = run(sys, 5000, [](int64_t) {}, 4.0);
   EXPECT_EQ(sys.resets(sim::Node::kUpperArm), 1u);
   int64_t gap_ns = 0;
   for (size_t i = 1; i < r.frames.size(); ++i)

@@ -7,6 +7,9 @@
 //       prints the instructions per Mahony-EKF update counted on the target.
 //   armtwin_fw_tool compare <a.bin> <b.bin>
 //       compares two replay outputs; on a difference prints the first differing tick and field.
+//   armtwin_fw_tool frames <link.bin>
+//       decodes the frames a node sent on a UART (captured bytes) and prints their count, how
+//       many carried an attitude, and the health bits their status words held.
 #include <algorithm>
 
 #include <cmath>
@@ -23,6 +26,8 @@
 #include "firmware/ports/host/simulated_system.hpp"
 #include "firmware/ports/host/synthetic_truth.hpp"
 #include "firmware/record/record_format.hpp"
+#include "firmware/link/decoder.hpp"
+#include "firmware/node/health.hpp"
 #include "firmware/record/replayer.hpp"
 
 namespace fw = armtwin::firmware;
@@ -110,6 +115,43 @@ int compare(const std::string& a_path, const std::string& b_path) {
   return 1;
 }
 
+int frames(const std::string& path) {
+  struct Seen {
+    uint32_t euler = 0, sync = 0, host = 0, with_attitude = 0, status = 0;
+  } seen;
+  fw::link::Decoder dec(
+      [](const fw::link::DecodedFrame& f, void* user) {
+        auto& s = *static_cast<Seen*>(user);
+        if (f.header.type == fw::link::FrameType::kSlaveEuler) {
+          fw::link::SlaveEulerPayload p;
+          fw::link::parse(f.payload, p);
+          ++s.euler;
+          if (!(p.flags & fw::link::kFlagAttitudeInvalid)) ++s.with_attitude;
+          s.status |= p.status;
+        } else if (f.header.type == fw::link::FrameType::kHostJoint) {
+          fw::link::HostJointPayload p;
+          fw::link::parse(f.payload, p);
+          ++s.host;
+          if (!(p.flags & fw::link::kFlagAttitudeInvalid)) ++s.with_attitude;
+          s.status |= p.status_U;
+        } else {
+          ++s.sync;
+        }
+      },
+      &seen);
+  const std::vector<uint8_t> d = read_file(path);
+  dec.push(d.data(), d.size());
+  dec.finish();
+  std::printf("frames: %zu bytes, %u Euler, %u sync, %u host, %u with an attitude, "
+              "%u CRC errors; status:",
+              d.size(), seen.euler, seen.sync, seen.host, seen.with_attitude,
+              dec.counters().crc_errors);
+  for (int b = 0; b < fw::node::kHealthBitCount; ++b)
+    if (seen.status & (1u << b)) std::printf(" %s", fw::node::health_bit_name(b));
+  std::printf("\n");
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,9 +160,10 @@ int main(int argc, char** argv) {
     if (cmd == "record" && argc >= 3) return record(argv[2], argc > 3 ? std::stod(argv[3]) : 4.0);
     if (cmd == "stats" && argc == 3) return stats(argv[2]);
     if (cmd == "compare" && argc == 4) return compare(argv[2], argv[3]);
+    if (cmd == "frames" && argc == 3) return frames(argv[2]);
     std::fprintf(stderr,
                  "usage: armtwin_fw_tool record <dir> [seconds] | stats <icount.bin> | "
-                 "compare <a.bin> <b.bin>\n");
+                 "compare <a.bin> <b.bin> | frames <link.bin>\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armtwin_fw_tool: %s\n", e.what());

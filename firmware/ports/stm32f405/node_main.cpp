@@ -1,7 +1,8 @@
 // The node image: the same node program as the host port, on the register-level HAL. The role
 // strap PB0 selects master (high) or slave (low); both roles are linked, so the size figure
-// covers the complete firmware. Under QEMU no chip is attached: the IMU init reports kNoDevice
-// and the image exits with kExitNodeImuBase + status (a check that a missing chip is reported).
+// covers the complete firmware. A node whose IMU does not come up runs on without attitude
+// (reinitialising it, its status word in every frame), as the host port does: under QEMU no chip
+// is attached, and the slave's frames on USART2 must say imu_absent and no_attitude.
 #include <cstdint>
 #include <new>
 
@@ -39,9 +40,11 @@ int main() {
   static node::NodeCore core(g_spi, g_i2c, g_clock, node::NodeParams{});
   static node::SlaveNode slave(core, g_link);
   static node::MasterNode master_node(core, g_link, g_host);
-  const armtwin::firmware::drivers::Status s = master ? master_node.power_up() : slave.power_up();
-  if (s != armtwin::firmware::drivers::Status::kOk) {
-    return stm::kExitNodeImuBase + static_cast<int>(s);
+  const uint32_t boots_before = stm::count_boot();
+  if (master) {
+    master_node.power_up(boots_before);
+  } else {
+    slave.power_up(boots_before);
   }
   uint32_t tick = 0;
   uint64_t next_us = g_clock.micros();

@@ -34,33 +34,41 @@ function(check_no_heap)
   endforeach()
 endfunction()
 
-function(host_vs_target)
+# Records on the host (`tool record ARGN` into WORK_DIR), runs `elf` under QEMU in WORK_DIR, then
+# compares the host's host_out.bin with the target's `target_out` byte for byte and prints the
+# target's instruction counts (`icount`). `what` names the run in messages; `codes` lists the
+# image's exit codes (firmware/ports/stm32f405/startup.hpp).
+function(host_vs_qemu tool elf target_out icount what codes)
   file(REMOVE_RECURSE ${WORK_DIR})
   file(MAKE_DIRECTORY ${WORK_DIR})
-  execute_process(COMMAND ${TOOL} record ${WORK_DIR} ${SECONDS} RESULT_VARIABLE rc
+  execute_process(COMMAND ${tool} record ${ARGN} RESULT_VARIABLE rc
                   OUTPUT_VARIABLE out ERROR_VARIABLE err)
   message(STATUS "${out}${err}")
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "recording on the host failed (${rc})")
+    message(FATAL_ERROR "${what}: the host run failed (${rc})")
   endif()
-  run_qemu(${REPLAY_ELF} rc text)
+  run_qemu(${elf} rc text)
   message(STATUS "qemu: ${text}")
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "QEMU replay exited with ${rc} (0 ok, 10+ReplayError, 20 file open, "
-                        "101-107 fault; see firmware/ports/stm32f405/startup.hpp)")
+    message(FATAL_ERROR "${what}: QEMU exited with ${rc} (${codes}, 101-107 fault)")
   endif()
-  execute_process(COMMAND ${TOOL} compare ${WORK_DIR}/host_out.bin ${WORK_DIR}/replay_out.bin
+  execute_process(COMMAND ${tool} compare ${WORK_DIR}/host_out.bin ${WORK_DIR}/${target_out}
                   RESULT_VARIABLE rc OUTPUT_VARIABLE out)
   message(STATUS "${out}")
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "host and target outputs differ")
+    message(FATAL_ERROR "${what}: host and target outputs differ")
   endif()
-  execute_process(COMMAND ${TOOL} stats ${WORK_DIR}/replay_icount.bin RESULT_VARIABLE rc
+  execute_process(COMMAND ${tool} stats ${WORK_DIR}/${icount} RESULT_VARIABLE rc
                   OUTPUT_VARIABLE out)
   message(STATUS "${out}")
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "no instruction counts from the target")
+    message(FATAL_ERROR "${what}: no instruction counts from the target")
   endif()
+endfunction()
+
+function(host_vs_target)
+  host_vs_qemu(${TOOL} ${REPLAY_ELF} replay_out.bin replay_icount.bin "replay"
+               "0 ok, 10+ReplayError, 20 file open" ${WORK_DIR} ${SECONDS})
 endfunction()
 
 # Flash and RAM of one image (arm-none-eabi-size -A), beside the chip's 1 MB and 128 KB.
@@ -94,33 +102,9 @@ endfunction()
 # Madgwick and VQF (filter_replay.hpp): the trial converted and run on the host, the same bytes
 # run by armtwin_filters under QEMU; outputs equal bit for bit, instructions per update printed.
 function(filters_host_vs_target trial dir)
-  file(REMOVE_RECURSE ${dir})
-  file(MAKE_DIRECTORY ${dir})
   set(WORK_DIR ${dir})
-  execute_process(COMMAND ${FILTERS_TOOL} record ${trial} ${dir} ${SAMPLES} RESULT_VARIABLE rc
-                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  message(STATUS "${out}${err}")
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "the host run of the filters failed (${rc})")
-  endif()
-  run_qemu(${FILTERS_ELF} rc text)
-  message(STATUS "qemu: ${text}")
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "QEMU filters run exited with ${rc} (0 ok, 10+FilterReplayError, 20 file "
-                        "open, 101-107 fault; see firmware/ports/stm32f405/startup.hpp)")
-  endif()
-  execute_process(COMMAND ${FILTERS_TOOL} compare ${dir}/host_out.bin ${dir}/filters_out.bin
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-  message(STATUS "${out}")
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${trial}: host and target outputs of the filters differ")
-  endif()
-  execute_process(COMMAND ${FILTERS_TOOL} stats ${dir}/filters_icount.bin RESULT_VARIABLE rc
-                  OUTPUT_VARIABLE out)
-  message(STATUS "${out}")
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "no instruction counts from the target")
-  endif()
+  host_vs_qemu(${FILTERS_TOOL} ${FILTERS_ELF} filters_out.bin filters_icount.bin "${trial}"
+               "0 ok, 10+FilterReplayError, 20 file open" ${trial} ${dir} ${SAMPLES})
 endfunction()
 
 if(MODE STREQUAL "host_vs_target")
@@ -140,12 +124,29 @@ elseif(MODE STREQUAL "filters_host_vs_target")
     filters_host_vs_target(${trial} ${WORK_DIR}/${name})
   endforeach()
 elseif(MODE STREQUAL "node_no_chips")
+  # The node never exits: it runs without attitude, reinitialising the missing IMU. Its UART to
+  # the other node (USART2, QEMU's second serial port) is captured for a few seconds of wall
+  # time, then QEMU is stopped and the frames are decoded.
   file(MAKE_DIRECTORY ${WORK_DIR})
-  run_qemu(${NODE_ELF} rc text)
-  message(STATUS "qemu: exit ${rc} ${text}")
-  # 30 + drivers::Status::kNoDevice (1): the empty SPI bus is reported, not used.
-  if(NOT rc EQUAL 31)
-    message(FATAL_ERROR "node image without chips exited with ${rc}, expected 31 (IMU kNoDevice)")
+  file(REMOVE ${WORK_DIR}/link.bin)
+  execute_process(COMMAND ${QEMU} -M netduinoplus2 -nographic -monitor none -serial null
+                          -serial file:${WORK_DIR}/link.bin
+                          -semihosting-config enable=on,target=native -icount shift=0,sleep=off
+                          -kernel ${NODE_ELF}
+                  WORKING_DIRECTORY ${WORK_DIR} TIMEOUT 10
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  message(STATUS "qemu: ${rc} ${out}${err}")
+  if(rc MATCHES "^[0-9]+$")
+    message(FATAL_ERROR "node image without chips exited (${rc}): a node must run on without its IMU")
+  endif()
+  execute_process(COMMAND ${TOOL} frames ${WORK_DIR}/link.bin
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE frames ERROR_VARIABLE err)
+  message(STATUS "${frames}${err}")
+  # The slave (strap PB0 low under QEMU) sends Euler frames from its first tick when the IMU did
+  # not come up, every one flagged: no attitude, the IMU absent.
+  if(NOT rc EQUAL 0 OR NOT frames MATCHES " ([1-9][0-9]*) Euler, [0-9]+ sync, 0 host, 0 with an attitude"
+     OR NOT frames MATCHES " imu_absent" OR NOT frames MATCHES " no_attitude")
+    message(FATAL_ERROR "the node's frames without chips must report imu_absent and no_attitude, none with an attitude")
   endif()
 elseif(MODE STREQUAL "no_heap")
   check_no_heap(${REPLAY_ELF} ${NODE_ELF})

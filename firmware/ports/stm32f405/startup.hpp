@@ -13,7 +13,5 @@ inline constexpr int kExitPureVirtual = 107;
 // The replay program: 0 = ok, 10 + ReplayError, 20 = a file could not be opened.
 inline constexpr int kExitReplayBase = 10;
 inline constexpr int kExitFileOpen = 20;
-// The node program (no chips under QEMU): 30 + drivers::Status of the IMU init.
-inline constexpr int kExitNodeImuBase = 30;
 
 }  // namespace armtwin::firmware::stm32

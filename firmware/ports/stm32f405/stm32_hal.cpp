@@ -28,6 +28,15 @@ bool wait_set(uint32_t addr, uint32_t mask) {
 }
 }  // namespace
 
+uint32_t count_boot() {
+  reg(kRcc + 0x40) |= 1u << 28;  // RCC_APB1ENR.PWREN
+  reg(0x40007000) |= 1u << 8;    // PWR_CR.DBP: write access to the backup domain
+  volatile uint32_t& bkp0 = reg(0x40002850);  // RTC_BKP0R
+  const uint32_t before = bkp0;
+  bkp0 = before + 1;
+  return before;
+}
+
 // --- SPI1, mode 3, 8 bit, f_PCLK / 16, software chip select on PA4 -----------------------------
 void Spi1::init() {
   reg(kRcc + 0x30) |= 1u | 2u;   // AHB1ENR: GPIOA, GPIOB
@@ -138,7 +147,15 @@ void Usart::init(uint32_t brr, uint32_t irq) {
 std::size_t Usart::send(const uint8_t* data, std::size_t n) {
   std::size_t k = 0;
   while (k < n && tx_.push(data[k])) ++k;
-  reg(base_ + 0x0C) |= 1u << 7;  // TXEIE: the ISR drains the ring
+  // Start the transmission here: bytes go into the data register while it is empty, the TXE
+  // interrupt sends the rest as it empties. (QEMU's USART raises no TXE interrupt but is always
+  // empty, so there every byte leaves here.) Interrupts are off meanwhile: the ring has one
+  // consumer at a time, and CR1 one writer.
+  __asm volatile("cpsid i" ::: "memory");
+  uint8_t b;
+  while ((reg(base_ + 0x00) & (1u << 7)) && tx_.pop(b)) reg(base_ + 0x04) = b;  // SR.TXE
+  if (tx_.head != tx_.tail) reg(base_ + 0x0C) |= 1u << 7;  // TXEIE: the ISR drains the ring
+  __asm volatile("cpsie i" ::: "memory");
   return k;
 }
 
@@ -151,7 +168,7 @@ std::size_t Usart::receive(uint8_t* data, std::size_t max) {
 void Usart::on_interrupt() {
   const uint32_t sr = reg(base_ + 0x00);
   if (sr & (1u << 5)) rx_.push(static_cast<uint8_t>(reg(base_ + 0x04)));  // RXNE
-  if (sr & (1u << 7)) {                                                   // TXE
+  if ((sr & (1u << 7)) && (reg(base_ + 0x0C) & (1u << 7))) {             // TXE, TXEIE
     uint8_t b;
     if (tx_.pop(b)) {
       reg(base_ + 0x04) = b;

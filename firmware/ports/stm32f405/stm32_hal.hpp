@@ -14,6 +14,10 @@ namespace armtwin::firmware::stm32 {
 // TIM2 counts per microsecond: timer clock / (PSC + 1). 16 MHz HSI, APB1 undivided.
 inline constexpr uint32_t kTim2PrescalerForUs = 15;
 
+// The node's boots since power-on, counted in RTC backup register 0 (kept through a reset, cleared
+// with the backup domain at power-on): returns the count before this boot and stores it + 1.
+uint32_t count_boot();
+
 class Spi1 final : public hal::Spi {
  public:
   void init();

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -287,11 +288,13 @@ ArmModel parse_arm_urdf(const std::string& urdf_xml, const std::string& source) 
 
   // Depth-first over the tree so that all_joints is in chain order (parents before children).
   std::vector<urdf::LinkConstSharedPtr> stack{root};
-  std::set<const urdf::Link*> visited;  // urdfdom accepts a joint whose child is its parent
+  // urdfdom accepts a joint whose child is its parent. By name, not address (urdfdom's names
+  // are unique): the set's work then does not depend on where the heap put the links.
+  std::set<std::string> visited;
   while (!stack.empty()) {
     auto link = stack.back();
     stack.pop_back();
-    if (!visited.insert(link.get()).second)
+    if (!visited.insert(link->name).second)
       throw ModelError(link_at(link->name) + "reached twice from the root (a joint loop)");
     LinkSpec ls;
     ls.name = link->name;
@@ -399,11 +402,21 @@ ArmModel parse_arm_urdf(const std::string& urdf_xml, const std::string& source) 
 }
 
 ArmModel load_arm_urdf(const std::string& path) {
+  // A device or a pipe (/dev/zero, a FIFO) would be read without end: only regular files, and
+  // no more than kMaxUrdfBytes of them.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ModelError(path + ": not a regular file (a URDF must be a file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path + ": cannot open the URDF file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_arm_urdf(ss.str(), path);
+  std::string text(kMaxUrdfBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ModelError(path + ": cannot read the URDF file");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxUrdfBytes)
+    throw ModelError(path + ": larger than " + std::to_string(kMaxUrdfBytes) +
+                     " bytes; the arm's URDF is a few kB");
+  return parse_arm_urdf(text, path);
 }
 
 Eigen::Isometry3d fk_link(const ArmModel& arm, std::string_view link, std::span<const double> q) {

@@ -23,6 +23,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <cstddef>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -57,6 +58,8 @@ inline constexpr double kMaxGyration_m = 1.0;
 inline constexpr double kMaxOrigin_m = 1.0;
 // A revolute joint's limits: one turn either way (more is a continuous joint).
 inline constexpr double kMaxJointLimit_rad = 6.283185307179586;
+// A URDF file's size: the arm's is 6 kB; a mesh-free robot of hundreds of links stays below 1 MiB.
+inline constexpr std::size_t kMaxUrdfBytes = 4u << 20;
 
 // Mass properties of one URDF link (all in the link frame).
 struct LinkSpec {

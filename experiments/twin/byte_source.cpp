@@ -408,7 +408,10 @@ ReadStatus FileSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& 
   if (speed_ > 0) {
     // Paced to the recorded time; a pause longer than the timeout is waited out over several
     // calls, so the caller stays responsive (Ctrl-C, --duration) during it.
-    const auto due = static_cast<int64_t>(static_cast<double>(pending_rx_ns_) / speed_);
+    // A tiny speed puts the due time past int64's range: it is then as good as never.
+    const double due_ns = static_cast<double>(pending_rx_ns_) / speed_;
+    const int64_t due =
+        due_ns < 9.0e18 ? static_cast<int64_t>(due_ns) : int64_t{9'000'000'000'000'000'000};
     const int64_t wait = due - clock_.now_ns();
     const int64_t timeout_ns = int64_t{std::max(timeout_ms, 0)} * 1'000'000;
     if (wait > timeout_ns) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/test_files.hpp"
+
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -106,6 +108,32 @@ TEST(ArmModel, GivenMissingFileOrBrokenXmlWhenLoadedThenErrorNamesFile) {
   } catch (const ModelError& e) {
     EXPECT_NE(std::string(e.what()).find("broken.urdf"), std::string::npos);
   }
+}
+
+// The message of the ModelError that load_arm_urdf(path) throws ("" if none).
+std::string load_error(const std::string& path) {
+  try {
+    load_arm_urdf(path);
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ArmModel, GivenADeviceOrAnOversizedFileWhenLoadedThenItIsRefusedWithoutReadingItAll) {
+  // GIVEN /dev/zero (endless) and a directory THEN each is refused at once, naming the path
+  EXPECT_EQ(load_error("/dev/zero"), "/dev/zero: not a regular file (a URDF must be a file)");
+  const std::string dir = test::test_dir("models").string();
+  EXPECT_EQ(load_error(dir), dir + ": not a regular file (a URDF must be a file)");
+  // GIVEN a file one byte over kMaxUrdfBytes (spaces before the shipped arm's text)
+  const std::string big = dir + "/big.urdf";
+  {
+    std::ofstream out(big, std::ios::binary);
+    out << std::string(kMaxUrdfBytes + 1, ' ');
+  }
+  EXPECT_EQ(load_error(big), big + ": larger than 4194304 bytes; the arm's URDF is a few kB");
+  // AND the shipped arm, far below the limit, loads
+  EXPECT_EQ(load_error(kUrdf), "");
 }
 
 TEST(ArmModel, GivenZeroPoseWhenForwardKinematicsThenArmLiesAlongPlusX) {

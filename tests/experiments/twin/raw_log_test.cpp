@@ -151,6 +151,25 @@ TEST(FileSource, GivenAPausedRawLog_WhenReplayedInRealTime_ThenThePauseIsWaitedO
   EXPECT_EQ(src.read(buf, 50, rx_ns), ReadStatus::kEnd);
 }
 
+TEST(FileSource, GivenATinySpeed_WhenReplayed_ThenTheNextChunkIsDueAsGoodAsNever) {
+  // GIVEN a raw log with a chunk at 1 s, replayed at 1e-300 times real time (its due time,
+  // 1e309 ns, lies past int64's range)
+  const auto dir = testing::test_dir();
+  const std::string path = (dir / "raw.atwr").string();
+  {
+    RawLogWriter w(path);
+    const uint8_t a = 1;
+    w.append(&a, 1, 1'000'000'000);
+    w.close();
+  }
+  FileSource src(path, 1e-300, 921600);
+  std::vector<uint8_t> buf;
+  int64_t rx_ns = 0;
+  // WHEN read with a 1 ms timeout THEN it times out (and UBSan sees no overflowing conversion)
+  EXPECT_EQ(src.read(buf, 1, rx_ns), ReadStatus::kTimeout);
+  EXPECT_EQ(src.read(buf, 1, rx_ns), ReadStatus::kTimeout);
+}
+
 TEST(Endpoint, GivenPortsAndAddresses_WhenParsed_ThenLoopbackIsTheDefaultAndBadOnesAreNamed) {
   EXPECT_EQ(parse_endpoint("9750").host, "127.0.0.1");
   EXPECT_EQ(parse_endpoint("9750").port, 9750);

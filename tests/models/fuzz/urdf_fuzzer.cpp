@@ -1,27 +1,8 @@
-// libFuzzer target: arbitrary text through the URDF reader; a broken contract (urdf_fuzz_check.hpp)
-// traps, so the fuzzer saves the input.
-#include <console_bridge/console.h>
-
-#include <cstdio>
-
+// libFuzzer target: arbitrary text through the URDF reader (urdf_fuzz_check.hpp).
 #include "tests/models/fuzz/urdf_fuzz_check.hpp"
-
-// urdfdom 3.0 leaks parts of a model it gives up on (inside urdf::parseURDF, not armtwin's code).
-extern "C" const char* __lsan_default_suppressions() {
-  return "leak:liburdfdom_model\n";
-}
-
-extern "C" int LLVMFuzzerInitialize(int*, char***) {
-  // urdfdom reports every parse problem on the console; millions of inputs need silence.
-  console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-  return 0;
-}
+#include "tests/support/fuzz_target.hpp"
+#include "tests/support/urdfdom_fuzzing.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
-  const std::string error = armtwin::models::fuzz::check_urdf(data, size);
-  if (!error.empty()) {
-    std::fprintf(stderr, "URDF reader contract broken: %s\n", error.c_str());
-    __builtin_trap();
-  }
-  return 0;
+  return armtwin::test::fuzz_verdict("URDF reader", armtwin::models::fuzz::check_urdf(data, size));
 }

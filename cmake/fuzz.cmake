@@ -36,6 +36,10 @@ endif()
 
 set(ARMTWIN_RUN_FUZZER ${CMAKE_CURRENT_LIST_DIR}/run_fuzzer.cmake)
 
+# The test support headers every target includes (tests/support/fuzz_*.hpp and the like): a
+# change to one rebuilds every fuzzer (the custom commands see only the files they list).
+file(GLOB _armtwin_fuzz_support CONFIGURE_DEPENDS ${CMAKE_CURRENT_LIST_DIR}/../tests/support/*.hpp)
+
 function(armtwin_add_fuzzer)
   cmake_parse_arguments(F "" "NAME;TEST;CORPUS;RUNS;MAX_LEN;WORKING_DIRECTORY"
                         "SOURCES;DEPENDS;DEFINES;LINK" ${ARGN})
@@ -53,7 +57,7 @@ function(armtwin_add_fuzzer)
       COMMAND ${ARMTWIN_FUZZ_CXX} ${ARMTWIN_FUZZ_FLAGS} -I${PROJECT_SOURCE_DIR}
               -DARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${F_DEFINES} ${F_SOURCES} -o ${fuzzer}
               ${F_LINK}
-      DEPENDS ${F_SOURCES} ${F_DEPENDS}
+      DEPENDS ${F_SOURCES} ${F_DEPENDS} ${_armtwin_fuzz_support}
       COMMENT "clang++ -fsanitize=fuzzer,address,undefined: ${F_NAME}"
       VERBATIM)
     add_custom_target(${F_NAME} ALL DEPENDS ${fuzzer})

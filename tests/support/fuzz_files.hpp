@@ -21,7 +21,9 @@
 namespace armtwin::test {
 
 // <temp>/armtwin_fuzz_<pid>/<name>, in /dev/shm where there is one: on a disk, creating and
-// renaming files makes a fuzz input some 40 times slower.
+// renaming files makes a fuzz input some 40 times slower. The pid is written with ten digits, so
+// the path, and every message naming it, has the same length in every process: a bounded run
+// with a fixed seed then takes the same path through the readers each time.
 // Removed when the process ends normally.
 inline std::string fuzz_scratch_path(const std::string& name) {
   struct Dir {
@@ -31,7 +33,9 @@ inline std::string fuzz_scratch_path(const std::string& name) {
       const std::filesystem::path temp = std::filesystem::is_directory("/dev/shm", ec)
                                              ? std::filesystem::path("/dev/shm")
                                              : std::filesystem::temp_directory_path();
-      path = temp / ("armtwin_fuzz_" + std::to_string(static_cast<long>(::getpid())));
+      char pid[16];
+      std::snprintf(pid, sizeof pid, "%010ld", static_cast<long>(::getpid()));
+      path = temp / (std::string("armtwin_fuzz_") + pid);
       std::filesystem::create_directories(path);
     }
     ~Dir() {

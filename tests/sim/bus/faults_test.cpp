@@ -13,6 +13,7 @@
 
 #include "sim/bus/virtual_ak8975.hpp"
 #include "sim/bus/virtual_icm20602.hpp"
+#include "tests/sim/bus/icm_access.hpp"
 
 namespace armtwin::sim::bus {
 namespace {
@@ -24,26 +25,12 @@ constexpr int64_t kMs = 1'000'000;
 
 namespace ir = icm20602_reg;
 
-uint8_t rd(SpiDevice& d, uint8_t reg) {
-  d.select();
-  d.transfer(reg | ir::kReadFlag);
-  const uint8_t v = d.transfer(0x00);
-  d.deselect();
-  return v;
-}
-void wr(SpiDevice& d, uint8_t reg, uint8_t v) {
-  d.select();
-  d.transfer(reg);
-  d.transfer(v);
-  d.deselect();
-}
+using testing::rd;
+using testing::wr;
 using Burst = std::array<uint8_t, 14>;
 Burst burst(SpiDevice& d) {
   Burst b{};
-  d.select();
-  d.transfer(ir::kAccelXoutH | ir::kReadFlag);
-  for (auto& v : b) v = d.transfer(0x00);
-  d.deselect();
+  testing::burst(d, ir::kAccelXoutH, b.data(), static_cast<int>(b.size()));
   return b;
 }
 int16_t be(const Burst& b, int i) {

@@ -1,5 +1,7 @@
 #include "sim/bus/virtual_icm20602.hpp"
 
+#include "tests/sim/bus/icm_access.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,25 +13,9 @@ namespace {
 namespace r = icm20602_reg;
 using sensors::Icm20602Params;
 
-uint8_t rd(SpiDevice& d, uint8_t reg) {
-  d.select();
-  d.transfer(reg | r::kReadFlag);
-  const uint8_t v = d.transfer(0x00);
-  d.deselect();
-  return v;
-}
-void wr(SpiDevice& d, uint8_t reg, uint8_t v) {
-  d.select();
-  d.transfer(reg);
-  d.transfer(v);
-  d.deselect();
-}
-void burst(SpiDevice& d, uint8_t reg, uint8_t* out, int n) {
-  d.select();
-  d.transfer(reg | r::kReadFlag);
-  for (int i = 0; i < n; ++i) out[i] = d.transfer(0x00);
-  d.deselect();
-}
+using testing::burst;
+using testing::rd;
+using testing::wr;
 
 // A chip without noise or errors, so register values can be worked out by hand.
 Icm20602Params ideal() {

@@ -1,7 +1,8 @@
 #include "experiments/gates/gates.hpp"
 
+#include "experiments/runner/parallel.hpp"
+#include "experiments/runner/run_config.hpp"
 #include "experiments/scenario/scenario.hpp"
-#include "experiments/tuning/tuner.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -11,19 +12,6 @@
 
 namespace armtwin::experiments::gates {
 namespace {
-
-int line_of(const toml::node& n) {
-  return static_cast<int>(n.source().begin.line);
-}
-
-std::string resolve_path(const std::string& p, const std::string& gates_file) {
-  if (std::filesystem::exists(p) || std::filesystem::path(p).is_absolute()) return p;
-  const auto alt = std::filesystem::path(gates_file).parent_path() / p;
-  if (std::filesystem::exists(alt)) return alt.string();
-  const auto src = std::filesystem::path(ARMTWIN_SOURCE_DIR) / p;
-  if (std::filesystem::exists(src)) return src.string();
-  return p;
-}
 
 bool compare(double v, const std::string& op, double t) {
   if (op == "<") return v < t;
@@ -35,39 +23,31 @@ bool compare(double v, const std::string& op, double t) {
 }  // namespace
 
 GatesFile load_gates(const std::string& path) {
-  const toml::table root = parse_toml_file(path);
+  const toml::table root_table = parse_toml_file(path);
+  TableReader root(root_table, path, "");
+  root.only({"gate", "defaults"});
   GatesFile gf;
   gf.path = path;
-  for (const auto& [k, v] : root)
-    if (k.str() != "gate" && k.str() != "defaults")
-      throw ScenarioError(path, line_of(v), 0, std::string(k.str()), "unknown key");
   std::string default_fusion;
-  if (const auto* t = root["defaults"].as_table()) {
-    TableReader r(*t, path, "defaults");
-    if (r.has("fusion")) default_fusion = resolve_path(r.string("fusion"), path);
-    r.finish();
+  if (auto d = root.sub("defaults")) {
+    default_fusion = d->path("fusion", "");
+    d->finish();
   }
-  const auto* arr = root["gate"].as_array();
+  const auto* arr = root_table["gate"].as_array();
   if (!arr || arr->empty()) throw ScenarioError(path, 1, 0, "gate", "no [[gate]] tables");
-  for (size_t i = 0; i < arr->size(); ++i) {
-    const std::string prefix = "gate[" + std::to_string(i) + "]";
-    const auto* t = arr->get(i)->as_table();
-    if (!t) throw ScenarioError(path, line_of(*arr->get(i)), 0, prefix, "expected a table");
-    TableReader r(*t, path, prefix);
+  for (TableReader& r : root.tables("gate")) {
     Gate g;
-    g.index = static_cast<int>(i);
-    g.line = line_of(*arr->get(i));
-    g.scenario_path = resolve_path(r.string("scenario"), path);
+    g.index = static_cast<int>(gf.gates.size());
+    g.line = r.line();
+    g.scenario_path = r.path("scenario");
     if (!std::filesystem::exists(g.scenario_path))
       r.fail("scenario", "no such file: " + g.scenario_path);
     g.metric = r.string("metric");
     if (g.metric.empty() || g.metric[0] != '/')
       r.fail("metric",
              "expected a JSON pointer into metrics.json, e.g. /nodes/forearm/after/total/rms_deg");
-    if (const toml::node* m = t->get("metric")) {
-      g.metric_line = static_cast<int>(m->source().begin.line);
-      g.metric_column = static_cast<int>(m->source().begin.column);
-    }
+    g.metric_line = r.line("metric");
+    g.metric_column = r.column("metric");
     try {
       (void)nlohmann::json::json_pointer(g.metric);
     } catch (const std::exception& e) {
@@ -79,7 +59,7 @@ GatesFile load_gates(const std::string& path) {
     if (!std::isfinite(g.threshold)) r.fail("threshold", "must be a finite number");
     g.abs = r.boolean("abs", false);
     g.why = r.string("why", "");
-    g.fusion_file = r.has("fusion") ? resolve_path(r.string("fusion"), path) : default_fusion;
+    g.fusion_file = r.path("fusion", default_fusion);
     if (!g.fusion_file.empty() && !std::filesystem::exists(g.fusion_file))
       r.fail("fusion", "no such file: " + g.fusion_file);
     if (r.has("seed")) {
@@ -148,8 +128,7 @@ std::string check_metric_pointer(const nlohmann::json& schema, const std::string
   }
   if (!at->is_number())
     return path + " is " +
-           (at->is_object() ? "a table of " + std::to_string(at->size()) +
-                                  " keys; name one of them"
+           (at->is_object() ? "a table of " + std::to_string(at->size()) + " keys; name one of them"
                             : std::string("not a number (") + at->type_name() + ")");
   return "";
 }
@@ -174,8 +153,8 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
     }
     RunConfig rc = load_run_config(sc);
     rc.system.seed = sc.seed;
-    if (!fusion.empty()) tuning::apply_fusion_file(fusion, rc);
-    if (!opt.fusion_file.empty()) tuning::apply_fusion_file(opt.fusion_file, rc);
+    if (!fusion.empty()) apply_fusion_file(fusion, rc);
+    if (!opt.fusion_file.empty()) apply_fusion_file(opt.fusion_file, rc);
     scs.push_back(std::move(sc));
     rcs.push_back(rc);
   }
@@ -186,14 +165,13 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
     const Key k{g.scenario_path, g.seed ? static_cast<int64_t>(*g.seed) : -1, g.fusion_file};
     const std::string why = check_metric_pointer(schemas[run_of.at(k)], g.metric);
     if (!why.empty())
-      throw ScenarioError(file.path, g.metric_line, g.metric_column,
-                          "gate[" + std::to_string(g.index) + "].metric",
-                          "\"" + g.metric + "\": " + why + ", in the metrics.json of " +
-                              scs[run_of.at(k)].name +
-                              " (checked before any run; docs/metrics.md lists the keys)");
+      throw ScenarioError(
+          file.path, g.metric_line, g.metric_column, "gate[" + std::to_string(g.index) + "].metric",
+          "\"" + g.metric + "\": " + why + ", in the metrics.json of " + scs[run_of.at(k)].name +
+              " (checked before any run; docs/metrics.md lists the keys)");
   }
   std::vector<nlohmann::json> metrics(runs.size());
-  tuning::parallel_for(runs.size(), opt.jobs, [&](size_t i) {
+  parallel_for(runs.size(), opt.jobs, [&](size_t i) {
     const RunResult r = run_scenario(scs[i], rcs[i], RunOutputs{});
     metrics[i] = r.to_json();
     if (!opt.quiet) std::fprintf(stderr, "ran %s (%.1f s)\n", scs[i].name.c_str(), r.wall_s);

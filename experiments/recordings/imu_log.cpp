@@ -1,8 +1,8 @@
 #include "experiments/recordings/imu_log.hpp"
 
 #include "experiments/recordings/broad_mat.hpp"
-#include "experiments/scenario/toml_reader.hpp"
 #include "sim/io/text_io.hpp"
+#include "sim/io/toml_reader.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -13,6 +13,10 @@
 
 namespace armtwin::experiments {
 namespace {
+
+using sim::io::Dimension;
+using sim::io::parse_toml_file;
+using sim::io::TableReader;
 
 // Quaternion taking NED vectors to ENU: a half turn about (x + y)/sqrt 2.
 const Eigen::Quaterniond kQ_EnuNed(0.0, std::sqrt(0.5), std::sqrt(0.5), 0.0);

@@ -116,31 +116,12 @@ FaultSpec read_one(TableReader t, double duration_s) {
 
 std::vector<FaultSpec> load_faults(const Scenario& sc, firmware::host::SimulatedSystemParams& sys) {
   std::vector<FaultSpec> out;
-  const toml::node* n = sc.source.get("faults");
-  if (!n) return out;
+  if (!sc.source.contains("faults")) return out;
   const double duration_s = sc.truth.duration_s > 0
                                 ? sc.truth.duration_s
                                 : sim::motion_duration_s(sc.truth.motion, &sc.truth.rig);
-  std::vector<TableReader> tables;
-  if (const toml::table* t = n->as_table()) {
-    tables.emplace_back(*t, sc.path, "faults");
-  } else if (const toml::array* a = n->as_array()) {
-    for (size_t i = 0; i < a->size(); ++i) {
-      const toml::node& e = *a->get(i);
-      const std::string name = "faults[" + std::to_string(i) + "]";
-      if (!e.is_table()) {
-        throw ScenarioError(sc.path, static_cast<int>(e.source().begin.line),
-                            static_cast<int>(e.source().begin.column), name,
-                            "expected a table ([[faults]])");
-      }
-      tables.emplace_back(*e.as_table(), sc.path, name);
-    }
-  } else {
-    throw ScenarioError(sc.path, static_cast<int>(n->source().begin.line),
-                        static_cast<int>(n->source().begin.column), "faults",
-                        "expected [[faults]] tables");
-  }
-  for (auto& t : tables) {
+  TableReader root(sc.source, sc.path, "");
+  for (auto& t : root.tables("faults")) {
     const FaultSpec f = read_one(t, duration_s);
     auto& setup = sys.node[f.node];
     if (f.chip == "node") {

@@ -1,7 +1,7 @@
 #include "experiments/runner/run_config.hpp"
 
 #include "experiments/runner/faults_config.hpp"
-#include "experiments/tuning/fusion_file.hpp"
+#include "firmware/tools/fusion_file.hpp"
 #include "sim/sensors/identify.hpp"
 #include "sim/sensors/param_file.hpp"
 
@@ -25,14 +25,17 @@ std::string seconds_text(double s) {
 
 // An error about the run's length, at [scenario] duration if the file gives it, else at [motion].
 [[noreturn]] void fail_run_length(const Scenario& sc, const std::string& why) {
-  if (const auto* meta = sc.source["scenario"].as_table(); meta && meta->contains("duration"))
-    TableReader(*meta, sc.path, "scenario").fail("duration", why);
-  if (const auto* motion = sc.source["motion"].as_table())
-    TableReader(*motion, sc.path, "motion").fail("", why);
-  TableReader(sc.source, sc.path, "").fail("", why);
+  TableReader root(sc.source, sc.path, "");
+  if (auto meta = root.sub("scenario"); meta && meta->has("duration")) meta->fail("duration", why);
+  if (auto motion = root.sub("motion")) motion->fail("", why);
+  root.fail("", why);
 }
 
 }  // namespace
+
+void apply_fusion_file(const std::string& path, RunConfig& rc) {
+  for (auto& node : rc.system.node) firmware::tools::read_fusion_file(path, node.firmware.fusion);
+}
 
 double field_declination_rad(const Eigen::Vector3d& m_W_uT) {
   return std::atan2(m_W_uT.x(), m_W_uT.y());
@@ -49,39 +52,29 @@ RunConfig load_run_config(const Scenario& sc) {
     sim::sensors::Ak8975Params mag;
     // A sensor identified from a log (sim/sensors/identify.hpp, `armtwin realism` writes one per
     // trial) as the base of both nodes' chips; the tables below still override it. Relative to
-    // the working directory, else to the scenario's folder.
+    // the working directory, else to the scenario's folder (sim::io::resolve_path).
     if (sensors->has("file")) {
-      std::string file = sensors->string("file");
-      const auto beside = std::filesystem::path(sc.path).parent_path() / file;
-      if (!std::filesystem::exists(file) && std::filesystem::exists(beside)) file = beside.string();
+      const std::string file = sensors->path("file");
       if (!std::filesystem::exists(file)) sensors->fail("file", "no such file: " + file);
       const sim::sensors::SensorFile f = sim::sensors::load_sensor_file(file);
       imu = f.imu;
       mag = f.mag;
     }
-    if (const auto* t = sc.source["sensors"]["icm20602"].as_table()) {
-      (void)sensors->sub("icm20602");
-      imu = sim::sensors::load_icm20602_params(*t, sc.path, imu, "sensors.icm20602");
-    }
-    if (const auto* t = sc.source["sensors"]["ak8975"].as_table()) {
-      (void)sensors->sub("ak8975");
-      mag = sim::sensors::load_ak8975_params(*t, sc.path, mag, "sensors.ak8975");
-    }
+    // Each chip's table is read by its own loader, on the same parsed file (true positions).
+    if (auto t = sensors->sub("icm20602"))
+      imu = sim::sensors::load_icm20602_params(t->table(), sc.path, imu, t->dotted(""));
+    if (auto t = sensors->sub("ak8975"))
+      mag = sim::sensors::load_ak8975_params(t->table(), sc.path, mag, t->dotted(""));
     for (int n = 0; n < 2; ++n) {
       sys.node[n].imu = imu;
       sys.node[n].mag = mag;
       auto node = sensors->sub(kNodeKeys[n]);
       if (!node) continue;
-      const std::string prefix = std::string("sensors.") + kNodeKeys[n];
-      if (const auto* t = sc.source["sensors"][kNodeKeys[n]]["icm20602"].as_table()) {
-        (void)node->sub("icm20602");
+      if (auto t = node->sub("icm20602"))
         sys.node[n].imu =
-            sim::sensors::load_icm20602_params(*t, sc.path, imu, prefix + ".icm20602");
-      }
-      if (const auto* t = sc.source["sensors"][kNodeKeys[n]]["ak8975"].as_table()) {
-        (void)node->sub("ak8975");
-        sys.node[n].mag = sim::sensors::load_ak8975_params(*t, sc.path, mag, prefix + ".ak8975");
-      }
+            sim::sensors::load_icm20602_params(t->table(), sc.path, imu, t->dotted(""));
+      if (auto t = node->sub("ak8975"))
+        sys.node[n].mag = sim::sensors::load_ak8975_params(t->table(), sc.path, mag, t->dotted(""));
       sys.node[n].mag_attached = node->boolean("mag_attached", true);
       node->finish();
     }
@@ -100,15 +93,15 @@ RunConfig load_run_config(const Scenario& sc) {
   fw.vqf.declination_rad = fw.fusion.mahony.declination_rad;
   if (auto f = root.sub("fusion")) {
     // Every filter's keys, then the site's declination and magnetometer switch for all of them.
-    tuning::FilterSettings fs{fw.algorithm, fw.fusion, fw.madgwick, fw.vqf};
-    tuning::read_filter_settings(*f, fs);
+    firmware::tools::FilterSettings fs{fw.algorithm, fw.fusion, fw.madgwick, fw.vqf};
+    firmware::tools::read_filter_settings(*f, fs);
     auto& m = fs.mahony_ekf.mahony;
     const double declination_rad = f->quantity("declination", Dimension::kAngle, m.declination_rad);
     if (std::abs(declination_rad) > kPi + 1e-9)
       f->fail("declination", "must be within [-180 deg, 180 deg]");
     m.declination_rad = static_cast<float>(declination_rad);
     m.use_magnetometer = f->boolean("use_magnetometer", m.use_magnetometer);
-    tuning::share_site(fs);
+    firmware::tools::share_site(fs);
     fw.algorithm = fs.algorithm;
     fw.fusion = fs.mahony_ekf;
     fw.madgwick = fs.madgwick;
@@ -133,21 +126,18 @@ RunConfig load_run_config(const Scenario& sc) {
     const std::string why = "the run (" + seconds_text(run_s) +
                             ") ends before the nodes have booted and calibrated (" +
                             seconds_text(ready_s) + "): nothing would be scored";
-    if (const auto* t = sc.source["fusion"].as_table(); t && t->contains("calibration"))
-      TableReader(*t, sc.path, "fusion").fail("calibration", why);
+    if (auto f = root.sub("fusion"); f && f->has("calibration")) f->fail("calibration", why);
     fail_run_length(sc, why);
   }
   // Nodes calibrated on a table must have finished before they are lifted (the runner stops a
   // run that lifts a node still calibrating; this names the key before it starts).
   if (sc.wear && sc.wear->calibration == sim::world::CalibrationPose::kTable &&
       sc.wear->table_time_s <= ready_s) {
-    const auto* wear = sc.source["wear"].as_table();
-    if (wear) {
-      TableReader(*wear, sc.path, "wear")
-          .fail(wear->contains("table_time") ? "table_time" : "",
-                "table_time (" + seconds_text(sc.wear->table_time_s) +
-                    ") must cover the boot and the [fusion] calibration period (" +
-                    seconds_text(ready_s) + ")");
+    if (auto wear = root.sub("wear")) {
+      wear->fail(wear->has("table_time") ? "table_time" : "",
+                 "table_time (" + seconds_text(sc.wear->table_time_s) +
+                     ") must cover the boot and the [fusion] calibration period (" +
+                     seconds_text(ready_s) + ")");
     }
   }
 

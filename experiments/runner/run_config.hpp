@@ -6,6 +6,8 @@
 #include "experiments/scoring/metrics.hpp"
 #include "firmware/ports/host/simulated_system.hpp"
 
+#include <string>
+
 namespace armtwin::experiments {
 
 struct RunConfig {
@@ -31,6 +33,10 @@ struct RunConfig {
 //             "off": the slave's first sync only), pairing ("latest", "same_instant");
 //   [scoring]: window = ["10 s", "15 s"], settle_band (angle).
 RunConfig load_run_config(const Scenario& sc);
+
+// A fusion file (a [fusion] table: best.toml of `armtwin tune`, `--fusion FILE`) read into both
+// nodes' Mahony-EKF parameters on top of the scenario's [fusion]; ScenarioError on bad input.
+void apply_fusion_file(const std::string& path, RunConfig& rc);
 
 // The declination of a field given in W (ENU): the angle from geographic north (+y) to the
 // field's horizontal part, positive towards east (+x) [rad].

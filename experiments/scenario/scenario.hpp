@@ -1,9 +1,9 @@
 // A scenario file: one experiment's truth (scene, mounts, motion, field), how the nodes are worn,
-// the disturbances their chips sense on top of it, and its seed. Text in TOML, every quantity with its unit; see
-// docs/scenarios.md for the keys and docs/world.md for the disturbances.
+// the disturbances their chips sense on top of it, and its seed. Text in TOML, every quantity with
+// its unit; see docs/scenarios.md for the keys and docs/world.md for the disturbances.
 #pragma once
 
-#include "experiments/scenario/toml_reader.hpp"
+#include "sim/io/toml_reader.hpp"
 #include "sim/truth/truth_generator.hpp"
 #include "sim/world/disturbances.hpp"
 #include "sim/world/wear.hpp"
@@ -13,6 +13,17 @@
 #include <string>
 
 namespace armtwin::experiments {
+
+// experiments/ reads every file through sim/io's reader; a bad file's what() reads
+// "FILE:LINE:COL: key 'a.b': why".
+using ScenarioError = sim::io::ConfigError;
+using sim::io::accepted_units;
+using sim::io::Dimension;
+using sim::io::parse_quantity;
+using sim::io::parse_toml_file;
+using sim::io::parse_toml_text;
+using sim::io::si_unit;
+using sim::io::TableReader;
 
 struct Scenario {
   std::string path;         // the file it was read from

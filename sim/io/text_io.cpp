@@ -58,7 +58,8 @@ constexpr std::chrono::milliseconds kLockRetry{10};
 
 // True if `path` still names the file open on `fd` (it was neither removed nor renamed away).
 bool names_open_file(int fd, const std::string& path) {
-  struct stat open_st {}, named_st {};
+  struct stat open_st {
+  }, named_st{};
   return ::fstat(fd, &open_st) == 0 && ::stat(path.c_str(), &named_st) == 0 &&
          open_st.st_dev == named_st.st_dev && open_st.st_ino == named_st.st_ino;
 }

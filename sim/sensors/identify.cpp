@@ -1,10 +1,10 @@
 #include "sim/sensors/identify.hpp"
 
 #include "sim/io/text_io.hpp"
+#include "sim/io/toml_reader.hpp"
 #include "sim/sensors/param_file.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -359,26 +359,6 @@ void write_path(std::ostringstream& o, const char* name, const InertialIdentific
     << (any_rw ? "\n" : "  # not resolved by the rest data\n");
 }
 
-// "<number> uT" (or nT), the unit the scenario's field_W uses.
-double field_value(const toml::node& n, const std::string& file, const std::string& key) {
-  const auto w = n.source().begin;
-  const int line = static_cast<int>(w.line), col = static_cast<int>(w.column);
-  if (!n.is_string()) throw ParamError(file, line, col, key, "expected \"<number> uT\"");
-  const std::string s = n.value<std::string>().value();
-  const char* b = s.data();
-  const char* e = s.data() + s.size();
-  while (b < e && *b == ' ') ++b;
-  double v = 0.0;
-  const auto [ptr, ec] = std::from_chars(b, e, v);
-  std::string unit(ptr, e);
-  unit.erase(std::remove(unit.begin(), unit.end(), ' '), unit.end());
-  if (ec != std::errc() || !std::isfinite(v))
-    throw ParamError(file, line, col, key, "expected \"<number> uT\", got \"" + s + "\"");
-  if (unit == "uT") return v;
-  if (unit == "nT") return v * 1e-3;
-  throw ParamError(file, line, col, key, "unit \"" + unit + "\" does not fit; expected uT or nT");
-}
-
 }  // namespace
 
 double gauss_markov_avar(double tau_s, double tau_c_s) {
@@ -507,42 +487,17 @@ void write_sensor_params(const SensorIdentification& id, const std::string& path
 }
 
 SensorFile load_sensor_file(const std::string& path) {
-  toml::table t;
-  try {
-    t = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw ParamError(path, static_cast<int>(e.source().begin.line),
-                     static_cast<int>(e.source().begin.column), "", std::string(e.description()));
-  }
+  const toml::table t = io::parse_toml_file(path);
+  io::TableReader root(t, path, "");
+  root.only({"icm20602", "ak8975", "field"});
   SensorFile out;
-  for (auto&& [k, v] : t) {
-    const std::string key(k.str());
-    const auto w = v.source().begin;
-    if (key != "icm20602" && key != "ak8975" && key != "field")
-      throw ParamError(path, static_cast<int>(w.line), static_cast<int>(w.column), key,
-                       "unknown table (expected icm20602, ak8975, field)");
-    if (!v.is_table())
-      throw ParamError(path, static_cast<int>(w.line), static_cast<int>(w.column), key,
-                       "expected a table");
-  }
-  if (const toml::table* imu = t["icm20602"].as_table())
-    out.imu = load_icm20602_params(*imu, path, Icm20602Params{}, "icm20602");
-  if (const toml::table* mag = t["ak8975"].as_table())
-    out.mag = load_ak8975_params(*mag, path, Ak8975Params{}, "ak8975");
-  if (const toml::table* f = t["field"].as_table()) {
-    for (auto&& [k, v] : *f) {
-      const std::string key = "field." + std::string(k.str());
-      const auto w = v.source().begin;
-      if (k.str() != "field_W")
-        throw ParamError(path, static_cast<int>(w.line), static_cast<int>(w.column), key,
-                         "unknown key");
-      const toml::array* a = v.as_array();
-      if (!a || a->size() != 3)
-        throw ParamError(path, static_cast<int>(w.line), static_cast<int>(w.column), key,
-                         "expected three values \"<number> uT\"");
-      for (size_t i = 0; i < 3; ++i)
-        out.field_W_uT[static_cast<int>(i)] = field_value(*a->get(i), path, key);
-    }
+  if (auto imu = root.sub("icm20602"))
+    out.imu = load_icm20602_params(imu->table(), path, Icm20602Params{}, "icm20602");
+  if (auto mag = root.sub("ak8975"))
+    out.mag = load_ak8975_params(mag->table(), path, Ak8975Params{}, "ak8975");
+  if (auto f = root.sub("field")) {
+    out.field_W_uT = f->vector3("field_W", io::Dimension::kMagneticField, out.field_W_uT);
+    f->finish();
   }
   return out;
 }

@@ -19,12 +19,14 @@
 
 namespace armtwin::sim::sensors {
 
-// what() reads "FILE:LINE:COL: key 'a.b': why" (the same type as the scenario loader's errors).
+// what() reads "FILE:LINE:COL: key 'a.b': why": sim/io's ConfigError, read through sim/io's
+// TableReader and its table of units like every other configuration file.
 using ParamError = io::ConfigError;
 
-// `table` holds the keys of one chip (the lead's scenario loader hands a sub-table);
-// `file_for_errors` names it in messages; `key_prefix` is prepended to key names in messages
-// (e.g. "node.upper_arm.icm20602"). Keys not given keep the value in `base`.
+// `table` holds the keys of one chip (a whole parameter file, or a scenario's [sensors.icm20602]
+// / [sensors.<node>.ak8975] sub-table); `file_for_errors` names it in messages; `key_prefix` is
+// prepended to key names in messages (e.g. "sensors.upper_arm.icm20602"). Keys not given keep
+// the value in `base`.
 Icm20602Params load_icm20602_params(const toml::table& table, const std::string& file_for_errors,
                                     const Icm20602Params& base = Icm20602Params{},
                                     const std::string& key_prefix = "");

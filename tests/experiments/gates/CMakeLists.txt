@@ -1,6 +1,6 @@
 # gates_test: the gates machinery (files, errors, table, exit codes) on a constructed short run.
 armtwin_add_test(NAME gates_test
-  SOURCES gates_test.cpp ${PROJECT_SOURCE_DIR}/experiments/cli/tune_command.cpp
+  SOURCES gates_test.cpp ${PROJECT_SOURCE_DIR}/experiments/cli/gates_command.cpp
   LIBS armtwin::experiments_gates CLI11::CLI11
   LABELS experiments)
 # project_gates_test: the project's own regression gates for the paper's claims

@@ -2,7 +2,7 @@
 #include "experiments/gates/gates.hpp"
 #include "tests/support/test_files.hpp"
 
-#include "experiments/cli/tune_command.hpp"
+#include "experiments/cli/gates_command.hpp"
 #include "experiments/scenario/scenario.hpp"
 
 #include <gmock/gmock.h>
@@ -45,7 +45,7 @@ window = ["1.3 s", "10 s"]
 int run_cli(const std::vector<std::string>& args, std::string* out, std::string* err) {
   CLI::App app("armtwin");
   std::map<const CLI::App*, std::function<int()>> actions;
-  cli::register_tune_commands(
+  cli::register_gates_command(
       app, [&](CLI::App* sub, std::function<int()> f) { actions[sub] = std::move(f); });
   std::vector<std::string> argv_s = {"armtwin"};
   argv_s.insert(argv_s.end(), args.begin(), args.end());
@@ -129,9 +129,10 @@ node = "forearm"
 chip = "icm20602"
 kind = "absent"
 )");
-  const std::string p = write("no_imu_gates.toml", "[[gate]]\nscenario = \"" + sc +
-                                                       "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\n"
-                                                       "threshold = 5.0\n");
+  const std::string p =
+      write("no_imu_gates.toml", "[[gate]]\nscenario = \"" + sc +
+                                     "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\n"
+                                     "threshold = 5.0\n");
   // WHEN the gates run
   std::string out, err;
   EXPECT_EQ(run_cli({"gates", p, "-q"}, &out, &err), 1);
@@ -168,7 +169,8 @@ TEST(GatesCli, GivenAllGatesPassWhenRunThenExit0) {
 }
 
 // Every numeric leaf of a JSON value as a pointer, e.g. /nodes/forearm/after/total/rms_deg.
-void numeric_pointers(const nlohmann::json& j, const std::string& at, std::vector<std::string>& out) {
+void numeric_pointers(const nlohmann::json& j, const std::string& at,
+                      std::vector<std::string>& out) {
   if (j.is_number()) out.push_back(at);
   if (j.is_object())
     for (const auto& [k, v] : j.items()) numeric_pointers(v, at + "/" + k, out);

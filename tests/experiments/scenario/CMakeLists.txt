@@ -1,5 +1,5 @@
 armtwin_add_test(NAME experiments_scenario_test
-  SOURCES quantity_test.cpp toml_reader_test.cpp scenario_test.cpp
+  SOURCES scenario_test.cpp
   LIBS armtwin::experiments)
 armtwin_add_test(NAME experiments_scenario_disturbances_test
   SOURCES disturbances_scenario_test.cpp

@@ -17,7 +17,7 @@
 #include <typeinfo>
 
 #include "experiments/recordings/imu_log.hpp"
-#include "experiments/scenario/toml_reader.hpp"
+#include "sim/io/toml_reader.hpp"
 #include "tests/support/fuzz_files.hpp"
 
 namespace armtwin::experiments::fuzz {
@@ -98,7 +98,7 @@ inline std::string check_imu_log_contract(const uint8_t* data, std::size_t size)
     test::write_scratch(format_path, format_text.data(), format_text.size());
     try {
       format = load_imu_log_format(format_path);
-    } catch (const ScenarioError& e) {
+    } catch (const sim::io::ConfigError& e) {
       if (e.file() != format_path) return "ConfigError names " + e.file() + ", not the format file";
       return exception_problem(e, format_path);
     } catch (const std::exception& e) {

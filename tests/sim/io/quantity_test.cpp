@@ -1,11 +1,11 @@
-#include "experiments/scenario/quantity.hpp"
+#include "sim/io/quantity.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-namespace armtwin::experiments {
+namespace armtwin::sim::io {
 namespace {
 
 TEST(Quantity, GivenDegreesWhenParsedThenRadians) {
@@ -54,5 +54,41 @@ TEST(Quantity, GivenANumberThatOverflowsInItsUnitWhenParsedThenOutOfRange) {
   EXPECT_FALSE(parse_quantity("1e307 min", Dimension::kTime, &why));  // 6e308 s
 }
 
+// GIVEN spellings a scenario file uses (g cm^2, mN m) and spellings a chip parameter file uses
+// (dps/sqrtHz, ug/sqrts, ppm/K), some written as datasheets write them (micro sign, degree sign,
+// root sign, superscript)
+// WHEN parsed through the one table
+// THEN each is its value in SI, worked out by hand: 1 g cm^2 = 1e-3 kg * 1e-4 m^2 = 1e-7 kg m^2;
+// 0.004 deg/s/sqrtHz = 0.004 * pi / 180 rad/s/sqrtHz; 40 ug/sqrts = 40e-6 * 9.80665 m/s^2/sqrts.
+TEST(Quantity, GivenSpellingsOfBothFormerTablesWhenParsedThenOneTableGivesTheirSiValues) {
+  std::string why;
+  const double deg = std::numbers::pi / 180.0;
+  EXPECT_DOUBLE_EQ(*parse_quantity("3 g cm^2", Dimension::kInertia, &why), 3e-7) << why;
+  EXPECT_DOUBLE_EQ(*parse_quantity("2 mN m", Dimension::kTorque, &why), 2e-3) << why;
+  EXPECT_DOUBLE_EQ(*parse_quantity("0.004 dps/sqrtHz", Dimension::kAngularRateDensity, &why),
+                   0.004 * deg)
+      << why;
+  EXPECT_DOUBLE_EQ(
+      *parse_quantity("0.004 \xC2\xB0/s/\xE2\x88\x9AHz", Dimension::kAngularRateDensity, &why),
+      0.004 * deg)
+      << why;
+  EXPECT_DOUBLE_EQ(
+      *parse_quantity("40 \xC2\xB5g/sqrt(s)", Dimension::kAccelerationRandomWalk, &why),
+      40e-6 * 9.80665)
+      << why;
+  EXPECT_DOUBLE_EQ(*parse_quantity("50 ppm/K", Dimension::kFractionPerKelvin, &why), 50e-6) << why;
+  EXPECT_DOUBLE_EQ(*parse_quantity("1.5 A\xC2\xB7m\xC2\xB2", Dimension::kMagneticMoment, &why), 1.5)
+      << why;
+  EXPECT_DOUBLE_EQ(*parse_quantity("-2.5 \xC2\xB5T", Dimension::kMagneticField, &why), -2.5) << why;
+}
+
+// GIVEN a unit of the chips' table asked for as another dimension (a noise density as a rate)
+// WHEN parsed THEN it is refused and the message lists the rate's units.
+TEST(Quantity, GivenADensityWhereARateIsExpectedWhenParsedThenRefused) {
+  std::string why;
+  EXPECT_FALSE(parse_quantity("0.004 dps/sqrtHz", Dimension::kAngularRate, &why));
+  EXPECT_NE(why.find("deg/s, rad/s, dps"), std::string::npos) << why;
+}
+
 }  // namespace
-}  // namespace armtwin::experiments
+}  // namespace armtwin::sim::io

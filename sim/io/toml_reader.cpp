@@ -1,9 +1,10 @@
-#include "experiments/scenario/toml_reader.hpp"
+#include "sim/io/toml_reader.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
-namespace armtwin::experiments {
+namespace armtwin::sim::io {
 namespace {
 
 const char* type_name(const toml::node& n) {
@@ -25,7 +26,30 @@ const char* type_name(const toml::node& n) {
   }
 }
 
+[[noreturn]] void throw_at(const std::string& file, const toml::node& n, const std::string& key,
+                           const std::string& why) {
+  throw ConfigError(file, line_of(n), column_of(n), key, why);
+}
+
 }  // namespace
+
+int line_of(const toml::node& n) {
+  return static_cast<int>(n.source().begin.line);
+}
+
+int column_of(const toml::node& n) {
+  return static_cast<int>(n.source().begin.column);
+}
+
+std::string resolve_path(const std::string& p, const std::string& file) {
+  namespace fs = std::filesystem;
+  if (fs::exists(p) || fs::path(p).is_absolute()) return p;
+  const auto beside = fs::path(file).parent_path() / p;
+  if (fs::exists(beside)) return beside.string();
+  const auto src = fs::path(ARMTWIN_SOURCE_DIR) / p;
+  if (fs::exists(src)) return src.string();
+  return p;
+}
 
 TableReader::TableReader(const toml::table& table, std::string file, std::string prefix)
     : table_(&table),
@@ -40,10 +64,21 @@ std::string TableReader::dotted(std::string_view key) const {
 }
 
 void TableReader::fail(std::string_view key, const std::string& why) const {
-  const toml::node* n = key.empty() ? table_ : table_->get(key);
-  const auto& src = n ? n->source() : table_->source();
-  throw ScenarioError(file_, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
-                      dotted(key), why);
+  throw ConfigError(file_, line(key), column(key), dotted(key), why);
+}
+
+void TableReader::fail_at(const toml::node& n, std::string_view key, const std::string& why) const {
+  throw_at(file_, n, dotted(key), why);
+}
+
+int TableReader::line(std::string_view key) const {
+  const toml::node* n = key.empty() ? nullptr : table_->get(key);
+  return line_of(n ? *n : *table_);
+}
+
+int TableReader::column(std::string_view key) const {
+  const toml::node* n = key.empty() ? nullptr : table_->get(key);
+  return column_of(n ? *n : *table_);
 }
 
 bool TableReader::has(std::string_view key) const {
@@ -78,6 +113,31 @@ std::string TableReader::string(std::string_view key, std::optional<std::string>
   return n.as_string()->get();
 }
 
+std::string TableReader::path(std::string_view key, std::optional<std::string> fallback) {
+  if (!has(key) && fallback) return *fallback;
+  return resolve_path(string(key), file_);
+}
+
+std::vector<TableReader> TableReader::tables(std::string_view key) {
+  std::vector<TableReader> out;
+  const toml::node* n = table_->get(key);
+  if (!n) return out;
+  used_->insert(std::string(key));
+  if (const toml::table* t = n->as_table()) {
+    out.emplace_back(*t, file_, dotted(key));
+  } else if (const toml::array* a = n->as_array()) {
+    for (size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = *a->get(i);
+      const std::string name = dotted(key) + "[" + std::to_string(i) + "]";
+      if (!e.is_table()) throw_at(file_, e, name, "expected a table ([[" + dotted(key) + "]])");
+      out.emplace_back(*e.as_table(), file_, name);
+    }
+  } else {
+    fail(key, "expected [[" + dotted(key) + "]] tables (or one [" + dotted(key) + "] table)");
+  }
+  return out;
+}
+
 std::string TableReader::choice(std::string_view key, const std::vector<std::string>& choices,
                                 std::optional<std::string> fallback) {
   const std::string v = string(key, std::move(fallback));
@@ -104,15 +164,19 @@ std::vector<std::string> TableReader::strings(std::string_view key,
 
 double TableReader::number(std::string_view key, std::optional<double> fallback) {
   if (!has(key) && fallback) return *fallback;
-  const toml::node& n = require(key);
+  return number_at(require(key), key);
+}
+
+double TableReader::number_at(const toml::node& n, std::string_view key) const {
   if (n.is_integer()) return static_cast<double>(n.as_integer()->get());
   if (n.is_floating_point()) {
     const double v = n.as_floating_point()->get();
     if (!std::isfinite(v))
-      fail(key, std::string("must be a finite number, got ") + (std::isnan(v) ? "nan" : "inf"));
+      fail_at(n, key,
+              std::string("must be a finite number, got ") + (std::isnan(v) ? "nan" : "inf"));
     return v;
   }
-  fail(key, std::string("expected a number, got ") + type_name(n));
+  fail_at(n, key, std::string("expected a number, got ") + type_name(n));
 }
 
 int64_t TableReader::integer(std::string_view key, std::optional<int64_t> fallback) {
@@ -131,17 +195,21 @@ bool TableReader::boolean(std::string_view key, std::optional<bool> fallback) {
 
 double TableReader::quantity(std::string_view key, Dimension d, std::optional<double> fallback) {
   if (!has(key) && fallback) return *fallback;
-  const toml::node& n = require(key);
+  return quantity_at(require(key), key, d);
+}
+
+double TableReader::quantity_at(const toml::node& n, std::string_view key, Dimension d) const {
   if (d == Dimension::kDimensionless && (n.is_integer() || n.is_floating_point()))
-    return number(key);
+    return number_at(n, key);
   if (!n.is_string()) {
-    fail(key, std::string("expected a quantity with a unit as a string (e.g. \"1.5 ") +
-                  std::string(accepted_units(d).substr(0, accepted_units(d).find(','))) +
-                  "\"), got " + type_name(n));
+    fail_at(n, key,
+            std::string("expected a quantity with a unit as a string (e.g. \"1.5 ") +
+                std::string(accepted_units(d).substr(0, accepted_units(d).find(','))) +
+                "\"), got " + type_name(n));
   }
   std::string why;
   const auto v = parse_quantity(n.as_string()->get(), d, &why);
-  if (!v) fail(key, why);
+  if (!v) fail_at(n, key, why);
   return *v;
 }
 
@@ -167,23 +235,30 @@ Eigen::Vector3d TableReader::vector3(std::string_view key, Dimension d,
       why = std::string("element ") + std::to_string(i) + " is " + type_name(e) +
             ", expected a quantity string";
     }
-    if (!v) {
-      const auto& src = e.source();
-      throw ScenarioError(file_, static_cast<int>(src.begin.line),
-                          static_cast<int>(src.begin.column), dotted(key), why);
-    }
+    if (!v) throw_at(file_, e, dotted(key), why);
     out[i] = *v;
   }
   return out;
 }
 
-void TableReader::finish() const {
+void TableReader::only(std::initializer_list<std::string_view> allowed) const {
   for (const auto& [k, v] : *table_) {
-    if (used_->count(std::string(k.str()))) continue;
-    const auto& src = v.source();
-    throw ScenarioError(file_, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
-                        dotted(k.str()), "unknown key");
+    bool ok = false;
+    for (const auto a : allowed) ok = ok || a == k.str();
+    if (!ok) unknown_key(k, v);
   }
+}
+
+void TableReader::finish() const {
+  for (const auto& [k, v] : *table_)
+    if (!used_->count(std::string(k.str()))) unknown_key(k, v);
+}
+
+void TableReader::unknown_key(const toml::key& k, const toml::node& v) const {
+  // At the key itself; toml++ leaves a key made in code without a position.
+  const auto& src = k.source().begin.line ? k.source() : v.source();
+  throw ConfigError(file_, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
+                    dotted(k.str()), "unknown key");
 }
 
 toml::table parse_toml_file(const std::string& path) {
@@ -191,10 +266,19 @@ toml::table parse_toml_file(const std::string& path) {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     const auto& src = e.source();
-    if (src.begin.line == 0) throw ScenarioError(path, 0, 0, "", std::string(e.description()));
-    throw ScenarioError(path, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
-                        "", std::string(e.description()));
+    throw ConfigError(path, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
+                      "", std::string(e.description()));
   }
 }
 
-}  // namespace armtwin::experiments
+toml::table parse_toml_text(std::string_view text, const std::string& path) {
+  try {
+    return toml::parse(text, std::string_view(path));
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    throw ConfigError(path, static_cast<int>(src.begin.line), static_cast<int>(src.begin.column),
+                      "", std::string(e.description()));
+  }
+}
+
+}  // namespace armtwin::sim::io

@@ -1,6 +1,7 @@
 # firmware/: the node program for the STM32F405 and its host port (docs/firmware.md).
 #   armtwin::firmware       portable core: HAL interfaces, drivers, frames, record/replay, node program
 #   armtwin::firmware_host  host port: virtual chips, simulated serial lines, SimulatedSystem
+#   armtwin::firmware_fusion_file, armtwin_fusion_header, armtwin_fw_tool  host tools (tools/)
 #   ports/stm32f405/        the cross-built target images (an ExternalProject, ARMTWIN_BUILD_TARGET)
 
 set(ARMTWIN_FIRMWARE_CORE_SOURCES
@@ -19,6 +20,15 @@ add_library(armtwin::firmware ALIAS armtwin_firmware)
 target_link_libraries(armtwin_firmware PUBLIC armtwin::root)
 # The same warnings the target build uses; no double may sneak into the float code.
 target_compile_options(armtwin_firmware PRIVATE -Wdouble-promotion)
+
+# Host tools of the firmware build. The [fusion] table reader (fusion files, best.toml, a
+# scenario's [fusion]; shared with experiments/) and armtwin_fusion_header, which writes the
+# firmware's build-time fusion parameters from a fusion file.
+add_library(armtwin_firmware_fusion_file STATIC tools/fusion_file.cpp)
+add_library(armtwin::firmware_fusion_file ALIAS armtwin_firmware_fusion_file)
+target_link_libraries(armtwin_firmware_fusion_file PUBLIC armtwin::root armtwin::fusion armtwin::sim_io)
+add_executable(armtwin_fusion_header tools/fusion_header_main.cpp)
+target_link_libraries(armtwin_fusion_header PRIVATE armtwin::firmware_fusion_file armtwin::sim_io)
 
 # The fusion parameters the firmware starts from (NodeParams' defaults, on the host and on the
 # target): fusion::MahonyEkfParams' defaults, or the [fusion] table of a tuned file.

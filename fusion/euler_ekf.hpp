@@ -18,6 +18,7 @@
 
 #include "fusion/portable_math.hpp"
 #include "fusion/scalar.hpp"
+#include "fusion/value_ops.hpp"
 
 namespace armtwin::fusion {
 
@@ -87,6 +88,180 @@ inline Mat3<T> predictionJacobian(const Vec3<T>& x_rad, const Vec3<T>& omega_S, 
   return phi;
 }
 
+// The EKF's state as its step reads it, on any value type V (value_ops.hpp): x and the upper
+// triangle of the symmetric P. The filter below and the tuner's SIMD lanes run the same step
+// functions on it.
+template <typename V>
+struct EkfValues {
+  V x0, x1, x2;                    // roll, pitch, yaw [rad]
+  V p00, p01, p02, p11, p12, p22;  // [rad^2]
+};
+
+// EulerEkf::normaliseAngles on (roll, pitch, yaw); negate(mask) flips P's pitch couplings where
+// the pitch was folded.
+template <typename V, typename Negate>
+inline void normaliseAnglesOf(V& roll, V& pitch, V& yaw, Negate&& negate) {
+  using O = ValueOps<V>;
+  using S = typename O::Scalar;
+  using C = pm::Consts<S>;
+  V p = O::wrapPi(pitch);
+  const typename O::Mask fold = (p > C::pio2_hi) | (p < -C::pio2_hi);
+  if (O::any(fold)) {
+    p = O::select(fold, O::select(p > S(0), O::splat(C::pi_hi), O::splat(-C::pi_hi)) - p, p);
+    roll = O::select(fold, roll + C::pi_hi, roll);
+    yaw = O::select(fold, yaw + C::pi_hi, yaw);
+    negate(fold);
+  }
+  pitch = p;
+  roll = O::wrapPi(roll);
+  yaw = O::wrapPi(yaw);
+}
+
+template <typename V>
+inline void normaliseValues(EkfValues<V>& k) {
+  using O = ValueOps<V>;
+  normaliseAnglesOf(k.x0, k.x1, k.x2, [&](typename O::Mask fold) {
+    k.p01 = O::select(fold, -k.p01, k.p01);
+    k.p12 = O::select(fold, -k.p12, k.p12);
+  });
+}
+
+// The adaptive-R factor 1 + c * max(0, dev - d)^2 of the deviation dev = | |f| - g | / g.
+template <typename V, typename D>
+inline V rScaleOf(D dev, V deadzone, V gain) {
+  using O = ValueOps<V>;
+  using S = typename O::Scalar;
+  const V ex = dev - deadzone;
+  return O::select(ex > S(0), S(1) + gain * ex * ex, O::splat(S(1)));
+}
+
+// Eq 21 and P- = Phi P Phi^T + Q (EulerEkf::predict) on the values, angles not yet normalised.
+// Written out on the structure of W and Phi (their zeros and ones skipped) and on the symmetry of
+// P: only P's upper triangle is read and written.
+template <typename V>
+inline void predictValues(EkfValues<V>& k, const Values3<V>& omega_S,
+                          typename ValueOps<V>::Scalar dt_s, const Values3<V>& q_step_rad2) {
+  using O = ValueOps<V>;
+  using S = typename O::Scalar;
+  V sr, cr, sp, cp;
+  O::sinCos(k.x0, sr, cr);
+  O::sinCos(k.x1, sp, cp);
+  const V sec = S(1) / cp;
+  const V tp = sp * sec;
+  const V wy = omega_S.y;
+  const V wz = omega_S.z;
+  // x- = x + W(x) * omega * dt, W = [[1, sr tp, cr tp], [0, cr, -sr], [0, sr sec, cr sec]].
+  const V ux = omega_S.x * dt_s;
+  const V uy = wy * dt_s;
+  const V uz = wz * dt_s;
+  k.x0 += ux + ((sr * tp) * uy + (cr * tp) * uz);
+  k.x1 += cr * uy - sr * uz;
+  k.x2 += (sr * sec) * uy + (cr * sec) * uz;
+  // Phi (eq 23) = [[f00, f01, 0], [f10, 1, 0], [f20, f21, 1]], as predictionMatrices.
+  const V a = sr * wy + cr * wz;
+  const V b = cr * wy - sr * wz;
+  const V f00 = S(1) + b * tp * dt_s;
+  const V f01 = a * dt_s * sec * sec;
+  const V f10 = -a * dt_s;
+  const V f20 = b * dt_s * sec;
+  const V f21 = a * sp * dt_s * sec * sec;
+  const V p00 = k.p00, p01 = k.p01, p02 = k.p02, p11 = k.p11, p12 = k.p12, p22 = k.p22;
+  // M = Phi P (P symmetric).
+  const V m00 = f00 * p00 + f01 * p01, m01 = f00 * p01 + f01 * p11, m02 = f00 * p02 + f01 * p12;
+  const V m10 = f10 * p00 + p01, m11 = f10 * p01 + p11, m12 = f10 * p02 + p12;
+  const V m20 = f20 * p00 + f21 * p01 + p02, m21 = f20 * p01 + f21 * p11 + p12,
+          m22 = f20 * p02 + f21 * p12 + p22;
+  // P- = M Phi^T + Q, upper triangle.
+  k.p00 = m00 * f00 + m01 * f01 + q_step_rad2.x;
+  k.p01 = m00 * f10 + m01;
+  k.p02 = m00 * f20 + m01 * f21 + m02;
+  k.p11 = m10 * f10 + m11 + q_step_rad2.y;
+  k.p12 = m10 * f20 + m11 * f21 + m12;
+  k.p22 = m20 * f20 + m21 * f21 + m22 + q_step_rad2.z;
+}
+
+// Eqs 17-19 with H = I and R = diag(r) (EulerEkf::correct) on the values, angles not yet
+// normalised; roll and yaw innovations wrapped to +-pi. S = P- + R is symmetric, so
+// S^-1 = adj(S) / det(S) from 6 cofactors; K = P- S^-1; x = x- + K y; P = (I - K) P- = P- - K P-,
+// which is symmetric (P- S^-1 P-): its upper triangle is computed.
+template <typename V>
+inline void correctValues(EkfValues<V>& k, const Values3<V>& z_rad, const Values3<V>& r_rad2) {
+  using O = ValueOps<V>;
+  using S = typename O::Scalar;
+  const V y0 = O::wrapPi(z_rad.x - k.x0);
+  const V y1 = z_rad.y - k.x1;
+  const V y2 = O::wrapPi(z_rad.z - k.x2);
+  const V p00 = k.p00, p01 = k.p01, p02 = k.p02, p11 = k.p11, p12 = k.p12, p22 = k.p22;
+  const V s00 = p00 + r_rad2.x, s11 = p11 + r_rad2.y, s22 = p22 + r_rad2.z;
+  // Cofactors of S (symmetric), then S^-1.
+  const V c00 = s11 * s22 - p12 * p12;
+  const V c01 = p12 * p02 - p01 * s22;
+  const V c02 = p01 * p12 - s11 * p02;
+  const V inv_det = S(1) / (s00 * c00 + p01 * c01 + p02 * c02);
+  const V i00 = c00 * inv_det, i01 = c01 * inv_det, i02 = c02 * inv_det;
+  const V i11 = (s00 * s22 - p02 * p02) * inv_det;
+  const V i12 = (p01 * p02 - s00 * p12) * inv_det;
+  const V i22 = (s00 * s11 - p01 * p01) * inv_det;
+  // K = P- S^-1 (not symmetric).
+  const V k00 = p00 * i00 + p01 * i01 + p02 * i02;
+  const V k01 = p00 * i01 + p01 * i11 + p02 * i12;
+  const V k02 = p00 * i02 + p01 * i12 + p02 * i22;
+  const V k10 = p01 * i00 + p11 * i01 + p12 * i02;
+  const V k11 = p01 * i01 + p11 * i11 + p12 * i12;
+  const V k12 = p01 * i02 + p11 * i12 + p12 * i22;
+  const V k20 = p02 * i00 + p12 * i01 + p22 * i02;
+  const V k21 = p02 * i01 + p12 * i11 + p22 * i12;
+  const V k22 = p02 * i02 + p12 * i12 + p22 * i22;
+  k.x0 += k00 * y0 + k01 * y1 + k02 * y2;
+  k.x1 += k10 * y0 + k11 * y1 + k12 * y2;
+  k.x2 += k20 * y0 + k21 * y1 + k22 * y2;
+  // P = P- - K P-, upper triangle.
+  k.p00 = p00 - (k00 * p00 + k01 * p01 + k02 * p02);
+  k.p01 = p01 - (k00 * p01 + k01 * p11 + k02 * p12);
+  k.p02 = p02 - (k00 * p02 + k01 * p12 + k02 * p22);
+  k.p11 = p11 - (k10 * p01 + k11 * p11 + k12 * p12);
+  k.p12 = p12 - (k10 * p02 + k11 * p12 + k12 * p22);
+  k.p22 = p22 - (k20 * p02 + k21 * p12 + k22 * p22);
+}
+
+// One step of an initialised EKF (EulerEkf::update past its first call) on the values: where
+// |pitch| of x or of z exceeds gimbal_pitch_rad (or is NaN), x = z and P = diag(r); elsewhere
+// predict with omega_S, then correct with z and r. Returns the mask of the predicted ones.
+template <typename V>
+inline typename ValueOps<V>::Mask stepValues(EkfValues<V>& k, const Values3<V>& omega_S,
+                                             const Values3<V>& z_rad, const Values3<V>& r_rad2,
+                                             typename ValueOps<V>::Scalar dt_s,
+                                             const Values3<V>& q_step_rad2,
+                                             typename ValueOps<V>::Scalar gimbal_pitch_rad) {
+  using O = ValueOps<V>;
+  using S = typename O::Scalar;
+  const typename O::Mask normal =
+      (O::fabs(k.x1) <= gimbal_pitch_rad) & (O::fabs(z_rad.y) <= gimbal_pitch_rad);
+  auto predict_correct = [&] {
+    predictValues(k, omega_S, dt_s, q_step_rad2);
+    normaliseValues(k);
+    correctValues(k, z_rad, r_rad2);
+    normaliseValues(k);
+  };
+  if (O::all(normal)) {
+    predict_correct();
+    return normal;
+  }
+  const V zero = O::splat(S(0));
+  EkfValues<V> g{z_rad.x, z_rad.y, z_rad.z, r_rad2.x, zero, zero, r_rad2.y, zero, r_rad2.z};
+  normaliseValues(g);
+  if (O::any(normal)) {
+    predict_correct();
+    g = EkfValues<V>{O::select(normal, k.x0, g.x0),   O::select(normal, k.x1, g.x1),
+                     O::select(normal, k.x2, g.x2),   O::select(normal, k.p00, g.p00),
+                     O::select(normal, k.p01, g.p01), O::select(normal, k.p02, g.p02),
+                     O::select(normal, k.p11, g.p11), O::select(normal, k.p12, g.p12),
+                     O::select(normal, k.p22, g.p22)};
+  }
+  k = g;
+  return normal;
+}
+
 template <typename T>
 class EulerEkf {
  public:
@@ -121,8 +296,7 @@ class EulerEkf {
   // Factor on R0 from the specific force: 1 + c * max(0, | |f| - g | / g - d)^2.
   T rScale(const Vec3<T>& f_S) const {
     const T dev = pm::fabs(pm::sqrt(f_S.squaredNorm()) - params_.gravity_mps2) * coeffs_.inv_g;
-    const T ex = dev - params_.r_accel_deadzone;
-    return ex > T(0) ? T(1) + params_.r_accel_gain * ex * ex : T(1);
+    return rScaleOf(dev, params_.r_accel_deadzone, params_.r_accel_gain);
   }
 
   // True if v (a state or a measurement, pitch in [-pi/2, pi/2]) is in the near-gimbal-lock
@@ -131,99 +305,26 @@ class EulerEkf {
     return !(pm::fabs(v_rad.y()) <= params_.gimbal_pitch_rad);
   }
 
-  // Eq 21 and P- = Phi P Phi^T + Q. Caller guarantees the state is not near gimbal lock.
-  // Written out on the structure of W and Phi (their zeros and ones skipped) and on the symmetry
-  // of P: only P's upper triangle is read, and P- is written symmetric.
+  // Eq 21 and P- = Phi P Phi^T + Q (predictValues). Caller guarantees the state is not near
+  // gimbal lock. Only P's upper triangle is read, and P- is written symmetric.
   void predict(const Vec3<T>& omega_S, T dt_s) {
-    T sr, cr, sp, cp;
-    pm::sinCos(state_.x_rad.x(), sr, cr);
-    pm::sinCos(state_.x_rad.y(), sp, cp);
-    const T sec = T(1) / cp;
-    const T tp = sp * sec;
-    const T wy = omega_S.y();
-    const T wz = omega_S.z();
-    // x- = x + W(x) * omega * dt, W = [[1, sr tp, cr tp], [0, cr, -sr], [0, sr sec, cr sec]].
-    const T ux = omega_S.x() * dt_s;
-    const T uy = wy * dt_s;
-    const T uz = wz * dt_s;
-    state_.x_rad.x() += ux + ((sr * tp) * uy + (cr * tp) * uz);
-    state_.x_rad.y() += cr * uy - sr * uz;
-    state_.x_rad.z() += (sr * sec) * uy + (cr * sec) * uz;
-    // Phi (eq 23) = [[f00, f01, 0], [f10, 1, 0], [f20, f21, 1]], as predictionMatrices.
-    const T a = sr * wy + cr * wz;
-    const T b = cr * wy - sr * wz;
-    const T f00 = T(1) + b * tp * dt_s;
-    const T f01 = a * dt_s * sec * sec;
-    const T f10 = -a * dt_s;
-    const T f20 = b * dt_s * sec;
-    const T f21 = a * sp * dt_s * sec * sec;
-    Mat3<T>& p = state_.P_rad2;
-    const T p00 = p(0, 0), p01 = p(0, 1), p02 = p(0, 2), p11 = p(1, 1), p12 = p(1, 2),
-            p22 = p(2, 2);
-    // M = Phi P (P symmetric).
-    const T m00 = f00 * p00 + f01 * p01, m01 = f00 * p01 + f01 * p11, m02 = f00 * p02 + f01 * p12;
-    const T m10 = f10 * p00 + p01, m11 = f10 * p01 + p11, m12 = f10 * p02 + p12;
-    const T m20 = f20 * p00 + f21 * p01 + p02, m21 = f20 * p01 + f21 * p11 + p12,
-            m22 = f20 * p02 + f21 * p12 + p22;
-    // P- = M Phi^T + Q, upper triangle, mirrored.
-    const Vec3<T> q_step =
-        dt_s == coeffs_.dt_s ? coeffs_.q_step_rad2 : Vec3<T>(params_.q_rad2_s * dt_s);
-    p(0, 0) = m00 * f00 + m01 * f01 + q_step.x();
-    p(0, 1) = p(1, 0) = m00 * f10 + m01;
-    p(0, 2) = p(2, 0) = m00 * f20 + m01 * f21 + m02;
-    p(1, 1) = m10 * f10 + m11 + q_step.y();
-    p(1, 2) = p(2, 1) = m10 * f20 + m11 * f21 + m12;
-    p(2, 2) = m20 * f20 + m21 * f21 + m22 + q_step.z();
-    normaliseAngles(state_.x_rad, state_.P_rad2);
+    EkfValues<T> k = values();
+    predictValues(k, values3(omega_S), dt_s, values3(qStep(dt_s)));
+    normaliseValues(k);
+    setValues(k);
   }
 
-  // Eqs 17-19 with H = I and R = diag(r_rad2); roll and yaw innovations wrapped to +-pi.
-  // S = P- + R is symmetric, so S^-1 = adj(S) / det(S) from 6 cofactors; K = P- S^-1;
-  // x = x- + K y; P = (I - K) P- = P- - K P-, which is symmetric (P- S^-1 P-): its upper
-  // triangle is computed and mirrored, so P stays exactly symmetric.
+  // Eqs 17-19 with H = I and R = diag(r_rad2) (correctValues); P stays exactly symmetric.
   void correct(const Vec3<T>& z_rad, const Vec3<T>& r_rad2) {
-    Vec3<T> y = z_rad - state_.x_rad;
-    y.x() = pm::wrapPi(y.x());
-    y.z() = pm::wrapPi(y.z());
-    Mat3<T>& p = state_.P_rad2;
-    const T p00 = p(0, 0), p01 = p(0, 1), p02 = p(0, 2), p11 = p(1, 1), p12 = p(1, 2),
-            p22 = p(2, 2);
-    const T s00 = p00 + r_rad2.x(), s11 = p11 + r_rad2.y(), s22 = p22 + r_rad2.z();
-    // Cofactors of S (symmetric), then S^-1.
-    const T c00 = s11 * s22 - p12 * p12;
-    const T c01 = p12 * p02 - p01 * s22;
-    const T c02 = p01 * p12 - s11 * p02;
-    const T inv_det = T(1) / (s00 * c00 + p01 * c01 + p02 * c02);
-    const T i00 = c00 * inv_det, i01 = c01 * inv_det, i02 = c02 * inv_det;
-    const T i11 = (s00 * s22 - p02 * p02) * inv_det;
-    const T i12 = (p01 * p02 - s00 * p12) * inv_det;
-    const T i22 = (s00 * s11 - p01 * p01) * inv_det;
-    // K = P- S^-1 (not symmetric).
-    const T k00 = p00 * i00 + p01 * i01 + p02 * i02;
-    const T k01 = p00 * i01 + p01 * i11 + p02 * i12;
-    const T k02 = p00 * i02 + p01 * i12 + p02 * i22;
-    const T k10 = p01 * i00 + p11 * i01 + p12 * i02;
-    const T k11 = p01 * i01 + p11 * i11 + p12 * i12;
-    const T k12 = p01 * i02 + p11 * i12 + p12 * i22;
-    const T k20 = p02 * i00 + p12 * i01 + p22 * i02;
-    const T k21 = p02 * i01 + p12 * i11 + p22 * i12;
-    const T k22 = p02 * i02 + p12 * i12 + p22 * i22;
-    state_.x_rad.x() += k00 * y.x() + k01 * y.y() + k02 * y.z();
-    state_.x_rad.y() += k10 * y.x() + k11 * y.y() + k12 * y.z();
-    state_.x_rad.z() += k20 * y.x() + k21 * y.y() + k22 * y.z();
-    // P = P- - K P-, upper triangle, mirrored.
-    p(0, 0) = p00 - (k00 * p00 + k01 * p01 + k02 * p02);
-    p(0, 1) = p(1, 0) = p01 - (k00 * p01 + k01 * p11 + k02 * p12);
-    p(0, 2) = p(2, 0) = p02 - (k00 * p02 + k01 * p12 + k02 * p22);
-    p(1, 1) = p11 - (k10 * p01 + k11 * p11 + k12 * p12);
-    p(1, 2) = p(2, 1) = p12 - (k10 * p02 + k11 * p12 + k12 * p22);
-    p(2, 2) = p22 - (k20 * p02 + k21 * p12 + k22 * p22);
-    normaliseAngles(state_.x_rad, state_.P_rad2);
+    EkfValues<T> k = values();
+    correctValues(k, values3(z_rad), values3(r_rad2));
+    normaliseValues(k);
+    setValues(k);
   }
 
   // One full step: the first call initialises from z; near gimbal lock x = z, P = R; otherwise
   // predict with omega_S then correct with z, R = R0 * rScale(f_S), times the rejected-scales
-  // while the measurement's tilt / heading went uncorrected.
+  // while the measurement's tilt / heading went uncorrected (stepValues).
   void update(const Vec3<T>& omega_S, const Vec3<T>& z_rad, const Vec3<T>& f_S, T dt_s,
               bool tilt_rejected = false, bool heading_rejected = false) {
     if (!state_.initialised) {
@@ -239,16 +340,10 @@ class EulerEkf {
       r.y() *= params_.r_tilt_rejected_scale;
     }
     if (heading_rejected) r.z() *= params_.r_heading_rejected_scale;
-    if (nearGimbal(state_.x_rad) || nearGimbal(z_rad)) {
-      state_.x_rad = z_rad;
-      state_.P_rad2 = r.asDiagonal();
-      normaliseAngles(state_.x_rad, state_.P_rad2);
-      last_gimbal_ = true;
-      return;
-    }
-    last_gimbal_ = false;
-    predict(omega_S, dt_s);
-    correct(z_rad, r);
+    EkfValues<T> k = values();
+    last_gimbal_ = !stepValues(k, values3(omega_S), values3(z_rad), values3(r), dt_s,
+                               values3(qStep(dt_s)), params_.gimbal_pitch_rad);
+    setValues(k);
   }
 
   const Vec3<T>& x_rad() const { return state_.x_rad; }
@@ -262,23 +357,37 @@ class EulerEkf {
   // Wrap roll, yaw to (-pi, pi] and bring pitch into [-pi/2, pi/2] via the equivalent triple
   // (roll + pi, pi - pitch, yaw + pi); that map has Jacobian diag(1, -1, 1), applied to P.
   static void normaliseAngles(Vec3<T>& x, Mat3<T>& p) {
-    using C = pm::Consts<T>;
-    T pitch = pm::wrapPi(x.y());
-    if (pitch > C::pio2_hi || pitch < -C::pio2_hi) {
-      pitch = (pitch > T(0) ? C::pi_hi : -C::pi_hi) - pitch;
-      x.x() += C::pi_hi;
-      x.z() += C::pi_hi;
+    normaliseAnglesOf(x.x(), x.y(), x.z(), [&](bool) {
       p(0, 1) = -p(0, 1);
       p(1, 0) = -p(1, 0);
       p(1, 2) = -p(1, 2);
       p(2, 1) = -p(2, 1);
-    }
-    x.y() = pitch;
-    x.x() = pm::wrapPi(x.x());
-    x.z() = pm::wrapPi(x.z());
+    });
   }
 
  private:
+  static Values3<T> values3(const Vec3<T>& v) { return Values3<T>{v.x(), v.y(), v.z()}; }
+  // Q per step: the coefficient at the nominal period.
+  Vec3<T> qStep(T dt_s) const {
+    return dt_s == coeffs_.dt_s ? coeffs_.q_step_rad2 : Vec3<T>(params_.q_rad2_s * dt_s);
+  }
+  EkfValues<T> values() const {
+    const Vec3<T>& x = state_.x_rad;
+    const Mat3<T>& p = state_.P_rad2;
+    return EkfValues<T>{x.x(),   x.y(),   x.z(),   p(0, 0), p(0, 1),
+                        p(0, 2), p(1, 1), p(1, 2), p(2, 2)};
+  }
+  void setValues(const EkfValues<T>& k) {
+    state_.x_rad = Vec3<T>(k.x0, k.x1, k.x2);
+    Mat3<T>& p = state_.P_rad2;
+    p(0, 0) = k.p00;
+    p(0, 1) = p(1, 0) = k.p01;
+    p(0, 2) = p(2, 0) = k.p02;
+    p(1, 1) = k.p11;
+    p(1, 2) = p(2, 1) = k.p12;
+    p(2, 2) = k.p22;
+  }
+
   Params params_{};
   Coefficients coeffs_{};
   State state_{};

@@ -76,6 +76,40 @@ struct MahonyCoefficients {
   T accel_cos_tol = T(-1);  // cos(accel_rejection.angle_tol_rad); -1: no angle test
 };
 
+// The arithmetic of Mahony's step past its gates, on any value type V (value_ops.hpp), shared by
+// Mahony below and the tuner's SIMD lanes. Measured directions (W) may be of V's scalar type.
+
+// The magnetic error m_meas x m_pred: h_W = R m_meas keeps its horizontal magnitude and vertical
+// component, its horizontal part is placed on magnetic north (sin_decl, cos_decl), rotated back
+// to S (R^T) and compared.
+template <typename V, typename W>
+inline Values3<V> magErrorOf(const Rotation3<V>& r_WS, const Values3<W>& m_meas,
+                             const Values3<V>& h_W, typename ValueOps<V>::Scalar sin_decl,
+                             typename ValueOps<V>::Scalar cos_decl) {
+  const V b_h = ValueOps<V>::sqrt(h_W.x * h_W.x + h_W.y * h_W.y);
+  const Values3<V> b_W{b_h * sin_decl, b_h * cos_decl, h_W.z};
+  return crossOf(m_meas, mulColOf(r_WS, b_W));
+}
+
+// One axis of the error integral, integral + e dt bounded to [-lim, lim] (anti-windup).
+template <typename V>
+inline V integralStepOf(V integral, V e, typename ValueOps<V>::Scalar dt_s, V lim) {
+  using O = ValueOps<V>;
+  const V n = integral + e * dt_s;
+  return O::select(n > lim, lim, O::select(n < -lim, -lim, n));
+}
+
+// q <- normalise(q * exp(omega' dt / 2)) with the PI rate omega' = omega + kp e + ki integral.
+template <typename V, typename W>
+inline Quat<V> attitudeStepOf(const Quat<V>& q, const Values3<W>& omega_S, const Values3<V>& e,
+                              const Values3<V>& integral, V kp, V ki,
+                              typename ValueOps<V>::Scalar dt_s) {
+  const V cx = omega_S.x + kp * e.x + ki * integral.x;
+  const V cy = omega_S.y + kp * e.y + ki * integral.y;
+  const V cz = omega_S.z + kp * e.z + ki * integral.z;
+  return normalized(multiply(q, expRotationVectorOf(cx * dt_s, cy * dt_s, cz * dt_s)));
+}
+
 template <typename T>
 class Mahony {
  public:
@@ -170,7 +204,7 @@ class Mahony {
       omega_b_S = omega_S - state_.rest.bias_S;
     }
     const Quat<T>& q = state_.q_WS;
-    const Mat3<T> r_WS = toRotationMatrix(q);  // one evaluation for all three rotations below
+    const Rotation3<T> r_WS = rotationOf(q);  // one evaluation for all three rotations below
     Vec3<T> e = Vec3<T>::Zero();
     const T f2 = f_S.squaredNorm();
     const bool accel_candidate =
@@ -179,7 +213,7 @@ class Mahony {
     if (accel_candidate) {
       // Eq 11: world up seen in S, [2(q1q3 - q0q2), 2(q2q3 + q0q1), 1 - 2(q1^2 + q2^2)] (the
       // third row of R(q_WS)); eqs 12-14: e_g = v_meas x v_pred.
-      const Vec3<T> v_pred = r_WS.row(2).transpose();
+      const Vec3<T> v_pred(r_WS.r20, r_WS.r21, r_WS.r22);
       const Vec3<T> v_meas = f_S * (T(1) / pm::sqrt(f2));
       bool use = accel_plausible;
       if (params_.accel_rejection.enabled) {
@@ -194,42 +228,34 @@ class Mahony {
       last_accel_rejected_ = true;
     }
     if (mag_plausible) {
-      // Measured direction to W; keep its horizontal magnitude and vertical component, place the
-      // horizontal part on magnetic north, rotate back to S and compare. The two products are
-      // written out in the order of Eigen's 3x3 * vector, a0 + (a1 + a2).
+      // Measured direction to W, then magErrorOf.
       const T m2 = m_S.squaredNorm();
       const T inv_m = T(1) / pm::sqrt(m2);
-      const Vec3<T> m_meas = m_S * inv_m;
-      const Vec3<T> h_W = mulRow(r_WS, m_meas);
+      const Values3<T> m_meas = values3(m_S * inv_m);
+      const Values3<T> h_W = mulRowOf(r_WS, m_meas);
       bool use = true;
       if (params_.mag_disturbance.enabled) {
         // The dip in the current attitude: the field's up component (negative in the north).
         use = MagDisturbance<T>::update(params_.mag_disturbance, state_.mag_disturbance, m2 * inv_m,
-                                        pm::asin(h_W.z()), dt_s);
+                                        pm::asin(h_W.z), dt_s);
       }
       if (use) {
-        const T b_h = pm::sqrt(h_W.x() * h_W.x() + h_W.y() * h_W.y());
-        const Vec3<T> b_W(b_h * coeffs_.sin_decl, b_h * coeffs_.cos_decl, h_W.z());
-        const Vec3<T> m_pred = mulCol(r_WS, b_W);
-        e += magCorrection(cross(m_meas, m_pred));
+        const Values3<T> e_m =
+            magErrorOf(r_WS, m_meas, h_W, coeffs_.sin_decl, coeffs_.cos_decl);
+        e += magCorrection(Vec3<T>(e_m.x, e_m.y, e_m.z));
       }
       last_mag_used_ = use;
       last_mag_rejected_ = !use;
     }
     if (params_.ki > T(0) && (last_accel_used_ || last_mag_used_)) {
-      state_.integral_e += e * dt_s;
       // Anti-windup: bound the integral's contribution ki * integral per axis.
-      const T lim = coeffs_.integral_bound;
       for (int i = 0; i < 3; ++i) {
-        if (state_.integral_e[i] > lim) {
-          state_.integral_e[i] = lim;
-        } else if (state_.integral_e[i] < -lim) {
-          state_.integral_e[i] = -lim;
-        }
+        state_.integral_e[i] =
+            integralStepOf(state_.integral_e[i], e[i], dt_s, coeffs_.integral_bound);
       }
     }
-    const Vec3<T> omega_c = omega_b_S + params_.kp * e + params_.ki * state_.integral_e;
-    state_.q_WS = normalized(multiply(q, expRotationVector<T>(omega_c * dt_s)));
+    state_.q_WS = attitudeStepOf(q, values3(omega_b_S), values3(e), values3(state_.integral_e),
+                                 params_.kp, params_.ki, dt_s);
     last_error_ = e;
   }
 
@@ -269,17 +295,7 @@ class Mahony {
     }
     return e_m;
   }
-  // r * v and r^T * v.
-  static Vec3<T> mulRow(const Mat3<T>& r, const Vec3<T>& v) {
-    return Vec3<T>(r(0, 0) * v.x() + (r(0, 1) * v.y() + r(0, 2) * v.z()),
-                   r(1, 0) * v.x() + (r(1, 1) * v.y() + r(1, 2) * v.z()),
-                   r(2, 0) * v.x() + (r(2, 1) * v.y() + r(2, 2) * v.z()));
-  }
-  static Vec3<T> mulCol(const Mat3<T>& r, const Vec3<T>& v) {
-    return Vec3<T>(r(0, 0) * v.x() + (r(1, 0) * v.y() + r(2, 0) * v.z()),
-                   r(0, 1) * v.x() + (r(1, 1) * v.y() + r(2, 1) * v.z()),
-                   r(0, 2) * v.x() + (r(1, 2) * v.y() + r(2, 2) * v.z()));
-  }
+  static Values3<T> values3(const Vec3<T>& v) { return Values3<T>{v.x(), v.y(), v.z()}; }
   Params params_{};
   Coefficients coeffs_{};
   State state_{};

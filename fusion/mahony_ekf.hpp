@@ -39,6 +39,24 @@ struct MahonyEkfState {
   EulerEkfState<T> ekf{};
 };
 
+// What the Mahony-EKF's EKF takes from Mahony after an update of an initialised Mahony: the
+// measurement z (Mahony's Euler angles), the rate its prediction integrates (the gyro sample, or
+// with bias_corrected Mahony::biasCorrectedRate of it) and whether Mahony's tilt / heading went
+// uncorrected (the EKF's R scales).
+template <typename T>
+struct EkfInput {
+  Vec3<T> z_rad;
+  Vec3<T> omega_S;
+  bool tilt_rejected;
+  bool heading_rejected;
+};
+template <typename T>
+inline EkfInput<T> ekfInput(const Mahony<T>& mahony, const Vec3<T>& omega_S, bool bias_corrected) {
+  return EkfInput<T>{toVector(toEuler(mahony.quat_WS())),
+                     bias_corrected ? mahony.biasCorrectedRate(omega_S) : omega_S,
+                     mahony.lastAccelRejected(), mahony.lastMagRejected()};
+}
+
 template <typename T>
 class MahonyEkf {
  public:
@@ -111,15 +129,9 @@ class MahonyEkf {
     if (!mahony_.getState().initialised) {
       return;
     }
-    z_rad_ = toVector(toEuler(mahony_.quat_WS()));
-    const bool tilt_rejected = mahony_.lastAccelRejected();
-    const bool heading_rejected = mahony_.lastMagRejected();
-    if (params_.ekf_uses_bias_corrected_gyro) {
-      ekf_.update(mahony_.biasCorrectedRate(omega_S), z_rad_, f_S, dt_s, tilt_rejected,
-                  heading_rejected);
-    } else {
-      ekf_.update(omega_S, z_rad_, f_S, dt_s, tilt_rejected, heading_rejected);
-    }
+    const EkfInput<T> in = ekfInput(mahony_, omega_S, params_.ekf_uses_bias_corrected_gyro);
+    z_rad_ = in.z_rad;
+    ekf_.update(in.omega_S, in.z_rad, f_S, dt_s, in.tilt_rejected, in.heading_rejected);
   }
 
   Params params_{};

@@ -1,81 +1,147 @@
-// Every field of MahonyEkfParams and MahonyEkfState once, with its path and its role. What
-// serialises, compares or prints them (the stream format, the Mahony cache's and the SIMD lanes'
-// checks, the firmware's build-time header) walks these lists, so a new field reaches all of
-// them; the static_asserts below fail the build when a struct grows without its list.
+// Every field of MahonyEkfParams and MahonyEkfState once. The parameters' table gives each
+// field's path, [fusion] key, unit, bounds and role; what reads, tunes, writes, serialises,
+// compares or prints them (fusion files and scenarios, the tuner, best.toml, the stream format,
+// the Mahony cache's and the SIMD lanes' checks, the firmware's build-time header) walks it, so a
+// new field reaches all of them; the static_asserts below fail the build when a struct grows
+// without its list.
 #pragma once
 
+#include <cstddef>
 #include <type_traits>
 
 #include "fusion/mahony_ekf.hpp"
+#include "fusion/param_fields.hpp"
 
 namespace armtwin::fusion {
 
-// What a parameter changes: Mahony's gains (what the tuner varies, lanes replay them per set),
-// the rest of Mahony's setup (a Mahony run depends on it; shared across lanes), the EKF's
-// per-set parameters, and the EKF's shared ones.
-enum class FieldRole { kMahonyGain, kMahonySetup, kEkf, kEkfShared };
+// The Mahony-EKF's parameters. Keys with a quantity take a unit in a file ("2 deg/s"); the
+// site's declination and the node's magnetometer switch have no key here: a scenario sets them
+// (its [fusion] keys `declination`, `use_magnetometer`) and a fusion file keeps them.
+template <typename T>
+struct MahonyEkfFields {
+  using Params = MahonyEkfParams<T>;
+  using Scalar = T;
+  using P = Params;
+  using M = ParamFieldMaker<P, T>;
+  using R = FieldRole;
+  using Q = FieldQuantity;
+  // Ordered as the structs; a band's maximum after its minimum, as the readers' checks expect.
+  static constexpr ParamField<P, T> kFields[] = {
+      M::number("mahony.kp", "kp", R::kMahonyGain, Q::kNumber, "rad/s", 0, false,
+                [](P& p) { return &p.mahony.kp; }),
+      M::number("mahony.ki", "ki", R::kMahonyGain, Q::kNumber, "rad/s^2", 0, false,
+                [](P& p) { return &p.mahony.ki; }),
+      M::number("mahony.integral_limit_rad_s", "integral_limit", R::kMahonyGain, Q::kAngularRate,
+                "rad/s", 0, false, [](P& p) { return &p.mahony.integral_limit_rad_s; }),
+      M::flag("mahony.use_magnetometer", nullptr, R::kMahonySetup,
+              [](P& p) { return &p.mahony.use_magnetometer; }),
+      M::number("mahony.accel_min_mps2", "accel_min", R::kMahonySetup, Q::kAcceleration, "m/s^2",
+                0, false, [](P& p) { return &p.mahony.accel_min_mps2; }),
+      M::number("mahony.accel_max_mps2", "accel_max", R::kMahonySetup, Q::kAcceleration, "m/s^2",
+                0, true, [](P& p) { return &p.mahony.accel_max_mps2; }),
+      M::number("mahony.mag_min_uT", "mag_min", R::kMahonySetup, Q::kMagneticField, "uT", 0,
+                false, [](P& p) { return &p.mahony.mag_min_uT; }),
+      M::number("mahony.mag_max_uT", "mag_max", R::kMahonySetup, Q::kMagneticField, "uT", 0, true,
+                [](P& p) { return &p.mahony.mag_max_uT; }),
+      M::number("mahony.mag_max_age_s", "mag_max_age", R::kMahonySetup, Q::kTime, "s", 0, false,
+                [](P& p) { return &p.mahony.mag_max_age_s; }),
+      M::number("mahony.declination_rad", nullptr, R::kMahonySetup, Q::kAngle, "rad",
+                -3.14159265358979323846, false, [](P& p) { return &p.mahony.declination_rad; },
+                3.14159265358979323846),
+      M::number("mahony.mag_gain_ratio", "mag_gain_ratio", R::kMahonySetup, Q::kNumber, "", 0,
+                false, [](P& p) { return &p.mahony.mag_gain_ratio; }),
+      M::number("mahony.mag_rate_max_rad_s", "mag_rate_max", R::kMahonySetup, Q::kAngularRate,
+                "rad/s", 0, false, [](P& p) { return &p.mahony.mag_rate_max_rad_s; }),
+      M::flag("mahony.rest.enabled", "rest_bias", R::kMahonySetup,
+              [](P& p) { return &p.mahony.rest.enabled; }),
+      M::number("mahony.rest.lp_tau_s", "rest_lp_tau", R::kMahonySetup, Q::kTime, "s", 0, false,
+                [](P& p) { return &p.mahony.rest.lp_tau_s; }),
+      M::number("mahony.rest.gyro_tol_rad_s", "rest_gyro_tol", R::kMahonySetup, Q::kAngularRate,
+                "rad/s", 0, false, [](P& p) { return &p.mahony.rest.gyro_tol_rad_s; }),
+      M::number("mahony.rest.accel_tol_mps2", "rest_accel_tol", R::kMahonySetup,
+                Q::kAcceleration, "m/s^2", 0, false,
+                [](P& p) { return &p.mahony.rest.accel_tol_mps2; }),
+      M::number("mahony.rest.rate_max_rad_s", "rest_rate_max", R::kMahonySetup, Q::kAngularRate,
+                "rad/s", 0, false, [](P& p) { return &p.mahony.rest.rate_max_rad_s; }),
+      M::number("mahony.rest.min_s", "rest_time", R::kMahonySetup, Q::kTime, "s", 0, false,
+                [](P& p) { return &p.mahony.rest.min_s; }),
+      M::number("mahony.rest.bias_tau_s", "rest_bias_tau", R::kMahonySetup, Q::kTime, "s", 0,
+                false, [](P& p) { return &p.mahony.rest.bias_tau_s; }),
+      M::flag("mahony.accel_rejection.enabled", "accel_rejection", R::kMahonySetup,
+              [](P& p) { return &p.mahony.accel_rejection.enabled; }),
+      M::number("mahony.accel_rejection.angle_tol_rad", "accel_rejection_angle", R::kMahonySetup,
+                Q::kAngle, "rad", 0, true,
+                [](P& p) { return &p.mahony.accel_rejection.angle_tol_rad; }),
+      M::number("mahony.accel_rejection.recovery_trigger_s", "accel_recovery_trigger",
+                R::kMahonySetup, Q::kTime, "s", 0, true,
+                [](P& p) { return &p.mahony.accel_rejection.recovery_trigger_s; }),
+      M::number("mahony.accel_rejection.recovery_ratio", "accel_recovery_ratio", R::kMahonySetup,
+                Q::kNumber, "", 0, true,
+                [](P& p) { return &p.mahony.accel_rejection.recovery_ratio; }),
+      M::flag("mahony.mag_disturbance.enabled", "mag_rejection", R::kMahonySetup,
+              [](P& p) { return &p.mahony.mag_disturbance.enabled; }),
+      M::number("mahony.mag_disturbance.norm_tol", "mag_norm_tol", R::kMahonySetup, Q::kNumber,
+                "", 0, true, [](P& p) { return &p.mahony.mag_disturbance.norm_tol; }),
+      M::number("mahony.mag_disturbance.dip_tol_rad", "mag_dip_tol", R::kMahonySetup, Q::kAngle,
+                "rad", 0, true, [](P& p) { return &p.mahony.mag_disturbance.dip_tol_rad; }),
+      M::number("mahony.mag_disturbance.hysteresis", "mag_hysteresis", R::kMahonySetup,
+                Q::kNumber, "", 0, true,
+                [](P& p) { return &p.mahony.mag_disturbance.hysteresis; }, 1),
+      M::number("mahony.mag_disturbance.undisturbed_min_s", "mag_undisturbed_time",
+                R::kMahonySetup, Q::kTime, "s", 0, false,
+                [](P& p) { return &p.mahony.mag_disturbance.undisturbed_min_s; }),
+      M::number("mahony.mag_disturbance.ref_tau_s", "mag_ref_tau", R::kMahonySetup, Q::kTime, "s",
+                0, false, [](P& p) { return &p.mahony.mag_disturbance.ref_tau_s; }),
+      M::number("mahony.mag_disturbance.new_field_s", "mag_new_field_time", R::kMahonySetup,
+                Q::kTime, "s", 0, false,
+                [](P& p) { return &p.mahony.mag_disturbance.new_field_s; }),
+      // The EKF's gyro input depends on Mahony's state, so it is a Mahony-side switch.
+      M::flag("ekf_uses_bias_corrected_gyro", "ekf_bias_corrected_gyro", R::kMahonySetup,
+              [](P& p) { return &p.ekf_uses_bias_corrected_gyro; }),
+      M::vector("ekf.q_rad2_s", "ekf_q", R::kEkf, "rad^2/s", [](P& p) { return &p.ekf.q_rad2_s; }),
+      M::vector("ekf.r0_rad2", "ekf_r0", R::kEkf, "rad^2", [](P& p) { return &p.ekf.r0_rad2; }),
+      M::number("ekf.r_accel_gain", "r_accel_gain", R::kEkf, Q::kNumber, "", 0, false,
+                [](P& p) { return &p.ekf.r_accel_gain; }),
+      M::number("ekf.r_accel_deadzone", "r_accel_deadzone", R::kEkf, Q::kNumber, "", 0, false,
+                [](P& p) { return &p.ekf.r_accel_deadzone; }),
+      M::number("ekf.r_tilt_rejected_scale", "r_tilt_rejected_scale", R::kEkfShared, Q::kNumber,
+                "", 0, true, [](P& p) { return &p.ekf.r_tilt_rejected_scale; }),
+      M::number("ekf.r_heading_rejected_scale", "r_heading_rejected_scale", R::kEkfShared,
+                Q::kNumber, "", 0, true, [](P& p) { return &p.ekf.r_heading_rejected_scale; }),
+      M::number("ekf.gravity_mps2", nullptr, R::kEkfShared, Q::kAcceleration, "m/s^2", 0, true,
+                [](P& p) { return &p.ekf.gravity_mps2; }),
+      M::vector("ekf.p0_rad2", nullptr, R::kEkfShared, "rad^2",
+                [](P& p) { return &p.ekf.p0_rad2; }),
+      M::number("ekf.gimbal_pitch_rad", nullptr, R::kEkfShared, Q::kAngle, "rad", 0, true,
+                [](P& p) { return &p.ekf.gimbal_pitch_rad; }),
+  };
+};
 
 // f(path, field, role) for every field; field is T, bool or Vec3<T> (const if P is const).
 template <typename P, typename F>
 void forEachParam(P& p, F&& f) {
-  using R = FieldRole;
-  auto& m = p.mahony;
-  f("mahony.kp", m.kp, R::kMahonyGain);
-  f("mahony.ki", m.ki, R::kMahonyGain);
-  f("mahony.integral_limit_rad_s", m.integral_limit_rad_s, R::kMahonyGain);
-  f("mahony.use_magnetometer", m.use_magnetometer, R::kMahonySetup);
-  f("mahony.accel_min_mps2", m.accel_min_mps2, R::kMahonySetup);
-  f("mahony.accel_max_mps2", m.accel_max_mps2, R::kMahonySetup);
-  f("mahony.mag_min_uT", m.mag_min_uT, R::kMahonySetup);
-  f("mahony.mag_max_uT", m.mag_max_uT, R::kMahonySetup);
-  f("mahony.mag_max_age_s", m.mag_max_age_s, R::kMahonySetup);
-  f("mahony.declination_rad", m.declination_rad, R::kMahonySetup);
-  f("mahony.mag_gain_ratio", m.mag_gain_ratio, R::kMahonySetup);
-  f("mahony.mag_rate_max_rad_s", m.mag_rate_max_rad_s, R::kMahonySetup);
-  f("mahony.rest.enabled", m.rest.enabled, R::kMahonySetup);
-  f("mahony.rest.lp_tau_s", m.rest.lp_tau_s, R::kMahonySetup);
-  f("mahony.rest.gyro_tol_rad_s", m.rest.gyro_tol_rad_s, R::kMahonySetup);
-  f("mahony.rest.accel_tol_mps2", m.rest.accel_tol_mps2, R::kMahonySetup);
-  f("mahony.rest.rate_max_rad_s", m.rest.rate_max_rad_s, R::kMahonySetup);
-  f("mahony.rest.min_s", m.rest.min_s, R::kMahonySetup);
-  f("mahony.rest.bias_tau_s", m.rest.bias_tau_s, R::kMahonySetup);
-  f("mahony.accel_rejection.enabled", m.accel_rejection.enabled, R::kMahonySetup);
-  f("mahony.accel_rejection.angle_tol_rad", m.accel_rejection.angle_tol_rad, R::kMahonySetup);
-  f("mahony.accel_rejection.recovery_trigger_s", m.accel_rejection.recovery_trigger_s,
-    R::kMahonySetup);
-  f("mahony.accel_rejection.recovery_ratio", m.accel_rejection.recovery_ratio, R::kMahonySetup);
-  f("mahony.mag_disturbance.enabled", m.mag_disturbance.enabled, R::kMahonySetup);
-  f("mahony.mag_disturbance.norm_tol", m.mag_disturbance.norm_tol, R::kMahonySetup);
-  f("mahony.mag_disturbance.dip_tol_rad", m.mag_disturbance.dip_tol_rad, R::kMahonySetup);
-  f("mahony.mag_disturbance.hysteresis", m.mag_disturbance.hysteresis, R::kMahonySetup);
-  f("mahony.mag_disturbance.undisturbed_min_s", m.mag_disturbance.undisturbed_min_s,
-    R::kMahonySetup);
-  f("mahony.mag_disturbance.ref_tau_s", m.mag_disturbance.ref_tau_s, R::kMahonySetup);
-  f("mahony.mag_disturbance.new_field_s", m.mag_disturbance.new_field_s, R::kMahonySetup);
-  f("ekf_uses_bias_corrected_gyro", p.ekf_uses_bias_corrected_gyro, R::kMahonySetup);
-  auto& k = p.ekf;
-  f("ekf.q_rad2_s", k.q_rad2_s, R::kEkf);
-  f("ekf.r0_rad2", k.r0_rad2, R::kEkf);
-  f("ekf.r_accel_gain", k.r_accel_gain, R::kEkf);
-  f("ekf.r_accel_deadzone", k.r_accel_deadzone, R::kEkf);
-  f("ekf.r_tilt_rejected_scale", k.r_tilt_rejected_scale, R::kEkfShared);
-  f("ekf.r_heading_rejected_scale", k.r_heading_rejected_scale, R::kEkfShared);
-  f("ekf.gravity_mps2", k.gravity_mps2, R::kEkfShared);
-  f("ekf.p0_rad2", k.p0_rad2, R::kEkfShared);
-  f("ekf.gimbal_pitch_rad", k.gimbal_pitch_rad, R::kEkfShared);
+  using T = std::remove_cv_t<std::remove_reference_t<decltype(p.mahony.kp)>>;
+  forEachField<MahonyEkfFields<T>>(p, [&](const auto& e, auto& v) { f(e.path, v, e.role); });
 }
 
-// f(path, field of a, the same field of b, role) for every field of two parameter sets: a field
-// of b sits at the offset the same field has in a.
+// f(path, field of a, the same field of b, role) for every field of two parameter sets.
 template <typename T, typename F>
 void forEachParamPair(const MahonyEkfParams<T>& a, const MahonyEkfParams<T>& b, F&& f) {
-  const auto* base_a = reinterpret_cast<const unsigned char*>(&a);
-  const auto* base_b = reinterpret_cast<const unsigned char*>(&b);
-  forEachParam(a, [&](const char* path, const auto& va, FieldRole role) {
-    using V = std::decay_t<decltype(va)>;
-    const auto offset = reinterpret_cast<const unsigned char*>(&va) - base_a;
-    f(path, va, *reinterpret_cast<const V*>(base_b + offset), role);
-  });
+  auto& ma = const_cast<MahonyEkfParams<T>&>(a);  // accessors take a mutable set
+  auto& mb = const_cast<MahonyEkfParams<T>&>(b);
+  for (const auto& e : MahonyEkfFields<T>::kFields) {
+    switch (e.kind) {
+      case FieldKind::kNumber:
+        f(e.path, std::as_const(*e.number(ma)), std::as_const(*e.number(mb)), e.role);
+        break;
+      case FieldKind::kFlag:
+        f(e.path, std::as_const(*e.flag(ma)), std::as_const(*e.flag(mb)), e.role);
+        break;
+      case FieldKind::kVector:
+        f(e.path, std::as_const(*e.vector(ma)), std::as_const(*e.vector(mb)), e.role);
+        break;
+    }
+  }
 }
 
 // f(path, field) for every field of the state.
@@ -112,6 +178,11 @@ void forEachStateField(S& s, F&& f) {
 // The lists above cover the structs as laid out for float, host and Cortex-M4 alike (4-byte
 // floats, a bool padded to 4 bytes or packed with the next bool): a field added to a struct
 // changes its size and stops the build here until it is listed.
+// The parameters' table, entry by entry: its fields' bytes and the 3 padding bytes after each of
+// its 5 bools (each followed by a float) are the whole struct, so a field missing from the table
+// or listed twice stops the build.
+static_assert(listedBytes<MahonyEkfFields<float>>() + 3 * 5 == sizeof(MahonyEkfParams<float>));
+static_assert(countFields<MahonyEkfFields<float>>(FieldRole::kFilter) == 0);
 static_assert(sizeof(RestBiasParams<float>) == 28);        // bool + 6 floats
 static_assert(sizeof(AccelRejectionParams<float>) == 16);  // bool + 3 floats
 static_assert(sizeof(MagDisturbanceParams<float>) == 28);  // bool + 6 floats

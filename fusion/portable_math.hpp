@@ -1,7 +1,8 @@
 // Elementary functions written with only + - * / and sqrt, so that the fusion results are
 // bit-identical on glibc (host) and newlib (target): the libm versions of atan2f/asinf/sinf/cosf
-// differ between the two by up to 1 ulp (notes/platform.md). IEEE 754 requires + - * / sqrt to be
-// correctly rounded, so with -ffp-contract=off these functions give the same bits everywhere.
+// are not correctly rounded and differ between the two libraries by up to 1 ulp on some inputs.
+// IEEE 754 requires + - * / sqrt to be correctly rounded, so with -ffp-contract=off these
+// functions give the same bits everywhere.
 //
 // Method: argument reduction with constants split into exactly-representable parts (Cody-Waite),
 // then a truncated Taylor series on the reduced interval, evaluated by Horner's rule. The series

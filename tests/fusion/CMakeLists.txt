@@ -1,11 +1,10 @@
 # Fusion tests: every filter in float and double, plus the cross-compile check of the headers.
 set(ARMTWIN_FUSION_TESTS portable_math_test quaternion_test mahony_test euler_ekf_test mahony_ekf_test
-                         madgwick_test vqf_test robust_gates_test finite_guard_test)
+                         madgwick_test vqf_test robust_gates_test finite_guard_test
+                         param_fields_test)
 foreach(t ${ARMTWIN_FUSION_TESTS})
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${t}.cpp)
-    armtwin_add_test(NAME fusion_${t} SOURCES ${t}.cpp LIBS armtwin::fusion LABELS fusion)
-    target_compile_options(fusion_${t} PRIVATE ${ARMTWIN_FUSION_HOST_WARNINGS})
-  endif()
+  armtwin_add_test(NAME fusion_${t} SOURCES ${t}.cpp LIBS armtwin::fusion LABELS fusion)
+  target_compile_options(fusion_${t} PRIVATE ${ARMTWIN_FUSION_HOST_WARNINGS})
 endforeach()
 
 # "target": compile every fusion header for the Cortex-M4F with the firmware's exact flags and

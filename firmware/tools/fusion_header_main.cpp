@@ -2,7 +2,7 @@
 // fusion file (best.toml of `armtwin tune`); FILE "" gives the defaults. Run by the build
 // (firmware/CMakeLists.txt) before any firmware source compiles; OUT is rewritten only when its
 // text changes, so an unchanged file rebuilds nothing.
-#include "experiments/tuning/fusion_file.hpp"
+#include "firmware/tools/fusion_file.hpp"
 
 #include "sim/io/text_io.hpp"
 
@@ -19,8 +19,8 @@ int main(int argc, char** argv) {
   const std::string file = argv[1], out = argv[2];
   try {
     armtwin::fusion::MahonyEkfParams<float> p{};
-    if (!file.empty()) armtwin::experiments::tuning::read_fusion_file(file, p);
-    const std::string text = armtwin::experiments::tuning::fusion_params_header(p, file);
+    if (!file.empty()) armtwin::firmware::tools::read_fusion_file(file, p);
+    const std::string text = armtwin::firmware::tools::fusion_params_header(p, file);
     std::ifstream in(out, std::ios::binary);
     const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (old != text) armtwin::sim::io::write_file_atomically(out, text);

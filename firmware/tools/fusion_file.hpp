@@ -1,35 +1,42 @@
-// The fusion parameters a tune finds, as a file (best.toml: a [fusion] table) and as the C++
-// header the firmware build compiles in (ARMTWIN_FUSION_PARAMS, docs/tuning.md "Into the
-// firmware"). One reader for the keys that a scenario's [fusion] and best.toml share, so the
-// runner, `--fusion FILE` and the firmware build read a file the same way.
+// The fusion parameters as a file (a [fusion] table: best.toml of `armtwin tune`, a scenario's
+// [fusion]) and as the C++ header the firmware build compiles in (ARMTWIN_FUSION_PARAMS,
+// docs/tuning.md "Into the firmware"). One reader for the keys a scenario's [fusion] and a fusion
+// file share, so the runner, `--fusion FILE` and the firmware build read a file the same way. A
+// host library: the firmware's build runs it (armtwin_fusion_header) before its sources compile.
 #pragma once
 
-#include "experiments/scenario/toml_reader.hpp"
 #include "fusion/algorithm.hpp"
 #include "fusion/mahony_ekf.hpp"
+#include "sim/io/toml_reader.hpp"
 
 #include <span>
 #include <string>
 
-namespace armtwin::experiments::tuning {
+namespace armtwin::firmware::tools {
 
-// One [fusion] key of the Mahony-EKF: its name, its kind and unit, its lowest allowed value, the
-// field it sets, and whether it changes Mahony (a Mahony cache serves only EKF keys). The reader,
-// the tuner's parameter keys and best.toml's writer all go through this one table.
+using sim::io::Dimension;
+using sim::io::TableReader;
+
+// One [fusion] key of the Mahony-EKF, taken from its entry of fusion/mahony_ekf_fields.hpp: its
+// name, its kind and unit, its bounds, the field it sets, and whether it changes Mahony (a Mahony
+// cache serves only EKF keys). The reader, the tuner's parameter keys and best.toml's writer all
+// go through it.
 struct FusionKey {
   enum class Kind { kNumber, kQuantity, kFlag, kVector };
   const char* name;
   Kind kind;
   Dimension dimension;  // of a kQuantity (read with a unit, written in the SI unit)
-  double min;           // lowest allowed value (every kVector element must exceed 0)
+  double min;           // lowest allowed value (every kVector element must exceed it)
   bool strict;          // true: the value must exceed min
+  double max;           // highest allowed value
   bool mahony;          // true: a Mahony parameter, false: the EKF's
   float* (*number)(fusion::MahonyEkfParams<float>&);  // kNumber, kQuantity
   bool* (*flag)(fusion::MahonyEkfParams<float>&);     // kFlag
   fusion::Vec3<float>* (*vector)(fusion::MahonyEkfParams<float>&);  // kVector: per angle
 };
 
-// Every key but `preset` (which the reader applies first) and the scenario-only ones.
+// Every key of the table but `preset` (which the reader applies first) and the scenario-only
+// ones, in the table's order.
 std::span<const FusionKey> fusion_keys();
 const FusionKey* find_fusion_key(const std::string& name);  // null if none
 
@@ -44,10 +51,11 @@ std::string fusion_key_toml(const FusionKey& key, const double* values);
 void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p);
 
 // A file with one [fusion] table of those keys and nothing else; applies it to p. Throws
-// ScenarioError naming file, line and key.
+// sim::io::ConfigError naming file, line and key.
 void read_fusion_file(const std::string& path, fusion::MahonyEkfParams<float>& p);
 
-// The keys of the other filters of fusion/ (Madgwick, VQF), as FusionKey is the Mahony-EKF's.
+// The keys of the other filters of fusion/ (Madgwick, VQF: fusion/madgwick_fields.hpp,
+// vqf_fields.hpp), as FusionKey is the Mahony-EKF's.
 using FilterSettings = fusion::FilterSettings<float>;
 struct FilterKey {
   const char* name;
@@ -55,8 +63,10 @@ struct FilterKey {
   Dimension dimension;
   double min;
   bool strict;
+  double max;
   float* (*number)(FilterSettings&);
   bool* (*flag)(FilterSettings&);
+  fusion::Algorithm algorithm;  // the filter whose parameter it sets
 };
 std::span<const FilterKey> filter_keys();
 const FilterKey* find_filter_key(const std::string& name);  // null if none
@@ -83,4 +93,4 @@ void share_site(FilterSettings& s);
 std::string fusion_params_header(const fusion::MahonyEkfParams<float>& p,
                                  const std::string& source);
 
-}  // namespace armtwin::experiments::tuning
+}  // namespace armtwin::firmware::tools

@@ -1,13 +1,16 @@
-#include "experiments/tuning/fusion_file.hpp"
+#include "firmware/tools/fusion_file.hpp"
 
+#include "fusion/madgwick_fields.hpp"
 #include "fusion/mahony_ekf_fields.hpp"
+#include "fusion/vqf_fields.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
-namespace armtwin::experiments::tuning {
+namespace armtwin::firmware::tools {
 namespace {
 
 std::string fmt_number(double v) {
@@ -16,80 +19,103 @@ std::string fmt_number(double v) {
   return buf;
 }
 
-using P = fusion::MahonyEkfParams<float>;
 using K = FusionKey::Kind;
 using D = Dimension;
 
-constexpr FusionKey num(const char* name, double min, bool strict, bool mahony,
-                        float* (*field)(P&)) {
-  return {name, K::kNumber, D::kDimensionless, min, strict, mahony, field, nullptr, nullptr};
-}
-constexpr FusionKey qty(const char* name, D d, double min, bool strict, bool mahony,
-                        float* (*field)(P&)) {
-  return {name, K::kQuantity, d, min, strict, mahony, field, nullptr, nullptr};
-}
-constexpr FusionKey flag(const char* name, bool mahony, bool* (*field)(P&)) {
-  return {name, K::kFlag, D::kDimensionless, 0, false, mahony, nullptr, field, nullptr};
-}
-constexpr FusionKey vec(const char* name, fusion::Vec3<float>* (*field)(P&)) {
-  return {name, K::kVector, D::kDimensionless, 0, true, false, nullptr, nullptr, field};
+D dimension_of(fusion::FieldQuantity q) {
+  switch (q) {
+    case fusion::FieldQuantity::kNumber:
+      return D::kDimensionless;
+    case fusion::FieldQuantity::kAngle:
+      return D::kAngle;
+    case fusion::FieldQuantity::kAngularRate:
+      return D::kAngularRate;
+    case fusion::FieldQuantity::kTime:
+      return D::kTime;
+    case fusion::FieldQuantity::kAcceleration:
+      return D::kAcceleration;
+    case fusion::FieldQuantity::kMagneticField:
+      return D::kMagneticField;
+  }
+  return D::kDimensionless;
 }
 
-// The order is the reader's: a band's maximum after its minimum, as the checks below expect.
-const FusionKey kKeys[] = {
-    num("kp", 0, false, true, [](P& p) { return &p.mahony.kp; }),
-    num("ki", 0, false, true, [](P& p) { return &p.mahony.ki; }),
-    qty("integral_limit", D::kAngularRate, 0, false, true,
-        [](P& p) { return &p.mahony.integral_limit_rad_s; }),
-    qty("accel_min", D::kAcceleration, 0, false, true,
-        [](P& p) { return &p.mahony.accel_min_mps2; }),
-    qty("accel_max", D::kAcceleration, 0, true, true,
-        [](P& p) { return &p.mahony.accel_max_mps2; }),
-    qty("mag_min", D::kMagneticField, 0, false, true, [](P& p) { return &p.mahony.mag_min_uT; }),
-    qty("mag_max", D::kMagneticField, 0, true, true, [](P& p) { return &p.mahony.mag_max_uT; }),
-    qty("mag_max_age", D::kTime, 0, false, true, [](P& p) { return &p.mahony.mag_max_age_s; }),
-    num("mag_gain_ratio", 0, false, true, [](P& p) { return &p.mahony.mag_gain_ratio; }),
-    qty("mag_rate_max", D::kAngularRate, 0, false, true,
-        [](P& p) { return &p.mahony.mag_rate_max_rad_s; }),
-    flag("rest_bias", true, [](P& p) { return &p.mahony.rest.enabled; }),
-    qty("rest_lp_tau", D::kTime, 0, false, true, [](P& p) { return &p.mahony.rest.lp_tau_s; }),
-    qty("rest_gyro_tol", D::kAngularRate, 0, false, true,
-        [](P& p) { return &p.mahony.rest.gyro_tol_rad_s; }),
-    qty("rest_accel_tol", D::kAcceleration, 0, false, true,
-        [](P& p) { return &p.mahony.rest.accel_tol_mps2; }),
-    qty("rest_rate_max", D::kAngularRate, 0, false, true,
-        [](P& p) { return &p.mahony.rest.rate_max_rad_s; }),
-    qty("rest_time", D::kTime, 0, false, true, [](P& p) { return &p.mahony.rest.min_s; }),
-    qty("rest_bias_tau", D::kTime, 0, false, true, [](P& p) { return &p.mahony.rest.bias_tau_s; }),
-    flag("accel_rejection", true, [](P& p) { return &p.mahony.accel_rejection.enabled; }),
-    qty("accel_rejection_angle", D::kAngle, 0, true, true,
-        [](P& p) { return &p.mahony.accel_rejection.angle_tol_rad; }),
-    qty("accel_recovery_trigger", D::kTime, 0, true, true,
-        [](P& p) { return &p.mahony.accel_rejection.recovery_trigger_s; }),
-    num("accel_recovery_ratio", 0, true, true,
-        [](P& p) { return &p.mahony.accel_rejection.recovery_ratio; }),
-    flag("mag_rejection", true, [](P& p) { return &p.mahony.mag_disturbance.enabled; }),
-    num("mag_norm_tol", 0, true, true, [](P& p) { return &p.mahony.mag_disturbance.norm_tol; }),
-    qty("mag_dip_tol", D::kAngle, 0, true, true,
-        [](P& p) { return &p.mahony.mag_disturbance.dip_tol_rad; }),
-    num("mag_hysteresis", 0, true, true, [](P& p) { return &p.mahony.mag_disturbance.hysteresis; }),
-    qty("mag_undisturbed_time", D::kTime, 0, false, true,
-        [](P& p) { return &p.mahony.mag_disturbance.undisturbed_min_s; }),
-    qty("mag_ref_tau", D::kTime, 0, false, true,
-        [](P& p) { return &p.mahony.mag_disturbance.ref_tau_s; }),
-    qty("mag_new_field_time", D::kTime, 0, false, true,
-        [](P& p) { return &p.mahony.mag_disturbance.new_field_s; }),
-    // The EKF's gyro input depends on Mahony's state, so it is a Mahony-side switch.
-    flag("ekf_bias_corrected_gyro", true, [](P& p) { return &p.ekf_uses_bias_corrected_gyro; }),
-    vec("ekf_q", [](P& p) { return &p.ekf.q_rad2_s; }),
-    vec("ekf_r0", [](P& p) { return &p.ekf.r0_rad2; }),
-    num("r_accel_gain", 0, false, false, [](P& p) { return &p.ekf.r_accel_gain; }),
-    num("r_accel_deadzone", 0, false, false, [](P& p) { return &p.ekf.r_accel_deadzone; }),
-    num("r_tilt_rejected_scale", 0, true, false,
-        [](P& p) { return &p.ekf.r_tilt_rejected_scale; }),
-    num("r_heading_rejected_scale", 0, true, false,
-        [](P& p) { return &p.ekf.r_heading_rejected_scale; }),
-};
+template <typename Field>
+K kind_of(const Field& e) {
+  switch (e.kind) {
+    case fusion::FieldKind::kFlag:
+      return K::kFlag;
+    case fusion::FieldKind::kVector:
+      return K::kVector;
+    case fusion::FieldKind::kNumber:
+      break;
+  }
+  return e.quantity == fusion::FieldQuantity::kNumber ? K::kNumber : K::kQuantity;
+}
+
+// The keyed entries of fusion/mahony_ekf_fields.hpp, in its order: the reader's order, a band's
+// maximum after its minimum, as the checks below expect.
+const std::vector<FusionKey>& mahony_ekf_keys() {
+  static const std::vector<FusionKey> k = [] {
+    std::vector<FusionKey> out;
+    for (const auto& e : fusion::MahonyEkfFields<float>::kFields) {
+      if (!e.key) continue;
+      out.push_back({e.key, kind_of(e), dimension_of(e.quantity), e.min, e.min_strict, e.max,
+                     fusion::setsMahony(e.role), e.number, e.flag, e.vector});
+    }
+    return out;
+  }();
+  return k;
+}
+
+// A FilterKey's accessors reach a filter's entry of FilterSettings through its table: one
+// function per entry, so the keys stay plain function pointers.
+using S = FilterSettings;
+template <typename Table, auto Member, size_t I>
+float* filter_number(S& s) {
+  return Table::kFields[I].number(s.*Member);
+}
+template <typename Table, auto Member, size_t I>
+bool* filter_flag(S& s) {
+  return Table::kFields[I].flag(s.*Member);
+}
+
+template <typename Table, auto Member, size_t... I>
+void add_filter_keys(std::vector<FilterKey>& out, fusion::Algorithm algorithm,
+                     std::index_sequence<I...>) {
+  auto one = [&](auto index) {
+    constexpr size_t i = decltype(index)::value;
+    constexpr const auto& e = Table::kFields[i];
+    if constexpr (e.key != nullptr) {
+      static_assert(e.kind != fusion::FieldKind::kVector, "a filter key is a number or a flag");
+      if constexpr (e.kind == fusion::FieldKind::kFlag) {
+        out.push_back({e.key, K::kFlag, D::kDimensionless, e.min, e.min_strict, e.max, nullptr,
+                       &filter_flag<Table, Member, i>, algorithm});
+      } else {
+        out.push_back({e.key, kind_of(e), dimension_of(e.quantity), e.min, e.min_strict, e.max,
+                       &filter_number<Table, Member, i>, nullptr, algorithm});
+      }
+    }
+  };
+  (one(std::integral_constant<size_t, I>{}), ...);
+}
+
+template <typename Table, auto Member>
+void add_filter_keys(std::vector<FilterKey>& out, fusion::Algorithm algorithm) {
+  add_filter_keys<Table, Member>(out, algorithm,
+                                 std::make_index_sequence<std::size(Table::kFields)>{});
+}
+
+// The keyed entries of fusion/madgwick_fields.hpp, then of vqf_fields.hpp.
+const std::vector<FilterKey>& other_filter_keys() {
+  static const std::vector<FilterKey> k = [] {
+    std::vector<FilterKey> out;
+    add_filter_keys<fusion::MadgwickFields<float>, &S::madgwick>(out, fusion::Algorithm::kMadgwick);
+    add_filter_keys<fusion::VqfFields<float>, &S::vqf>(out, fusion::Algorithm::kVqf);
+    return out;
+  }();
+  return k;
+}
 
 std::string fmt_exact(double v) {
   char buf[40];
@@ -98,15 +124,16 @@ std::string fmt_exact(double v) {
 }
 
 // The entry of a key table named `name`, null if none.
-template <typename Key, size_t N>
-const Key* find_key(const Key (&keys)[N], const std::string& name) {
+template <typename Key>
+const Key* find_key(const std::vector<Key>& keys, const std::string& name) {
   for (const Key& k : keys)
     if (name == k.name) return &k;
   return nullptr;
 }
 
 // The value of a number or quantity key of either table (SI units): finite, and at least (strict:
-// above) the key's min; else an error naming the key.
+// above) the key's min; else an error naming the key. The key's max is checked on the whole set,
+// after the bands (read_fusion_gains).
 template <typename Key>
 float checked_value(TableReader& f, const Key& k) {
   const double v = k.kind == K::kNumber ? f.number(k.name) : f.quantity(k.name, k.dimension);
@@ -125,7 +152,8 @@ std::string key_toml(const char* name, K kind, D dimension, const double* values
     case K::kNumber:
       return line + fmt_exact(values[0]) + "\n";
     case K::kQuantity:
-      return line + "\"" + fmt_exact(values[0]) + " " + std::string(si_unit(dimension)) + "\"\n";
+      return line + "\"" + fmt_exact(values[0]) + " " +
+             std::string(sim::io::si_unit(dimension)) + "\"\n";
     case K::kFlag:
       return line + (values[0] != 0 ? "true" : "false") + "\n";
     case K::kVector:
@@ -138,11 +166,11 @@ std::string key_toml(const char* name, K kind, D dimension, const double* values
 }  // namespace
 
 std::span<const FusionKey> fusion_keys() {
-  return kKeys;
+  return mahony_ekf_keys();
 }
 
 const FusionKey* find_fusion_key(const std::string& name) {
-  return find_key(kKeys, name);
+  return find_key(mahony_ekf_keys(), name);
 }
 
 std::string fusion_key_toml(const FusionKey& key, const double* values) {
@@ -169,11 +197,12 @@ void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
     // The site's declination and the node's magnetometer are not the preset's to change.
     const float declination_rad = p.mahony.declination_rad;
     const bool use_magnetometer = p.mahony.use_magnetometer;
-    p = preset == "paper" ? fusion::paperMahonyEkfParams<float>() : fusion::MahonyEkfParams<float>{};
+    p = preset == "paper" ? fusion::paperMahonyEkfParams<float>()
+                          : fusion::MahonyEkfParams<float>{};
     p.mahony.declination_rad = declination_rad;
     p.mahony.use_magnetometer = use_magnetometer;
   }
-  for (const FusionKey& k : kKeys) {
+  for (const FusionKey& k : mahony_ekf_keys()) {
     if (!f.has(k.name)) continue;
     switch (k.kind) {
       case K::kFlag:
@@ -182,7 +211,7 @@ void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
       case K::kVector: {
         const Eigen::Vector3d d = f.vector3(k.name, Dimension::kDimensionless);
         if (!d.cast<float>().allFinite()) f.fail(k.name, "must be finite numbers");
-        if ((d.array() <= 0).any()) f.fail(k.name, "covariances must be positive");
+        if ((d.array() <= k.min).any()) f.fail(k.name, "covariances must be positive");
         *k.vector(p) = d.cast<float>();
         break;
       }
@@ -199,39 +228,16 @@ void read_fusion_gains(TableReader& f, fusion::MahonyEkfParams<float>& p) {
   };
   ordered("accel_min", "accel_max", m.accel_min_mps2, m.accel_max_mps2);
   ordered("mag_min", "mag_max", m.mag_min_uT, m.mag_max_uT);
-  if (m.mag_disturbance.hysteresis > 1.0f) f.fail("mag_hysteresis", "must be at most 1");
+  for (const FusionKey& k : mahony_ekf_keys())
+    if (k.number && *k.number(p) > k.max) f.fail(k.name, "must be at most " + fmt_number(k.max));
 }
-
-namespace {
-
-using S = FilterSettings;
-constexpr FilterKey other_num(const char* name, D d, double min, bool strict, float* (*field)(S&)) {
-  return {name, d == D::kDimensionless ? K::kNumber : K::kQuantity, d, min, strict, field, nullptr};
-}
-constexpr FilterKey other_flag(const char* name, bool* (*field)(S&)) {
-  return {name, K::kFlag, D::kDimensionless, 0, false, nullptr, field};
-}
-
-const FilterKey kFilterKeys[] = {
-    other_num("madgwick_beta", D::kAngularRate, 0, false,
-              [](S& s) { return &s.madgwick.beta_rad_s; }),
-    other_num("madgwick_zeta", D::kDimensionless, 0, false,
-              [](S& s) { return &s.madgwick.zeta_rad_s2; }),
-    other_num("vqf_tau_acc", D::kTime, 0, true, [](S& s) { return &s.vqf.tau_acc_s; }),
-    other_num("vqf_tau_mag", D::kTime, 0, true, [](S& s) { return &s.vqf.tau_mag_s; }),
-    other_flag("vqf_motion_bias_estimation", [](S& s) { return &s.vqf.motion_bias_est; }),
-    other_flag("vqf_rest_bias_estimation", [](S& s) { return &s.vqf.rest_bias_est; }),
-    other_flag("vqf_mag_disturbance_rejection", [](S& s) { return &s.vqf.mag_dist_rejection; }),
-};
-
-}  // namespace
 
 std::span<const FilterKey> filter_keys() {
-  return kFilterKeys;
+  return other_filter_keys();
 }
 
 const FilterKey* find_filter_key(const std::string& name) {
-  return find_key(kFilterKeys, name);
+  return find_key(other_filter_keys(), name);
 }
 
 void share_site(FilterSettings& s) {
@@ -245,7 +251,7 @@ void share_site(FilterSettings& s) {
 void read_filter_settings(TableReader& f, FilterSettings& s) {
   read_fusion_gains(f, s.mahony_ekf);
   s.algorithm = read_algorithm(f, "algorithm", s.algorithm);
-  for (const FilterKey& k : kFilterKeys) {
+  for (const FilterKey& k : other_filter_keys()) {
     if (!f.has(k.name)) continue;
     if (k.kind == K::kFlag) {
       *k.flag(s) = f.boolean(k.name);
@@ -261,13 +267,14 @@ namespace {
 // The one [fusion] table of a fusion file, its reader positioned on it.
 template <typename Read>
 void read_fusion_table(const std::string& path, Read&& read) {
-  const toml::table root = parse_toml_file(path);
+  const toml::table root = sim::io::parse_toml_file(path);
   for (const auto& [k, v] : root)
     if (k.str() != "fusion")
-      throw ScenarioError(path, static_cast<int>(v.source().begin.line), 0, std::string(k.str()),
-                          "unknown key (a fusion file holds one [fusion] table)");
+      throw sim::io::ConfigError(path, sim::io::line_of(v), sim::io::column_of(v),
+                                 std::string(k.str()),
+                                 "unknown key (a fusion file holds one [fusion] table)");
   const auto* t = root["fusion"].as_table();
-  if (!t) throw ScenarioError(path, 1, 0, "fusion", "missing [fusion] table");
+  if (!t) throw sim::io::ConfigError(path, 1, 0, "fusion", "missing [fusion] table");
   TableReader f(*t, path, "fusion");
   read(f);
   f.finish();
@@ -336,4 +343,4 @@ std::string fusion_params_header(const fusion::MahonyEkfParams<float>& p,
          "}  // namespace armtwin::firmware::node\n";
 }
 
-}  // namespace armtwin::experiments::tuning
+}  // namespace armtwin::firmware::tools

@@ -24,14 +24,6 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 }  // namespace
 
-Eigen::Quaterniond from_rpy(const float rpy[3]) {
-  // The fusion's own z-y-x formula in double (= Rz(yaw) Ry(pitch) Rx(roll)), so the tuner's SIMD
-  // lanes reproduce the scoring bit for bit (experiments/tuning/lanes).
-  const fusion::Quat<double> q = fusion::fromEuler(fusion::EulerAngles<double>{
-      static_cast<double>(rpy[0]), static_cast<double>(rpy[1]), static_cast<double>(rpy[2])});
-  return Eigen::Quaterniond(q.w, q.x, q.y, q.z);
-}
-
 nlohmann::json stats_deg(const RunningStats& s) {
   return {{"mean_deg", s.mean() * kRadToDeg},
           {"rms_deg", s.rms() * kRadToDeg},
@@ -377,16 +369,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
         }
         if (r.rig_axis >= 0) axis_est[n][m] = rpy[m][r.rig_axis];
         if (!in_window) continue;
-        NodeScore& ns = r.node[n][m];
-        for (int a = 0; a < 3; ++a) {
-          const double e = wrap_pi(static_cast<double>(rpy[m][a]) - truth.rpy[a]);
-          ns.rpy[a].add(e);
-          ns.drift[a].add(t, e);
-        }
-        const AttitudeError ae = attitude_error(q_est[m], truth.q_WS);
-        ns.total.add(ae.total_rad);
-        ns.heading.add(ae.heading_rad);
-        ns.inclination.add(ae.inclination_rad);
+        score_tick(r.node[n][m], t, rpy[m], q_est[m], truth.rpy.data(), truth.q_WS);
       }
     }
     double elbow_paper = std::nan(""), elbow_rel = std::nan("");

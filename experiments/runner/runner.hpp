@@ -8,6 +8,7 @@
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/scoring/metrics.hpp"
 #include "experiments/scoring/rig_moves.hpp"
+#include "experiments/scoring/tick_score.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -23,13 +24,6 @@ enum Method { kBefore = 0, kAfter = 1 };
 inline constexpr const char* kMethodKeys[2] = {"before", "after"};
 inline constexpr const char* kNodeKeys[2] = {"upper_arm", "forearm"};
 inline constexpr const char* kAngleKeys[3] = {"roll", "pitch", "yaw"};
-
-// Errors of one node's estimate by one method, in rad.
-struct NodeScore {
-  std::array<RunningStats, 3> rpy;  // estimate - truth per Euler angle, wrapped to +-pi
-  std::array<DriftFit, 3> drift;    // slope of those errors
-  RunningStats total, heading, inclination;
-};
 
 struct RunResult {
   std::string name;
@@ -103,8 +97,6 @@ std::string truth_key(const Scenario& sc);
 RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs& out,
                        const RecordedTruth* truth = nullptr);
 
-// The paper's z-y-x Euler angles (roll, pitch, yaw) [rad] as q_WS.
-Eigen::Quaterniond from_rpy(const float rpy[3]);
 // A stream's statistics in degrees: mean_deg, rms_deg, max_deg, std_deg, samples (docs/metrics.md).
 nlohmann::json stats_deg(const RunningStats& s);
 

@@ -15,53 +15,31 @@ double wrap_pi(double a_rad) {
   return a - std::numbers::pi;
 }
 
-void RunningStats::add(double x) {
-  ++n_;
-  const double d = x - mean_;
-  mean_ += d / static_cast<double>(n_);
-  m2_ += d * (x - mean_);
-  sum_sq_ += x * x;
-  max_abs_ = std::max(max_abs_, std::abs(x));
-}
-
 RunningStats RunningStats::from_sums(int64_t n, double mean, double m2, double sum_sq,
                                      double max_abs) {
   RunningStats s;
   s.n_ = n;
-  s.mean_ = mean;
-  s.m2_ = m2;
-  s.sum_sq_ = sum_sq;
-  s.max_abs_ = max_abs;
+  s.s_.mean = mean;
+  s.s_.m2 = m2;
+  s.s_.sum_sq = sum_sq;
+  s.s_.max_abs = max_abs;
   return s;
 }
 
 double RunningStats::rms() const {
-  return n_ ? std::sqrt(sum_sq_ / static_cast<double>(n_)) : 0.0;
+  return n_ ? std::sqrt(s_.sum_sq / static_cast<double>(n_)) : 0.0;
 }
 
 double RunningStats::stddev() const {
-  return n_ ? std::sqrt(std::max(0.0, m2_ / static_cast<double>(n_))) : 0.0;
+  return n_ ? std::sqrt(std::max(0.0, s_.m2 / static_cast<double>(n_))) : 0.0;
 }
 
 AttitudeError attitude_error(const Eigen::Quaterniond& q_est_WS,
                              const Eigen::Quaterniond& q_true_WS) {
-  // Every angle is an atan2 of two norms of the parts of q_err, so neither quaternion needs to be
-  // unit and small errors keep their precision (acos near 1 does not). Written with the portable
-  // functions and a fixed order of operations so that the tuner's SIMD lanes
-  // (experiments/tuning/lanes) reproduce it bit for bit.
-  using fusion::Quat;
-  const Quat<double> a{q_est_WS.w(), q_est_WS.x(), q_est_WS.y(), q_est_WS.z()};
-  const Quat<double> b{q_true_WS.w(), q_true_WS.x(), q_true_WS.y(), q_true_WS.z()};
-  const Quat<double> e = fusion::multiply(a, fusion::conjugate(b));
-  const double w = std::fabs(e.w);  // q and -q are the same rotation
-  const double z = std::fabs(e.z);
-  const double xy2 = e.x * e.x + e.y * e.y;
-  AttitudeError out;
-  out.total_rad = 2.0 * fusion::pm::atan2(fusion::pm::sqrt(xy2 + z * z), w);
-  out.heading_rad = 2.0 * fusion::pm::atan2(z, w);
-  out.inclination_rad =
-      2.0 * fusion::pm::atan2(fusion::pm::sqrt(xy2), fusion::pm::sqrt(w * w + z * z));
-  return out;
+  const auto e = attitude_error_of<ScoreMath>(
+      fusion::Quat<double>{q_est_WS.w(), q_est_WS.x(), q_est_WS.y(), q_est_WS.z()},
+      fusion::Quat<double>{q_true_WS.w(), q_true_WS.x(), q_true_WS.y(), q_true_WS.z()});
+  return AttitudeError{e.total_rad, e.heading_rad, e.inclination_rad};
 }
 
 StepResponse step_response(const std::vector<double>& t_s, const std::vector<double>& angle_rad,

@@ -1,15 +1,8 @@
 # Tuning on recorded sensor streams (docs/tuning.md).
 
-# The fusion file (best.toml) reader, shared by the runner, and the generator of the firmware
-# build's fusion-parameter header from it (firmware/CMakeLists.txt runs it).
-add_library(armtwin_experiments_fusion_file fusion_file.cpp)
-add_library(armtwin::experiments_fusion_file ALIAS armtwin_experiments_fusion_file)
-target_link_libraries(armtwin_experiments_fusion_file PUBLIC armtwin::experiments_scenario armtwin::fusion)
-add_executable(armtwin_fusion_header fusion_header_main.cpp)
-target_link_libraries(armtwin_fusion_header PRIVATE armtwin::experiments_fusion_file armtwin::sim_io)
-
-add_library(armtwin_experiments_tuning ../runner/sensor_stream.cpp tuner.cpp batch_eval.cpp
-  log_streams.cpp lanes/lane_replay.cpp)
+add_library(armtwin_experiments_tuning sensor_stream.cpp params.cpp objective.cpp
+  journal.cpp search.cpp tune_definition.cpp stream_cache.cpp evaluation.cpp tune_outputs.cpp
+  tune_job.cpp tune_bench.cpp batch_eval.cpp log_streams.cpp lanes/lane_replay.cpp)
 add_library(armtwin::experiments_tuning ALIAS armtwin_experiments_tuning)
 target_link_libraries(armtwin_experiments_tuning PUBLIC armtwin::experiments_runner)
 # A definition's `trial = "02"` names a shipped BROAD trial, extracted into <build>/data/broad.

@@ -45,7 +45,7 @@ bool lanes_apply(const StreamNode& nd, const fusion::MahonyEkfParams<float>* con
 }
 
 std::vector<StreamScore> evaluate_batch(const SensorStream& s,
-                                        const std::vector<NodeParams>& params,
+                                        const std::vector<FusionPair>& params,
                                         const StreamScoreOptions& opt, const MahonyCache* cache) {
   std::vector<StreamScore> out(params.size());
   for (size_t b = 0; b < params.size(); b += lanes::kMaxLanes) {
@@ -71,10 +71,10 @@ std::vector<StreamScore> evaluate_batch(const SensorStream& s,
   return out;
 }
 
-std::vector<NodeParams> benchmark_batch(const NodeParams& base, int count, bool vary_mahony) {
-  std::vector<NodeParams> out;
+std::vector<FusionPair> benchmark_batch(const FusionPair& base, int count, bool vary_mahony) {
+  std::vector<FusionPair> out;
   for (int i = 0; i < count; ++i) {
-    NodeParams p = base;
+    FusionPair p = base;
     const float f = static_cast<float>(i);
     for (auto& n : p) {
       if (vary_mahony) {

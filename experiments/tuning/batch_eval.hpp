@@ -4,14 +4,15 @@
 // equals evaluate_stream's bit for bit, so journals of machines with and without AVX2 merge.
 #pragma once
 
-#include "experiments/runner/sensor_stream.hpp"
+#include "experiments/tuning/sensor_stream.hpp"
 
 #include <array>
 #include <vector>
 
 namespace armtwin::experiments::tuning {
 
-using NodeParams = std::array<fusion::MahonyEkfParams<float>, 2>;
+// The Mahony-EKF parameter sets of the two nodes of one evaluation: [0] upper arm, [1] forearm.
+using FusionPair = std::array<fusion::MahonyEkfParams<float>, 2>;
 
 // True if this CPU runs the AVX2 lanes and ARMTWIN_LANES is not set to 0 (which forces the
 // one-by-one replay, for comparisons).
@@ -32,12 +33,12 @@ bool pack_uses_lanes(int count, bool cached);
 // evaluate_stream(s, params[i], opt, cache) for every i. In lanes, eight sets at a time, where
 // pack_uses_lanes; the rest one by one, with the cache.
 std::vector<StreamScore> evaluate_batch(const SensorStream& s,
-                                        const std::vector<NodeParams>& params,
+                                        const std::vector<FusionPair>& params,
                                         const StreamScoreOptions& opt,
                                         const MahonyCache* cache = nullptr);
 
 // The batch the benchmarks time (tune-bench, tuning_bench): `count` copies of `base` with the EKF's
 // q and r0 and, if vary_mahony, kp and ki scaled per set, so every set's arithmetic differs.
-std::vector<NodeParams> benchmark_batch(const NodeParams& base, int count, bool vary_mahony);
+std::vector<FusionPair> benchmark_batch(const FusionPair& base, int count, bool vary_mahony);
 
 }  // namespace armtwin::experiments::tuning

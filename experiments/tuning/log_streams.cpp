@@ -2,6 +2,8 @@
 // its objective components from score_log.
 #include "experiments/tuning/log_streams.hpp"
 
+#include "experiments/runner/parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>

@@ -5,7 +5,7 @@
 #pragma once
 
 #include "experiments/recordings/log_run.hpp"
-#include "experiments/tuning/tuner.hpp"
+#include "experiments/tuning/tune_definition.hpp"
 
 #include <string>
 #include <vector>

@@ -1,6 +1,7 @@
 #include "experiments/twin/score.hpp"
 
 #include "experiments/runner/runner.hpp"
+#include "experiments/scoring/tick_score.hpp"
 #include "experiments/twin/recording.hpp"
 #include "sim/io/text_io.hpp"
 #include "sim/truth/truth_io.hpp"
@@ -26,7 +27,7 @@ nlohmann::json score_recording(const std::string& dir_text, const std::string& t
   };
   const int i_elbow = index_of("elbow_flexion"), i_pron = index_of("forearm_pronation");
 
-  std::array<std::array<RunningStats, 3>, 4> att;    // [node * 2 + method][total, heading, incl]
+  std::array<NodeScore, 4> att;                      // [node * 2 + method], quaternion part
   std::array<std::array<RunningStats, 2>, 2> joint;  // [way][elbow, pronation]
   int64_t scored = 0, unmatched = 0;
   double worst_dt = 0.0;
@@ -50,13 +51,9 @@ nlohmann::json score_recording(const std::string& dir_text, const std::string& t
     ++scored;
     for (int n = 0; n < 2; ++n) {
       const Eigen::Quaterniond* q[2] = {&f.q_before_WS[n], &f.q_after_WS[n]};
-      for (int m = 0; m < 2; ++m) {
-        const AttitudeError e = attitude_error(*q[m], cur.node[n].q_WS);
-        auto& s = att[n * 2 + m];
-        s[0].add(e.total_rad);
-        s[1].add(e.heading_rad);
-        s[2].add(e.inclination_rad);
-      }
+      for (int m = 0; m < 2; ++m)
+        score_tick(att[n * 2 + m], f.t_s, nullptr, *q[m], nullptr, cur.node[n].q_WS,
+                   TickParts{false, true});
     }
     if (i_elbow >= 0 && i_pron >= 0) {
       joint[0][0].add(wrap_pi(f.joint.elbow_flexion_paper_rad - cur.q_joint[i_elbow]));
@@ -78,9 +75,9 @@ nlohmann::json score_recording(const std::string& dir_text, const std::string& t
   for (int n = 0; n < 2; ++n)
     for (int m = 0; m < 2; ++m) {
       auto& o = j["nodes"][kNodeKeys[n]][kMethodKeys[m]];
-      o["total"] = stats_deg(att[n * 2 + m][0]);
-      o["heading"] = stats_deg(att[n * 2 + m][1]);
-      o["inclination"] = stats_deg(att[n * 2 + m][2]);
+      o["total"] = stats_deg(att[n * 2 + m].total);
+      o["heading"] = stats_deg(att[n * 2 + m].heading);
+      o["inclination"] = stats_deg(att[n * 2 + m].inclination);
     }
   if (i_elbow >= 0 && i_pron >= 0) {
     const char* ways[2] = {"paper", "relative"};

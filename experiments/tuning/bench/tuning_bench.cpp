@@ -5,7 +5,7 @@
 // static.toml (60 s, both nodes) on first use and cached in the working directory.
 // BM_EvaluateLog is the recording case: the tuner's evaluation of a log entry (score_log, the
 // rule of `armtwin log`) on the first 60 s of the shipped BROAD trial 02, batches of 8 sets.
-#include "experiments/runner/sensor_stream.hpp"
+#include "experiments/tuning/sensor_stream.hpp"
 #include "experiments/tuning/batch_eval.hpp"
 #include "experiments/tuning/log_streams.hpp"
 #include "experiments/tuning/tuner.hpp"
@@ -80,7 +80,7 @@ ARMTWIN_EVAL_BENCH(kAfter, 10, true);
 template <int kMethod, int kEvery, int kLanes>
 void BM_EvaluateBatch(benchmark::State& st) {
   const SensorStream& s = stream();
-  const std::vector<tuning::NodeParams> batch =
+  const std::vector<tuning::FusionPair> batch =
       tuning::benchmark_batch(recorded_params(), kLanes, true);
   StreamScoreOptions so;
   so.method[kMethod == kAfter ? kBefore : kAfter] = false;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include "fusion/portable_math.hpp"
+#include "fusion/value_ops.hpp"
 
 #include <immintrin.h>
 
@@ -237,4 +238,36 @@ inline typename Lanes<S>::V wrapPi(typename Lanes<S>::V x) {
   return sel(common, x, sel(in_range, r, x));
 }
 
+// The filters' value operations (fusion/value_ops.hpp) on the lanes of scalar type S.
+template <typename S>
+struct LaneValueOps {
+  using V = typename Lanes<S>::V;
+  using Scalar = S;
+  using Mask = typename Lanes<S>::M;
+  static V splat(S s) { return lanes::splat<V>(s); }
+  static V select(Mask m, V a, V b) { return sel(m, a, b); }
+  static bool any(Mask m) { return lanes::any(m); }
+  static bool all(Mask m) { return lanes::all(m); }
+  static V sqrt(V x) { return Lanes<S>::sqrt(x); }
+  static V abs(V x) { return lanes::abs(x); }
+  static V fabs(V x) {  // std::fabs: the sign bit cleared
+    using I = std::conditional_t<std::is_same_v<S, float>, I8, L4>;
+    using U = std::conditional_t<std::is_same_v<S, float>, std::int32_t, std::int64_t>;
+    return reinterpret_cast<V>(reinterpret_cast<I>(x) & static_cast<U>(~(U(1) << (8 * sizeof(U) - 1))));
+  }
+  static void sinCos(V x, V& s, V& c) { lanes::sinCos<S>(x, s, c); }
+  static V atan2(V y, V x) { return lanes::atan2<S>(y, x); }
+  static V asin(V x) { return lanes::asin<S>(x); }
+  static V wrapPi(V x) { return lanes::wrapPi<S>(x); }
+};
+
 }  // namespace armtwin::experiments::tuning::lanes
+
+namespace armtwin::fusion {
+template <>
+struct ValueOps<experiments::tuning::lanes::F8>
+    : experiments::tuning::lanes::LaneValueOps<float> {};
+template <>
+struct ValueOps<experiments::tuning::lanes::D4>
+    : experiments::tuning::lanes::LaneValueOps<double> {};
+}  // namespace armtwin::fusion

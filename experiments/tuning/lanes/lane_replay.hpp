@@ -4,7 +4,7 @@
 // experiments/tuning/batch_eval.hpp decides when the lanes apply and calls this.
 #pragma once
 
-#include "experiments/runner/sensor_stream.hpp"
+#include "experiments/tuning/sensor_stream.hpp"
 
 #include <array>
 

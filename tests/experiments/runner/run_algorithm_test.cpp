@@ -3,7 +3,7 @@
 // and the tuner's sensor stream refusing a filter it cannot replay.
 #include "experiments/runner/run_config.hpp"
 #include "experiments/runner/runner.hpp"
-#include "experiments/runner/sensor_stream.hpp"
+#include "experiments/tuning/sensor_stream.hpp"
 
 #include <gtest/gtest.h>
 

@@ -34,10 +34,10 @@ void expect_same(const RunningStats& a, const RunningStats& b, const std::string
 // 13 parameter sets (one full pack of 8 and one of 5) around `base`, each different in every
 // value the lanes vary: kp (including 0 and 40), ki (including 0, and 3 with a small anti-windup
 // limit, which clamps), the EKF's q and r0 per angle, r_accel_gain and r_accel_deadzone.
-std::vector<NodeParams> variants(const NodeParams& base) {
-  std::vector<NodeParams> out;
+std::vector<FusionPair> variants(const FusionPair& base) {
+  std::vector<FusionPair> out;
   for (int v = 0; v < 13; ++v) {
-    NodeParams p = base;
+    FusionPair p = base;
     for (auto& n : p) {
       n.mahony.kp = v == 3 ? 0.0f : v == 7 ? 40.0f : 0.3f + 0.45f * static_cast<float>(v);
       n.mahony.ki = v % 4 == 0 ? 0.0f : 0.004f * static_cast<float>(v * v);
@@ -63,7 +63,7 @@ fusion::MahonyEkfParams<float> paper_form(const fusion::MahonyEkfParams<float>& 
 }
 
 // WHEN each parameter set is scored in lanes and one by one THEN the scores are the same bits.
-void expect_batch_equals_scalar(const SensorStream& s, const std::vector<NodeParams>& params) {
+void expect_batch_equals_scalar(const SensorStream& s, const std::vector<FusionPair>& params) {
   ASSERT_TRUE(lanes_available()) << "this CPU has no AVX2 (or ARMTWIN_LANES=0): the lanes are "
                                     "not tested";
   for (int every : {1, 7}) {
@@ -219,7 +219,7 @@ TEST(BatchEval, GivenRobustSetsWhenBatchedThenTheLanesDeclineAndEachSetIsScoredE
   // GIVEN sets of the robust fusion (the defaults: rest bias, rejections, magnetometer weight),
   // which the lanes do not mirror, on the stream that takes every branch
   const SensorStream s = synthetic_stream();
-  NodeParams robust{fusion::MahonyEkfParams<float>{}, fusion::MahonyEkfParams<float>{}};
+  FusionPair robust{fusion::MahonyEkfParams<float>{}, fusion::MahonyEkfParams<float>{}};
   auto params = variants(robust);
   StreamScoreOptions so;
   so.euler = false;

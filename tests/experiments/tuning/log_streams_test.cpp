@@ -2,11 +2,12 @@
 // trial, their errors (file, line, key), and a tune whose log scores are score_log's, the code
 // `armtwin log` runs, computed here directly from the written best.toml.
 #include "experiments/tuning/log_streams.hpp"
+#include "experiments/tuning/tune_job.hpp"
 #include "tests/support/test_files.hpp"
 
 #include "experiments/recordings/log_run.hpp"
-#include "experiments/scenario/toml_reader.hpp"
-#include "experiments/tuning/fusion_file.hpp"
+#include "experiments/scenario/scenario.hpp"
+#include "firmware/tools/fusion_file.hpp"
 #include "tuning_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,9 @@
 #include <sstream>
 
 namespace armtwin::experiments::tuning {
+
+using firmware::tools::read_filter_file;
+using firmware::tools::read_fusion_file;
 namespace {
 
 std::string dir() {

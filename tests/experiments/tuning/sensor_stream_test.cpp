@@ -1,6 +1,6 @@
 // Fusion-only evaluation of a recorded stream against the full runner (physics, chips, drivers,
 // firmware): the same errors bit for bit, with the recorded gains and with other gains.
-#include "experiments/runner/sensor_stream.hpp"
+#include "experiments/tuning/sensor_stream.hpp"
 
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/tuning/tuner.hpp"

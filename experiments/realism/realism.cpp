@@ -1,9 +1,9 @@
 #include "experiments/realism/realism.hpp"
 
 #include "experiments/realism/synthesis.hpp"
+#include "experiments/runner/parallel.hpp"
 #include "experiments/suite/report.hpp"
-#include "experiments/tuning/fusion_file.hpp"
-#include "experiments/tuning/tuner.hpp"
+#include "firmware/tools/fusion_file.hpp"
 #include "sim/io/text_io.hpp"
 
 #include <unistd.h>
@@ -220,7 +220,8 @@ std::vector<FilterSetting> table_filters(const std::string& tuned_file) {
   f.push_back({"firmware_defaults", "firmware defaults (Mahony-EKF)", LogFilter{}});
   if (!tuned_file.empty()) {
     LogFilter tuned;
-    tuning::read_filter_file(tuned_file, tuned);  // any filter: the file may set `algorithm`
+    // Any filter: the file may set `algorithm`.
+    firmware::tools::read_filter_file(tuned_file, tuned);
     f.push_back({"tuned", "tuned: " + fs::path(tuned_file).filename().string(), tuned});
   }
   LogFilter vqf;
@@ -237,7 +238,7 @@ std::vector<TrialRealism> run_realism(const RealismOptions& o) {
   std::vector<std::string> errors(files.size());
   std::mutex progress_mutex;
   size_t done = 0;
-  tuning::parallel_for(files.size(), o.jobs, [&](size_t i) {
+  parallel_for(files.size(), o.jobs, [&](size_t i) {
     try {
       out[i] = run_trial(files[i], o, filters);
     } catch (const std::exception& e) {

@@ -1,5 +1,8 @@
 #include "experiments/suite/ekf_sweep.hpp"
 
+#include "experiments/suite/text.hpp"
+
+#include "experiments/runner/parallel.hpp"
 #include "experiments/scoring/rig_moves.hpp"
 #include "experiments/tuning/tuner.hpp"
 
@@ -88,12 +91,6 @@ bool near(double a, double b) {
   return std::abs(a - b) <= 1e-6 * std::abs(b);
 }
 
-std::string fixed(double v, int digits) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
-
 }  // namespace
 
 MeanStd mean_std(const std::vector<double>& v) {
@@ -170,8 +167,8 @@ EkfSweepResult run_ekf_sweep(const std::vector<const SensorStream*>& streams,
   if (points.size() != streams.size())
     throw std::invalid_argument("run_ekf_sweep: one point name per stream");
   std::vector<EkfSweepStream> swept(streams.size());
-  tuning::parallel_for(streams.size(), p.jobs,
-                       [&](size_t i) { swept[i] = sweep_stream(*streams[i], points[i], p); });
+  parallel_for(streams.size(), p.jobs,
+               [&](size_t i) { swept[i] = sweep_stream(*streams[i], points[i], p); });
   const double r0 = swept.empty() ? 0.0 : swept[0].default_r0_rad2;
   const double q = swept.empty() ? 0.0 : swept[0].default_q_rad2_s;
   return collect_ekf_sweep(std::move(swept), p, r0, q);

@@ -6,7 +6,7 @@
 // effect".
 #pragma once
 
-#include "experiments/runner/sensor_stream.hpp"
+#include "experiments/tuning/sensor_stream.hpp"
 
 #include <nlohmann/json.hpp>
 

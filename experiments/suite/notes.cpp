@@ -1,5 +1,7 @@
 #include "experiments/suite/notes.hpp"
 
+#include "experiments/suite/text.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -7,12 +9,6 @@
 
 namespace armtwin::experiments::suite {
 namespace {
-
-std::string fmt(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
 
 std::string join(const std::vector<std::string>& v, const std::string& none) {
   if (v.empty()) return none;
@@ -47,13 +43,14 @@ Effect singularity(const PaperComparison& c) {
   const double p = c.true_pitch_max_deg;
   const double gain = 1.0 / std::cos(std::min(p, 89.9) * std::numbers::pi / 180.0);
   std::string t = std::string("z-y-x Euler singularity: the ") + node_name(c.node) +
-                  "'s true pitch reaches " + fmt(p, 0) +
+                  "'s true pitch reaches " + fixed(p, 0) +
                   " deg, where roll and yaw turn about nearly the same axis and only their "
                   "combination is well defined; a small tilt error of the estimate moves each of "
                   "them by up to 1/cos(pitch) = " +
-                  fmt(gain, 1) + "x";
+                  fixed(gain, 1) + "x";
   if (std::isfinite(c.total_rms_deg))
-    t += "; the node's quaternion error, which has no singularity, is " + fmt(c.total_rms_deg, 2) +
+    t += "; the node's quaternion error, which has no singularity, is " +
+         fixed(c.total_rms_deg, 2) +
          " deg RMS (total; the heading/inclination split is tabled beside)";
   return {"metric definition", t};
 }
@@ -62,11 +59,11 @@ Effect ekf_smooths(const PaperComparison& c, double before, double after) {
   std::string t =
       "with H = I and Mahony's Euler angles as its only measurement the EKF can only "
       "smooth Mahony's output, not remove its error: ours before " +
-      fmt(before, c.digits) + ", after " + fmt(after, c.digits) + " deg";
+      fixed(before, c.digits) + ", after " + fixed(after, c.digits) + " deg";
   if (std::isfinite(c.paper_other) && std::isfinite(c.paper)) {
     const double pb = c.method == kBefore ? c.paper : c.paper_other;
     const double pa = c.method == kBefore ? c.paper_other : c.paper;
-    t += ", while the paper's EKF moves the value from " + fmt(pb, 2) + " to " + fmt(pa, 2) +
+    t += ", while the paper's EKF moves the value from " + fixed(pb, 2) + " to " + fixed(pa, 2) +
          " deg, by a step the paper does not explain (its EKF's parameters are not given)";
   }
   return {"model limitation", t};
@@ -83,13 +80,13 @@ ErrorSources error_sources_of(const Scenario& sc) {
     s.calibrated_on_table = w.calibration == sim::world::CalibrationPose::kTable;
     if (w.misalignment_std_rad > 0.0) {
       s.wear.push_back("mounting misalignment");
-      s.wear_detail.push_back("mounting misalignment (" + fmt(w.misalignment_std_rad * kDeg, 1) +
+      s.wear_detail.push_back("mounting misalignment (" + fixed(w.misalignment_std_rad * kDeg, 1) +
                               " deg, 1 sigma per angle, drawn per seed)");
     }
     if (w.tissue.enabled && (w.tissue.rotation || w.tissue.translation)) {
       s.wear.push_back("soft tissue");
-      s.wear_detail.push_back("soft tissue (" + fmt(w.tissue.frequency_hz, 0) + " Hz, damping " +
-                              fmt(w.tissue.damping_ratio, 2) + ")");
+      s.wear_detail.push_back("soft tissue (" + fixed(w.tissue.frequency_hz, 0) + " Hz, damping " +
+                              fixed(w.tissue.damping_ratio, 2) + ")");
     }
     if (w.slip_rate_rad_s != 0.0 || !w.slips.empty()) {
       s.wear.push_back("strap slip");
@@ -147,7 +144,7 @@ std::vector<Effect> explain(const PaperComparison& c, const NotesConfig& cfg) {
 
   if (singular && !closer) out.push_back(singularity(c));
   if (closer && c.claim == Claim::kValue) {
-    std::string t = "ours is " + fmt(std::abs(err_paper) - std::abs(err_ours), 2) +
+    std::string t = "ours is " + fixed(std::abs(err_paper) - std::abs(err_ours), 2) +
                     " deg closer to the truth than the paper's: of the error sources the paper "
                     "names, the scenario models " +
                     join(modelled, "none") + " and lacks " + join(lacking, "none");
@@ -183,17 +180,17 @@ std::vector<Effect> explain(const PaperComparison& c, const NotesConfig& cfg) {
     out.push_back({"model limitation",
                    "ours follows the mounting misalignment drawn for these seeds: the draws of "
                    "this angle average " +
-                       fmt(c.misalignment_mean_deg, 2) + " deg (std " +
-                       fmt(c.misalignment_std_deg, 2) + " over " + std::to_string(c.ours_n) +
-                       " seeds), ours sits " + fmt(err_ours, 2) +
+                       fixed(c.misalignment_mean_deg, 2) + " deg (std " +
+                       fixed(c.misalignment_std_deg, 2) + " over " + std::to_string(c.ours_n) +
+                       " seeds), ours sits " + fixed(err_ours, 2) +
                        " deg from the truth; more seeds average the draws towards zero"});
   if (!closer && !singular && !modelled.empty() && !follows_draws) {
     // Zero-mean per-seed draws spread ours about the truth; a bias beyond that spread is not
     // theirs.
     if (std::abs(err_ours) > cfg.spread_factor * c.ours_std && c.ours_n > 1)
       out.push_back({"unexplained",
-                     "ours sits " + fmt(err_ours, 2) + " deg from the truth consistently over " +
-                         std::to_string(c.ours_n) + " seeds (std " + fmt(c.ours_std, 2) +
+                     "ours sits " + fixed(err_ours, 2) + " deg from the truth consistently over " +
+                         std::to_string(c.ours_n) + " seeds (std " + fixed(c.ours_std, 2) +
                          "), more than the zero-mean per-seed draws of " + join(modelled, "") +
                          " account for; no rule names the cause"});
     else
@@ -208,7 +205,7 @@ std::vector<Effect> explain(const PaperComparison& c, const NotesConfig& cfg) {
     out.push_back({"unexplained",
                    std::string("no rule explains it: ours is ") +
                        (closer ? "closer to" : "further from") + " the truth than the paper's by " +
-                       fmt(std::abs(std::abs(err_ours) - std::abs(err_paper)), 2) + " deg"});
+                       fixed(std::abs(std::abs(err_ours) - std::abs(err_paper)), 2) + " deg"});
   return out;
 }
 
@@ -242,24 +239,24 @@ std::vector<GapNote> gap_notes(const std::vector<PaperComparison>& cells, const 
     g.threshold = flag_threshold(c, cfg);
     g.effects = explain(c, cfg);
     const int dg = c.digits;
-    const std::string ours = fmt(c.ours_mean, dg) + " ± " + fmt(c.ours_std, dg);
+    const std::string ours = fixed(c.ours_mean, dg) + " ± " + fixed(c.ours_std, dg);
     std::string l = c.table_title + " - " + c.row + ", " + c.column + ": ";
     switch (c.claim) {
       case Claim::kValue:
         g.difference = c.ours_mean - c.paper;
-        l += "ours " + ours + " vs the paper's " + fmt(c.paper, dg) + " (|difference| " +
-             fmt(std::abs(g.difference), dg) + " > " + fmt(g.threshold, dg) + ")";
+        l += "ours " + ours + " vs the paper's " + fixed(c.paper, dg) + " (|difference| " +
+             fixed(std::abs(g.difference), dg) + " > " + fixed(g.threshold, dg) + ")";
         break;
       case Claim::kBound:
         g.difference = c.ours_mean - c.paper;
-        l += "ours " + ours + " vs the paper's bound " + fmt(c.paper, dg) + " (over by " +
-             fmt(g.difference, dg) + " > " + fmt(g.threshold, dg) + ")";
+        l += "ours " + ours + " vs the paper's bound " + fixed(c.paper, dg) + " (over by " +
+             fixed(g.difference, dg) + " > " + fixed(g.threshold, dg) + ")";
         break;
       case Claim::kLowerAfter:
         g.difference = c.other_mean - c.ours_mean;
         l += "the paper: lower after the EKF; ours after " + ours + " vs before " +
-             fmt(c.other_mean, dg) + " ± " + fmt(c.other_std, dg) + " (lower by " +
-             fmt(g.difference, dg) + ", not more than " + fmt(g.threshold, dg) + ")";
+             fixed(c.other_mean, dg) + " ± " + fixed(c.other_std, dg) + " (lower by " +
+             fixed(g.difference, dg) + ", not more than " + fixed(g.threshold, dg) + ")";
         break;
     }
     l += ".";

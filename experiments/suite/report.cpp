@@ -1,5 +1,8 @@
 #include "experiments/suite/report.hpp"
 
+#include "experiments/runner/parallel.hpp"
+#include "experiments/suite/text.hpp"
+
 #include "sim/io/text_io.hpp"
 
 #include <algorithm>
@@ -10,7 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 namespace armtwin::experiments::suite {
 namespace fs = std::filesystem;
@@ -31,24 +33,6 @@ std::string read_tail(const std::string& path, size_t max_chars) {
   std::ifstream in(path);
   std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return s.size() > max_chars ? s.substr(s.size() - max_chars) : s;
-}
-
-std::string slug(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (std::isalnum(static_cast<unsigned char>(c)))
-      o += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    else if (!o.empty() && o.back() != '_')
-      o += '_';
-  }
-  while (!o.empty() && o.back() == '_') o.pop_back();
-  return o.empty() ? "point" : o;
-}
-
-std::string fmt_num(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
 }
 
 const char* kCss =
@@ -112,7 +96,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
             (in.short_run ? ", short configuration" : "") + "." +
             (in.seeds > 1 ? " Ours are mean ± std over the seeds; the 95 % confidence interval of "
                             "a mean is ± " +
-                                fmt_num(ci95_half_width(1.0, in.seeds), 2) +
+                                fixed(ci95_half_width(1.0, in.seeds), 2) +
                                 " × its std (Student's t)."
                           : std::string()) +
             "\n\n";
@@ -181,8 +165,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
   const std::vector<GapNote> gaps = gap_notes(cells, gap_cfg);
   const std::string gap_rule =
       "One line for every cell that differs from the paper by more than max(" +
-      fmt_num(gap_cfg.spread_factor, 0) + " x its standard deviation over the seeds, " +
-      fmt_num(gap_cfg.floor_deg, 2) +
+      fixed(gap_cfg.spread_factor, 0) + " x its standard deviation over the seeds, " +
+      fixed(gap_cfg.floor_deg, 2) +
       " deg), with the effects that explain it, found by rules on the runs' data "
       "(experiments/suite/notes.cpp, docs/suite.md): model limitation, metric definition, "
       "paper's missing detail, or unexplained. Where the paper gives a bound or a claim without "
@@ -191,7 +175,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
   // Stills (seed 0 of the last point of each experiment) render on their own thread while
   // matplotlib draws; their notes follow the plots' as before.
   std::vector<std::string> stills(tabs.size()), still_notes;
-  std::thread stills_thread([&] {
+  BackgroundThreads stills_thread;
+  stills_thread.start([&] {
     const auto t_stills = std::chrono::steady_clock::now();
     std::error_code ec;
     if (in.stills && !fs::create_directories(out + "/stills", ec) && ec) {
@@ -256,10 +241,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       cmds[p] = shell_quote(in.python) + " " + shell_quote(plots_script_path()) + " " +
                 shell_quote(file) + " " + shell_quote(out) + " >" + shell_quote(logs[p]) + " 2>&1";
     }
-    std::vector<std::thread> th;
-    for (int p = 0; p < procs; ++p)
-      th.emplace_back([&, p] { rc[p] = std::system(cmds[p].c_str()); });
-    for (auto& t : th) t.join();
+    parallel_for(static_cast<size_t>(procs), procs,
+                 [&](size_t p) { rc[p] = std::system(cmds[p].c_str()); });
     for (int p = 0; p < procs && plot_error.empty(); ++p)
       if (rc[p] != 0)
         plot_error = "plotting failed (" + cmds[p] + "):\n" + read_tail(logs[p], 2000);
@@ -302,7 +285,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     << html_escape(fs::path(def.path).filename().string())
     << "</code>. Ours are mean &plusmn; standard deviation over the seeds"
     << (in.seeds > 1 ? "; the 95 % confidence interval of a mean is &plusmn; " +
-                           fmt_num(ci95_half_width(1.0, in.seeds), 2) +
+                           fixed(ci95_half_width(1.0, in.seeds), 2) +
                            " &times; its standard deviation (Student's t, " +
                            std::to_string(in.seeds) + " seeds; summary.json: <code>ci95</code>)"
                      : std::string())
@@ -421,7 +404,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
          "[°]</th><th>error std after [°]</th><th>change [°]</th><th>lowers overshoot / "
          "std</th></tr>\n";
     auto pm = [](const nlohmann::json& v, int digits) {
-      return fmt_num(v[0].get<double>(), digits) + " ± " + fmt_num(v[1].get<double>(), digits);
+      return fixed(v[0].get<double>(), digits) + " ± " + fixed(v[1].get<double>(), digits);
     };
     auto sci = [](double v) {
       char b[32];

@@ -3,11 +3,15 @@
 // series.csv.
 #include "experiments/suite/report.hpp"
 
+#include "sim/io/text_io.hpp"
+
+#include "experiments/suite/text.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <sstream>
+#include <string_view>
 
 #ifdef ARMTWIN_SUITE_HAVE_RENDER
 #include "models/arm_model.hpp"
@@ -34,12 +38,7 @@ bool estimate_at(const std::string& csv, double t_s, sim::render::EstimateQ& q, 
   }
   std::string line;
   std::getline(in, line);
-  std::vector<std::string> cols;
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cols.push_back(c);
-  }
+  const std::vector<std::string> cols = sim::io::split_csv(line);
   auto col = [&](const std::string& name) {
     for (size_t i = 0; i < cols.size(); ++i)
       if (cols[i] == name) return static_cast<int>(i);
@@ -58,12 +57,13 @@ bool estimate_at(const std::string& csv, double t_s, sim::render::EstimateQ& q, 
     }
   bool found = false;
   std::vector<double> row;
+  std::vector<std::string_view> cells;
   while (std::getline(in, line)) {
+    if (line.empty()) break;
+    sim::io::split_csv(line, cells);
     row.clear();
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) row.push_back(std::strtod(c.c_str(), nullptr));
-    if (row.empty() || row[0] > t_s + 1e-9) break;
+    for (const std::string_view c : cells) row.push_back(csv_number(c));
+    if (row[0] > t_s + 1e-9) break;
     if (std::isnan(row[static_cast<size_t>(idx[0][0])])) continue;
     t_row = row[0];
     for (int n = 0; n < 2; ++n) {

@@ -37,7 +37,7 @@ TEST(Realism, GivenSlowRotationTrialWhenTabledThenRealScoresMatchLogAndRatiosFol
   o.dir = dir.string();
   o.seeds = 2;
   o.jobs = 1;
-  o.tuned_file = "tests/experiments/tuning/tuned_fusion.toml";
+  o.tuned_file = "tests/firmware/tools/tuned_fusion.toml";
   o.out_dir = (dir / "out").string();
   o.plots = false;
   const auto trials = run_realism(o);

@@ -8,7 +8,7 @@ armtwin_add_test(NAME experiments_runner_algorithm_test
   SOURCES run_algorithm_test.cpp
   LIBS armtwin::experiments_runner armtwin::experiments_tuning)
 armtwin_add_test(NAME experiments_run_config_test
-  SOURCES run_config_test.cpp
+  SOURCES run_config_test.cpp run_config_positions_test.cpp
   LIBS armtwin::experiments_runner)
 armtwin_add_test(NAME experiments_runner_truth_test
   SOURCES runner_truth_test.cpp
@@ -33,3 +33,7 @@ foreach(_case absent:Absent wrong_id:WrongId)
                    $<TARGET_FILE:armtwin> ${_f} ${CMAKE_CURRENT_BINARY_DIR}/fault_imu_${kind}_out ${kind})
   set_tests_properties(${_name} PROPERTIES LABELS "experiments;cli")
 endforeach()
+# The one thread pool of experiments/ (runner/parallel.hpp).
+armtwin_add_test(NAME experiments_parallel_test
+  SOURCES parallel_test.cpp
+  LIBS armtwin::experiments_runner)

@@ -1,4 +1,5 @@
-# A tiny stand-in for `armtwin suite` until the lead wires register_suite_command into armtwin.
+# suite_driver: `armtwin suite` alone (the same register_suite_command), run by the command-line
+# tests of the suite without the whole armtwin binary.
 add_executable(suite_driver suite_driver.cpp ${PROJECT_SOURCE_DIR}/experiments/cli/suite_command.cpp)
 target_link_libraries(suite_driver PRIVATE armtwin::experiments_suite armtwin::root CLI11::CLI11)
 

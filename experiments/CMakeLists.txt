@@ -1,10 +1,4 @@
 # experiments/: scenario files, the runner, scoring, reports, and the armtwin CLI.
-add_library(armtwin_experiments_scenario
-  scenario/quantity.cpp
-  scenario/toml_reader.cpp)
-add_library(armtwin::experiments_scenario ALIAS armtwin_experiments_scenario)
-target_link_libraries(armtwin_experiments_scenario PUBLIC armtwin::root armtwin::sim_io tomlplusplus::tomlplusplus Eigen3::Eigen)
-
 add_library(armtwin_experiments_scoring scoring/metrics.cpp scoring/rig_moves.cpp)
 add_library(armtwin::experiments_scoring ALIAS armtwin_experiments_scoring)
 target_link_libraries(armtwin_experiments_scoring PUBLIC armtwin::root armtwin::fusion Eigen3::Eigen)
@@ -12,23 +6,27 @@ target_link_libraries(armtwin_experiments_scoring PUBLIC armtwin::root armtwin::
 # BROAD's MATLAB trials (v5 and v7.3/HDF5) are read with Debian's libmatio.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
-add_library(armtwin_experiments scenario/scenario.cpp recordings/imu_log.cpp recordings/log_run.cpp
+add_library(armtwin_experiments scenario/scenario.cpp scenario/truth_tables.cpp scenario/world_tables.cpp
+                                recordings/imu_log.cpp recordings/log_run.cpp recordings/log_table.cpp
                                 recordings/broad_mat.cpp)
 add_library(armtwin::experiments ALIAS armtwin_experiments)
-target_link_libraries(armtwin_experiments PUBLIC armtwin::experiments_scenario armtwin::experiments_scoring
+target_link_libraries(armtwin_experiments PUBLIC armtwin::sim_io armtwin::experiments_scoring
                                                  armtwin::sim_truth armtwin::sim_world armtwin::models armtwin::fusion)
-target_link_libraries(armtwin_experiments PRIVATE PkgConfig::MATIO)
+target_link_libraries(armtwin_experiments PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO)
 
 # The runner: truth -> virtual chips -> firmware (host build) -> scores.
-add_library(armtwin_experiments_runner runner/run_config.cpp runner/faults_config.cpp runner/faults_report.cpp
-                                        runner/runner.cpp)
+add_library(armtwin_experiments_runner runner/run_config.cpp runner/faults_config.cpp runner/faults_report.cpp runner/parallel.cpp
+                                        runner/runner.cpp runner/truth_run.cpp)
 add_library(armtwin::experiments_runner ALIAS armtwin_experiments_runner)
-target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::experiments_fusion_file armtwin::firmware_host armtwin::sim_io
+target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::firmware_fusion_file armtwin::firmware_host armtwin::sim_io
                                                         armtwin::sim_sensors nlohmann_json::nlohmann_json)
+# runner/parallel.cpp: the one thread pool of experiments/.
+find_package(Threads REQUIRED)
+target_link_libraries(armtwin_experiments_runner PUBLIC Threads::Threads)
 
 # The user's entry point, at the top of the build tree: build/armtwin.
 add_executable(armtwin cli/armtwin.cpp cli/commands.cpp cli/truth_command.cpp cli/log_command.cpp cli/run_command.cpp
-                       cli/render_command.cpp cli/suite_command.cpp cli/tune_command.cpp cli/twin_command.cpp
+                       cli/render_command.cpp cli/suite_command.cpp cli/tune_command.cpp cli/gates_command.cpp cli/twin_command.cpp
                        cli/realism_command.cpp)
 target_link_libraries(armtwin PRIVATE armtwin::experiments armtwin::experiments_runner armtwin::experiments_suite armtwin::experiments_gates armtwin::experiments_twin armtwin::experiments_twin_web armtwin::experiments_realism armtwin::sim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(armtwin PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -1,5 +1,6 @@
 #include "experiments/cli/commands.hpp"
 
+#include "experiments/cli/gates_command.hpp"
 #include "experiments/cli/log_command.hpp"
 #include "experiments/cli/realism_command.hpp"
 #include "experiments/cli/render_command.hpp"
@@ -41,6 +42,7 @@ void register_commands(CLI::App& app) {
   register_render_command(app, add);
   register_suite_command(app, add);
   register_tune_commands(app, add);
+  register_gates_command(app, add);
   register_twin_commands(app, add);
   {
     auto opts = std::make_shared<TruthOptions>();

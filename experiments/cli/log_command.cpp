@@ -1,7 +1,7 @@
 #include "experiments/cli/log_command.hpp"
 
-#include "experiments/recordings/log_run.hpp"
-#include "experiments/tuning/fusion_file.hpp"
+#include "experiments/recordings/log_table.hpp"
+#include "firmware/tools/fusion_file.hpp"
 #include "sim/io/text_io.hpp"
 
 #include <nlohmann/json.hpp>
@@ -26,7 +26,7 @@ struct LogOptions {
 // the algorithm), then --algorithm, --kp and --ki where given on the command line.
 LogFilter filter_from(const LogOptions& o, const CLI::App& sub) {
   LogFilter f;
-  if (!o.fusion.empty()) tuning::read_filter_file(o.fusion, f);
+  if (!o.fusion.empty()) firmware::tools::read_filter_file(o.fusion, f);
   if (o.fusion.empty() || sub.count("--algorithm") > 0) f.algorithm = parse_algorithm(o.algorithm);
   if (sub.count("--kp") > 0) f.mahony_ekf.mahony.kp = static_cast<fusion::Scalar>(o.kp);
   if (sub.count("--ki") > 0) f.mahony_ekf.mahony.ki = static_cast<fusion::Scalar>(o.ki);
@@ -39,48 +39,6 @@ LogFilter filter_from(const LogOptions& o, const CLI::App& sub) {
   f.vqf.use_magnetometer = !o.no_mag;
   return f;
 }
-
-// The logs named: files as they are, directories as their trials (list_trials).
-std::vector<std::string> expand_logs(const std::vector<std::string>& args) {
-  std::vector<std::string> out;
-  for (const auto& a : args) {
-    if (std::filesystem::is_directory(a)) {
-      for (auto& f : list_trials(a)) out.push_back(f);
-    } else {
-      out.push_back(a);
-    }
-  }
-  return out;
-}
-
-nlohmann::json to_json(const RmsSplit& r) {
-  return {{"total_rms_deg", r.total_deg},
-          {"heading_rms_deg", r.heading_deg},
-          {"inclination_rms_deg", r.inclination_deg}};
-}
-
-nlohmann::json to_json(const LogScore& s) {
-  return {{"samples", s.samples},
-          {"scored_samples", s.scored},
-          {"duration_s", s.duration_s},
-          {"before_correction_mahony", to_json(s.before)},
-          {"after_correction_mahony_ekf", to_json(s.after)}};
-}
-
-// The BROAD README's figures for the same six trials (RMS total / heading / inclination, deg).
-struct Reference {
-  const char* file;
-  RmsSplit mahony_074;  // widely used Mahony, Kp 0.74, Ki 0.0012
-  RmsSplit vqf;         // VQF, default settings
-};
-constexpr Reference kBroad[] = {
-    {"02_undisturbed_slow_rotation_B.csv", {2.97, 2.89, 0.66}, {1.38, 1.31, 0.43}},
-    {"06_undisturbed_fast_rotation_A.csv", {4.29, 3.84, 1.90}, {4.03, 3.95, 0.80}},
-    {"15_undisturbed_fast_translation_A.csv", {9.20, 6.95, 6.04}, {2.31, 2.26, 0.47}},
-    {"24_disturbed_tapping_A.csv", {2.15, 1.89, 1.01}, {1.55, 1.42, 0.61}},
-    {"30_disturbed_stationary_magnet_C.csv", {10.93, 7.39, 8.07}, {2.57, 2.25, 1.25}},
-    {"33_disturbed_attached_magnet_2cm.csv", {10.96, 8.39, 7.07}, {3.75, 3.70, 0.60}},
-};
 
 std::string fmt(const RmsSplit& r) {
   char b[64];
@@ -133,59 +91,27 @@ void register_log_commands(CLI::App& app,
       const std::vector<std::string> logs = expand_logs(o->logs);
       if (!o->series.empty() && logs.size() != 1)
         throw std::runtime_error("--series takes one log, not " + std::to_string(logs.size()));
-      nlohmann::json all;
+      std::vector<LogRow> rows;
       std::vector<RmsSplit> estimates;
       if (!o->quiet)
         std::printf("%-44s %8s %8s  RMS error [deg] total / heading / inclination (%s)\n", "log",
                     "rows", "scored", algorithm_name(filter.algorithm));
       for (const auto& path : logs) {
-        const ImuLog log = read_trial(path, &f);
-        // The Mahony-EKF's two outputs for the existing keys, the chosen filter's as `estimate`.
-        const LogScore s = score_log(log, filter.mahony_ekf, nullptr, o->series);
-        // A log that has reference columns and scores no row would print as a perfect zero.
-        const bool mat = std::filesystem::path(path).extension() != ".csv" &&
-                         std::filesystem::path(path).extension() != ".CSV";
-        if (s.scored == 0 && (mat || f.has_reference())) {
-          throw std::runtime_error(
-              path + ": no row scored: " +
-              (log.has_reference
-                   ? std::string("every row with a reference orientation has '") +
-                         (mat ? std::string("movement") : f.scored) + "' = 0"
-                   : std::string("no row has a reference orientation (") +
-                         (mat ? std::string("opt_quat") : f.reference[0] + ", ...") +
-                         " nan or zero on every row)"));
-        }
-        nlohmann::json j = to_json(s);
-        j["algorithm"] = algorithm_name(filter.algorithm);
-        if (s.scored == 0) {  // nothing to report, rather than RMS errors of zero
-          j.erase("before_correction_mahony");
-          j.erase("after_correction_mahony_ekf");
-        }
-        RmsSplit est;
-        if (s.scored > 0) {
-          est = filter.algorithm == LogAlgorithm::kMahonyEkf ? s.after
-                : filter.algorithm == LogAlgorithm::kMahony  ? s.before
-                                                             : score_log_estimate(log, filter);
-          estimates.push_back(est);
-          j["estimate"] = to_json(est);
-        }
-        all["logs"][path] = j;
+        rows.push_back(score_log_row(path, f, filter, o->series));
+        const LogRow& r = rows.back();
+        if (r.estimate) estimates.push_back(*r.estimate);
         if (!o->quiet)
           std::printf("%-44s %8lld %8lld  %s\n",
                       std::filesystem::path(path).filename().string().c_str(),
-                      static_cast<long long>(s.samples), static_cast<long long>(s.scored),
-                      s.scored > 0 ? fmt(est).c_str() : "(no reference columns)");
+                      static_cast<long long>(r.score.samples),
+                      static_cast<long long>(r.score.scored),
+                      r.estimate ? fmt(*r.estimate).c_str() : "(no reference columns)");
       }
       // The mean over the logs that were scored; none (a format without a reference): no mean.
-      const RmsSplit mean = mean_of(estimates);
       std::printf("%-44s %8s %8s  %s\n", "mean", "", "",
-                  estimates.empty() ? "(nothing scored: no reference)" : fmt(mean).c_str());
-      // One log: its object as before, with `estimate`; several: each under `logs`, and the mean.
-      nlohmann::json out = logs.size() == 1 ? all["logs"][logs[0]] : all;
-      if (logs.size() > 1) {
-        if (!estimates.empty()) out["mean"]["estimate"] = to_json(mean);
-        out["algorithm"] = algorithm_name(filter.algorithm);
-      }
+                  estimates.empty() ? "(nothing scored: no reference)"
+                                    : fmt(mean_of(estimates)).c_str());
+      const nlohmann::json out = log_table_json(rows, filter.algorithm);
       if (!o->json.empty()) sim::io::write_file_atomically(o->json, out.dump(2) + "\n");
       return 0;
     });
@@ -204,47 +130,24 @@ void register_log_commands(CLI::App& app,
     add(sub, [dir, json] {
       nlohmann::json all;
       std::printf("BROAD trials, RMS error in degrees: total / heading / inclination\n");
-      // Columns: the firmware's robust default (Mahony alone and with the EKF), the paper's
-      // algorithm, the benchmark's Mahony setting beside its published figure, Madgwick, VQF
-      // beside its published figure.
-      const char* heads[] = {"ours: Mahony (default)", "ours: Mahony-EKF", "ours: paper's M-EKF",
-                             "ours: Mahony as bench.", "ref: Mahony .74/.0012", "ours: Madgwick",
-                             "ours: VQF", "ref: VQF"};
-      constexpr int kColumns = 8;
       std::printf("%-6s", "trial");
-      for (const char* h : heads) std::printf(" %-24s", h);
+      for (const char* h : kBroadColumnHeads) std::printf(" %-24s", h);
       std::printf("\n");
-      std::vector<RmsSplit> columns[kColumns];
-      for (const auto& ref : kBroad) {
-        const std::string path = *dir + "/" + ref.file;
-        const ImuLog log = read_trial(path);
-        const LogScore ours = score_log(log, LogFusionParams{});
-        const LogScore paper = score_log(log, fusion::paperMahonyEkfParams<fusion::Scalar>());
-        const LogScore theirs = score_log(log, broad_benchmark_mahony());
-        LogFilter vqf, madgwick;
-        vqf.algorithm = LogAlgorithm::kVqf;
-        madgwick.algorithm = LogAlgorithm::kMadgwick;
-        const RmsSplit our_vqf = score_log_estimate(log, vqf);
-        const RmsSplit our_madgwick = score_log_estimate(log, madgwick);
-        const RmsSplit row[kColumns] = {ours.before,   ours.after,   paper.after, theirs.before,
-                                        ref.mahony_074, our_madgwick, our_vqf,     ref.vqf};
+      std::vector<RmsSplit> columns[kBroadColumns];
+      for (const auto& ref : kBroadReferences) {
+        const BroadRow row = score_broad_trial(*dir, ref);
         const std::string trial = std::string(ref.file).substr(0, 2);
         std::printf("%-6s", trial.c_str());
-        for (int c = 0; c < kColumns; ++c) {
-          std::printf(" %-24s", fmt(row[c]).c_str());
-          columns[c].push_back(row[c]);
+        for (int c = 0; c < kBroadColumns; ++c) {
+          std::printf(" %-24s", fmt(row.columns[c]).c_str());
+          columns[c].push_back(row.columns[c]);
         }
         std::printf("\n");
-        all[ref.file] = {{"default_params", to_json(ours)},
-                         {"paper_algorithm", to_json(paper)},
-                         {"mahony_kp0.74_ki0.0012", to_json(theirs)},
-                         {"madgwick", to_json(our_madgwick)},
-                         {"vqf", to_json(our_vqf)},
-                         {"reference_mahony_kp0.74_ki0.0012", to_json(ref.mahony_074)},
-                         {"reference_vqf", to_json(ref.vqf)}};
+        all[ref.file] = row.json;
       }
       std::printf("%-6s", "mean");
-      for (int c = 0; c < kColumns; ++c) std::printf(" %-24s", fmt(mean_of(columns[c])).c_str());
+      for (int c = 0; c < kBroadColumns; ++c)
+        std::printf(" %-24s", fmt(mean_of(columns[c])).c_str());
       std::printf("\n");
       if (!json->empty()) sim::io::write_file_atomically(*json, all.dump(2) + "\n");
       return 0;

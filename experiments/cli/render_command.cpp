@@ -1,6 +1,6 @@
 #include "experiments/cli/render_command.hpp"
 
-#include "experiments/scenario/scenario.hpp"
+#include "experiments/twin/render_input.hpp"
 #include "sim/render/render_job.hpp"
 
 #include <filesystem>
@@ -42,33 +42,10 @@ void register_render_command(CLI::App& app,
   sub->add_option("--still", o->still_s, "Instead, write one PNG (still.png) at this time [s]");
   add(sub, [o] {
     namespace fs = std::filesystem;
-    sim::render::RenderJob job;
+    sim::render::RenderJob job = twin::render_job_for(o->input, o->method, o->out);
     job.every_n = o->every;
     job.mp4 = !o->no_mp4;
     job.png_frames = !o->no_frames;
-    if (fs::is_directory(o->input)) {
-      const fs::path dir(o->input);
-      // A twin recording (armtwin twin): the MuJoCo arm fitted to the frames is drawn solid, the
-      // received node attitudes as the ghost. A run (armtwin run): the truth and its estimate.
-      const bool twin = fs::exists(dir / "mirror.csv") && fs::exists(dir / "frames.csv");
-      job.truth_csv = (dir / (twin ? "mirror.csv" : "truth.csv")).string();
-      job.estimate_csv = (dir / (twin ? "frames.csv" : "series.csv")).string();
-      job.estimate_prefix = o->method + "_";
-      job.out_dir = o->out.empty() ? (dir / "render").string() : o->out;
-      // The run's own scene: mounts, rig axis, the subject's URDF.
-      if (!twin || fs::exists(dir / "scenario.toml")) {
-        const Scenario sc = load_scenario((dir / "scenario.toml").string());
-        job.scene = sc.truth.scene_options;
-        job.rig = sc.truth.rig;
-        job.arm_urdf = sc.truth.arm_urdf_path;
-      } else {
-        job.arm_urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
-      }
-    } else {
-      job.truth_csv = o->input;
-      job.out_dir =
-          o->out.empty() ? (fs::path(o->input).parent_path() / "render").string() : o->out;
-    }
     if (o->still_s >= 0) {
       const std::string png = job.out_dir + "/still.png";
       fs::create_directories(job.out_dir);

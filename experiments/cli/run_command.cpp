@@ -1,6 +1,6 @@
 #include "experiments/cli/run_command.hpp"
 
-#include "experiments/tuning/tuner.hpp"
+#include "experiments/runner/run_config.hpp"
 
 #include <unistd.h>
 
@@ -73,7 +73,7 @@ void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::func
   add(sub, [o] {
     const Scenario sc = load_scenario(o->scenario);
     RunConfig rc = load_run_config(sc);
-    if (!o->fusion.empty()) tuning::apply_fusion_file(o->fusion, rc);
+    if (!o->fusion.empty()) apply_fusion_file(o->fusion, rc);
     RunOutputs out;
     out.dir = o->out.empty() ? "out/" + sc.name : o->out;
     out.series_every = o->every;

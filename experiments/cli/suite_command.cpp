@@ -1,6 +1,6 @@
 #include "experiments/cli/suite_command.hpp"
 
-#include "experiments/scenario/toml_reader.hpp"
+#include "experiments/scenario/scenario.hpp"
 
 #include <cstdio>
 #include <memory>

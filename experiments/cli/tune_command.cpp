@@ -1,56 +1,18 @@
 #include "experiments/cli/tune_command.hpp"
 
-#include "experiments/gates/gates.hpp"
-#include "experiments/scenario/scenario.hpp"
-#include "experiments/tuning/batch_eval.hpp"
+#include "experiments/recordings/imu_log.hpp"
 #include "experiments/tuning/log_streams.hpp"
-#include "experiments/tuning/tuner.hpp"
+#include "experiments/tuning/stream_cache.hpp"
+#include "experiments/tuning/tune_bench.hpp"
+#include "experiments/tuning/tune_definition.hpp"
+#include "experiments/tuning/tune_job.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
 
 namespace armtwin::experiments::cli {
-namespace {
-
-// tune-bench --log: batches of `lanes` parameter sets (the defaults with kp, ki, q and r0 scaled
-// per set, as benchmark_batch scales a stream's), each set through the tuner's log evaluation
-// (score_log and its trace's worst sample), on `jobs` threads.
-template <typename Opts>
-int bench_log(const Opts& o) {
-  const ImuLogFormat format = o.format.empty() ? broad_format() : load_imu_log_format(o.format);
-  const ImuLog log = tuning::fit_log_duration(read_trial(o.log, &format), o.log_seconds);
-  const LogFusionParams base{};
-  const std::vector<tuning::NodeParams> scaled =
-      tuning::benchmark_batch({base, base}, o.lanes, true);
-  std::vector<LogFilter> batch(scaled.size());
-  for (size_t i = 0; i < scaled.size(); ++i) batch[i].mahony_ekf = scaled[i][0];
-  tuning::ObjectiveSpec objective;
-  std::atomic<int64_t> done{0};
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto until = t0 + std::chrono::duration<double>(o.seconds);
-  tuning::parallel_for(static_cast<size_t>(o.jobs), o.jobs, [&](size_t) {
-    while (std::chrono::steady_clock::now() < until) {
-      for (const auto& p : batch)
-        if (!(tuning::log_metrics(log, p, objective).total_rms_deg >= 0.0))
-          std::abort();  // keep the work observable
-      done += static_cast<int64_t>(batch.size());
-    }
-  });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf(
-      "%s: %zu rows, %.1f s at %.0f Hz; %lld evaluations in %.2f s on %d threads = %.0f "
-      "evaluations per minute (score_log, Mahony and EKF, after the EKF, every scored sample, "
-      "batches of %d)\n",
-      o.log.c_str(), log.rows.size(), log.rows.back().t_s - log.rows.front().t_s, log.rate_hz,
-      static_cast<long long>(done.load()), wall, o.jobs,
-      static_cast<double>(done.load()) / wall * 60.0, o.lanes);
-  return 0;
-}
-
-}  // namespace
 
 void register_tune_commands(CLI::App& app,
                             std::function<void(CLI::App*, std::function<int()>)> add) {
@@ -177,82 +139,30 @@ void register_tune_commands(CLI::App& app,
         std::fprintf(stderr, "tune-bench: give a stream file or --log FILE, not both\n");
         return 2;
       }
-      if (!o->log.empty()) return bench_log(*o);
-      const SensorStream s = load_stream(o->stream);
-      const std::array<fusion::MahonyEkfParams<float>, 2> p{s.node[0].params, s.node[1].params};
-      std::optional<MahonyCache> cache;
-      if (o->cache_mahony) cache.emplace(s, p);
-      // With a cache, only EKF parameters may differ (the cache serves one Mahony run).
-      const std::vector<tuning::NodeParams> batch =
-          tuning::benchmark_batch(p, o->lanes, !o->cache_mahony);
-      StreamScoreOptions so;
-      so.method[kBefore] = false;
-      so.euler = false;
-      so.score_every = o->score_every;
-      std::atomic<int64_t> done{0};
-      const auto t0 = std::chrono::steady_clock::now();
-      const auto until = t0 + std::chrono::duration<double>(o->seconds);
-      tuning::parallel_for(static_cast<size_t>(o->jobs), o->jobs, [&](size_t) {
-        while (std::chrono::steady_clock::now() < until) {
-          const auto sc = tuning::evaluate_batch(s, batch, so, cache ? &*cache : nullptr);
-          if (sc[0][0][kAfter].total.count() < 0) std::abort();  // keep the work observable
-          done += o->lanes;
-        }
-      });
-      const double wall =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      // As evaluate_batch decides: the CPU and the pack size, and whether the sets are ones the
-      // lanes mirror (the paper's form) on both nodes.
-      bool lanes = tuning::pack_uses_lanes(o->lanes, cache.has_value());
-      for (int n = 0; n < 2 && lanes; ++n) {
-        std::vector<const fusion::MahonyEkfParams<float>*> sets;
-        for (const auto& b : batch) sets.push_back(&b[static_cast<size_t>(n)]);
-        lanes = tuning::lanes_apply(s.node[static_cast<size_t>(n)], sets.data(),
-                                    static_cast<int>(sets.size()), so);
+      if (!o->log.empty()) {
+        const ImuLogFormat format =
+            o->format.empty() ? broad_format() : load_imu_log_format(o->format);
+        const ImuLog log = tuning::fit_log_duration(read_trial(o->log, &format), o->log_seconds);
+        const tuning::BenchResult r = tuning::bench_log(log, {o->seconds, o->jobs, o->lanes});
+        std::printf(
+            "%s: %zu rows, %.1f s at %.0f Hz; %lld evaluations in %.2f s on %d threads = %.0f "
+            "evaluations per minute (score_log, Mahony and EKF, after the EKF, every scored "
+            "sample, batches of %d)\n",
+            o->log.c_str(), log.rows.size(), log.rows.back().t_s - log.rows.front().t_s,
+            log.rate_hz, static_cast<long long>(r.evaluations), r.wall_s, o->jobs, r.per_minute(),
+            o->lanes);
+        return 0;
       }
+      const SensorStream s = load_stream(o->stream);
+      const tuning::BenchResult r =
+          tuning::bench_stream(s, {o->seconds, o->jobs, o->score_every, o->cache_mahony, o->lanes});
       std::printf(
           "%s: %zu ticks x 2 nodes; %lld evaluations in %.2f s on %d threads = %.0f "
           "evaluations per minute (%s, scoring every %d. tick, batches of %d %s)\n",
-          o->stream.c_str(), s.ticks(), static_cast<long long>(done.load()), wall, o->jobs,
-          static_cast<double>(done.load()) / wall * 60.0,
-          cache ? "EKF only, Mahony cached" : "Mahony and EKF", o->score_every, o->lanes,
-          lanes ? "in AVX2 lanes" : "one by one");
+          o->stream.c_str(), s.ticks(), static_cast<long long>(r.evaluations), r.wall_s, o->jobs,
+          r.per_minute(), o->cache_mahony ? "EKF only, Mahony cached" : "Mahony and EKF",
+          o->score_every, o->lanes, r.in_lanes ? "in AVX2 lanes" : "one by one");
       return 0;
-    });
-  }
-  {
-    struct Opts {
-      std::string file, fusion;
-      int jobs = 0;
-      bool quiet = false;
-    };
-    auto o = std::make_shared<Opts>();
-    auto* sub = app.add_subcommand(
-        "gates",
-        "Run accuracy gates (docs/gates.md): prints a table of each gate's value, threshold and "
-        "margin; exit 0 all passed, 1 a gate failed, 2 bad input.");
-    sub->add_option("gates", o->file, "Gates file (TOML)")->required();
-    sub->add_option("--fusion", o->fusion, "A [fusion] TOML file applied to every run");
-    sub->add_option("-j,--jobs", o->jobs, "Scenarios run in parallel (default: every core)");
-    sub->add_flag("-q,--quiet", o->quiet, "No progress lines");
-    add(sub, [o] {
-      try {
-        if (!std::filesystem::exists(o->file))
-          throw std::runtime_error(o->file + ": no such gates file");
-        if (!o->fusion.empty() && !std::filesystem::exists(o->fusion))
-          throw std::runtime_error(o->fusion + ": no such fusion file");
-        const auto gf = gates::load_gates(o->file);
-        gates::GatesOptions opt;
-        opt.jobs = o->jobs;
-        opt.fusion_file = o->fusion;
-        opt.quiet = o->quiet;
-        const auto results = gates::run_gates(gf, opt);
-        std::fputs(gates::gates_table(results).c_str(), stdout);
-        return gates::all_passed(results) ? 0 : 1;
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "gates: %s\n", e.what());
-        return 2;
-      }
     });
   }
 }

@@ -1,5 +1,4 @@
-// `armtwin record-stream`, `armtwin tune`, `armtwin tune-bench` and `armtwin gates`
-// (docs/tuning.md, docs/gates.md).
+// `armtwin record-stream`, `armtwin tune` and `armtwin tune-bench` (docs/tuning.md).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -6,6 +6,7 @@
 #include "experiments/twin/device.hpp"
 #include "experiments/twin/live_feed.hpp"
 #include "experiments/twin/live_mirror.hpp"
+#include "experiments/twin/receive_loop.hpp"
 #include "experiments/twin/recording.hpp"
 #include "experiments/twin/score.hpp"
 #include "experiments/twin/session.hpp"
@@ -13,13 +14,10 @@
 #include "firmware/link/budget.hpp"
 
 #include <atomic>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <memory>
-#include <optional>
 
 namespace armtwin::experiments::cli {
 namespace {
@@ -31,28 +29,12 @@ void on_signal(int) {
   g_stop = true;
 }
 
-std::string session_dir_name() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&now, &tm);
-  char buf[64];
-  std::strftime(buf, sizeof buf, "out/twin/session-%Y%m%d-%H%M%S", &tm);
-  // Two sessions started in the same second get their own directories.
-  std::string dir = buf;
-  for (int i = 2; std::filesystem::exists(dir); ++i)
-    dir = std::string(buf) + "-" + std::to_string(i);
-  return dir;
-}
-
 struct TwinOpts {
-  std::string udp, tcp, serial, replay;
-  uint32_t baud = firmware::link::kHostUartBaud;
-  double speed = 1.0;
+  tw::SourceChoice source;
   std::string out, scenario;
   std::string http = "9760";
-  bool no_http = false, no_render = false, quiet = false, tcp_once = false, align_heading = false;
+  bool no_http = false, no_render = false, quiet = false, align_heading = false;
   double duration_s = 0.0, idle_timeout_s = 0.0, fps = 10.0;
-  tw::TcpParams tcp_params;
   uint64_t expect_frames = 0;
 };
 
@@ -89,37 +71,27 @@ void print_delivery(const tw::DeliveryReport& d) {
 
 int run_twin(const TwinOpts& o) {
   namespace fs = std::filesystem;
-  const int chosen = !o.udp.empty() + !o.tcp.empty() + !o.serial.empty() + !o.replay.empty();
-  if (chosen > 1) {
+  const tw::SourceChoice& sc = o.source;
+  if (!sc.udp.empty() + !sc.tcp.empty() + !sc.serial.empty() + !sc.replay.empty() > 1) {
     std::fprintf(stderr, "armtwin twin: choose one source of --udp, --tcp, --serial, --replay\n");
     return 2;
   }
-  std::unique_ptr<tw::ByteSource> source;
-  if (!o.tcp.empty()) {
-    source = std::make_unique<tw::TcpSource>(tw::parse_endpoint(o.tcp), o.tcp_once, o.tcp_params);
-  } else if (!o.serial.empty()) {
-    source = std::make_unique<tw::SerialSource>(o.serial, o.baud);
-  } else if (!o.replay.empty()) {
-    source = std::make_unique<tw::FileSource>(o.replay, o.speed, o.baud);
-  } else {
-    source = std::make_unique<tw::UdpSource>(tw::parse_endpoint(o.udp.empty() ? "9750" : o.udp));
-  }
+  const std::unique_ptr<tw::ByteSource> source = tw::open_source(sc);
   tw::SessionParams sp;
-  sp.out_dir = o.out.empty() ? session_dir_name() : o.out;
+  sp.out_dir = o.out.empty() ? tw::new_session_dir() : o.out;
   sp.scenario_path = o.scenario;
   sp.source = source->describe();
   sp.align_heading = o.align_heading;
-  if (!o.replay.empty() &&
-      fs::absolute(fs::path(o.replay).parent_path()) == fs::absolute(sp.out_dir)) {
+  if (!sc.replay.empty() &&
+      fs::absolute(fs::path(sc.replay).parent_path()) == fs::absolute(sp.out_dir)) {
     std::fprintf(stderr,
                  "armtwin twin: --replay %s would overwrite its own recording; give -o DIR\n",
-                 o.replay.c_str());
+                 sc.replay.c_str());
     return 2;
   }
 
   tw::LiveFeed feed;
   if (o.expect_frames > 0) feed.set_expected_frames(o.expect_frames);
-  auto* udp = dynamic_cast<tw::UdpSource*>(source.get());
   std::unique_ptr<tw::WebView> web;
   if (!o.no_http) {
     tw::WebViewParams wp;
@@ -134,10 +106,10 @@ int run_twin(const TwinOpts& o) {
   models::SceneOptions scene;
   std::string urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
   if (!o.scenario.empty()) {
-    const Scenario sc = load_scenario(o.scenario);
-    arm = sc.truth.scene != sim::SceneKind::kRig;
-    scene = sc.truth.scene_options;
-    urdf = sc.truth.arm_urdf_path;
+    const Scenario scen = load_scenario(o.scenario);
+    arm = scen.truth.scene != sim::SceneKind::kRig;
+    scene = scen.truth.scene_options;
+    urdf = scen.truth.arm_urdf_path;
   }
   if (!arm && !o.no_render)
     std::fprintf(stderr, "armtwin twin: %s is a rig scenario: no arm to mirror, no picture\n",
@@ -155,58 +127,30 @@ int run_twin(const TwinOpts& o) {
                sp.out_dir.c_str());
   if (web) std::fprintf(stderr, "armtwin twin: live view at %s\n", web->url().c_str());
 
-  tw::SessionClock clock;
-  std::vector<uint8_t> buf;
-  int64_t last_data_ns = -1, last_print_ns = 0, last_feed_ns = 0;
-  const char* why_end = "interrupted";
-  while (!g_stop) {
-    int64_t rx_ns = 0;
-    const tw::ReadStatus st = source->read(buf, 100, rx_ns);
-    if (st == tw::ReadStatus::kEnd) {
-      why_end = "source ended";
-      break;
-    }
-    const int64_t now = clock.now_ns();
-    if (st == tw::ReadStatus::kData) {
-      session.on_bytes(buf.data(), buf.size(), rx_ns);
-      last_data_ns = now;
-    }
-    // The viewer's counters and the kernel's drops on a timer of their own: they stay current
-    // when the stream stops.
-    if (now - last_feed_ns > 250'000'000) {
-      last_feed_ns = now;
-      feed.set_counters(session.counters());
-      if (udp) feed.set_kernel_drops(udp->kernel_drops());
-    }
-    if (o.duration_s > 0 && now > static_cast<int64_t>(o.duration_s * 1e9)) {
-      why_end = "duration reached";
-      break;
-    }
-    if (o.idle_timeout_s > 0 && last_data_ns >= 0 &&
-        now - last_data_ns > static_cast<int64_t>(o.idle_timeout_s * 1e9)) {
-      why_end = "idle timeout";
-      break;
-    }
-    if (!o.quiet && now - last_print_ns > 1'000'000'000) {
-      last_print_ns = now;
-      const auto c = session.counters();
+  tw::ReceiveParams rp;
+  rp.duration_s = o.duration_s;
+  rp.idle_timeout_s = o.idle_timeout_s;
+  tw::ReceiveHooks hooks;
+  hooks.stop = &g_stop;
+  hooks.feed = &feed;
+  if (!o.quiet)
+    hooks.on_progress = [](const tw::IngestCounters& c) {
       std::fprintf(stderr, "\r  %llu frames, %u lost, %u CRC errors, %llu rejected   ",
                    static_cast<unsigned long long>(c.accepted), c.link.lost, c.link.crc_errors,
                    static_cast<unsigned long long>(c.rejected));
-    }
-  }
+    };
+  const tw::ReceiveEnd why_end = tw::receive(*source, session, rp, hooks);
   if (!o.quiet) std::fputc('\n', stderr);
   if (mirror) mirror->stop();
-  if (udp) feed.set_kernel_drops(udp->kernel_drops());
+  tw::publish_kernel_drops(*source, feed);
   const tw::IngestCounters c = session.finish();
   if (web) web->stop();
-  std::printf("armtwin twin: %s; %s\n", why_end, sp.source.c_str());
+  std::printf("armtwin twin: %s; %s\n", tw::describe(why_end), sp.source.c_str());
   print_counters(c);
   print_delivery(feed.status().delivery);
   std::string files;
-  for (const char* f :
-       {tw::kRawLogFile, tw::kFramesFile, tw::kMirrorFile, tw::kStatsFile, tw::kScenarioFile})
-    if (fs::exists(fs::path(sp.out_dir) / f)) files += std::string(files.empty() ? "" : ", ") + f;
+  for (const std::string& f : tw::recording_files(sp.out_dir))
+    files += (files.empty() ? "" : ", ") + f;
   std::printf("wrote %s/ (%s)\n", sp.out_dir.c_str(), files.c_str());
   if (mirror && !mirror->error().empty())
     std::fprintf(stderr, "armtwin twin: the live picture stopped: %s\n", mirror->error().c_str());
@@ -269,30 +213,30 @@ void register_twin_commands(CLI::App& app,
         "twin",
         "The live digital twin: receive the master node's host frames (UDP by default), mirror "
         "the arm in MuJoCo, serve a live view on localhost and record everything.");
-    sub->add_option("--udp", o->udp,
+    sub->add_option("--udp", o->source.udp,
                     "Listen for UDP datagrams on [HOST:]PORT (default 9750 on 127.0.0.1)");
-    sub->add_option("--tcp", o->tcp, "Listen for a TCP byte stream on [HOST:]PORT");
-    sub->add_flag("--tcp-once", o->tcp_once,
+    sub->add_option("--tcp", o->source.tcp, "Listen for a TCP byte stream on [HOST:]PORT");
+    sub->add_flag("--tcp-once", o->source.tcp_once,
                   "With --tcp: end when the first client that sent bytes disconnects");
-    sub->add_option("--tcp-max-clients", o->tcp_params.max_clients,
+    sub->add_option("--tcp-max-clients", o->source.tcp_params.max_clients,
                     "With --tcp: connections served at once; more are closed at once")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
-    sub->add_option("--tcp-client-timeout", o->tcp_params.idle_timeout_s,
+    sub->add_option("--tcp-client-timeout", o->source.tcp_params.idle_timeout_s,
                     "With --tcp: drop a client that sent nothing for this long [s]")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
     sub->add_option("--expect-frames", o->expect_frames,
                     "Frames the device sent in all (e.g. `frames` of the device's device.json): "
                     "losses after the last frame received are counted against it");
-    sub->add_option("--serial", o->serial, "Read a serial device (e.g. /dev/ttyUSB0)");
-    sub->add_option("--baud", o->baud, "Serial baud rate; plain capture files are timed at it")
+    sub->add_option("--serial", o->source.serial, "Read a serial device (e.g. /dev/ttyUSB0)");
+    sub->add_option("--baud", o->source.baud, "Serial baud rate; plain capture files are timed at it")
         ->capture_default_str();
     sub->add_option(
-           "--replay", o->replay,
+           "--replay", o->source.replay,
            "Replay a file: a raw log (raw.atwr) of an earlier session, or a plain byte capture")
         ->check(CLI::ExistingFile);
-    sub->add_option("--speed", o->speed,
+    sub->add_option("--speed", o->source.speed,
                     "Replay at this multiple of real time; 0: as fast as possible")
         ->check(CLI::NonNegativeNumber)
         ->capture_default_str();

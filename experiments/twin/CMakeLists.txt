@@ -8,12 +8,14 @@ add_library(armtwin::experiments_twin_ingest ALIAS armtwin_experiments_twin_inge
 target_link_libraries(armtwin_experiments_twin_ingest PUBLIC armtwin::root armtwin::firmware Threads::Threads
                       nlohmann_json::nlohmann_json)
 
-# Sources, recording, the MuJoCo mirror, the simulated device and scoring.
+# Sources, the receive loop, recording, the MuJoCo mirror, the simulated device and scoring.
 add_library(armtwin_experiments_twin
   byte_source.cpp
   raw_log.cpp
   recording.cpp
   session.cpp
+  receive_loop.cpp
+  render_input.cpp
   arm_mirror.cpp
   live_mirror.cpp
   device.cpp
@@ -23,6 +25,4 @@ target_link_libraries(armtwin_experiments_twin PUBLIC armtwin::experiments_twin_
                       armtwin::experiments_runner armtwin::sim_render armtwin::sim_io)
 
 # The live web view (served on localhost).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/web/CMakeLists.txt)
-  add_subdirectory(web)
-endif()
+add_subdirectory(web)

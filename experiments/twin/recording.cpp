@@ -6,6 +6,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 namespace armtwin::experiments::twin {
@@ -31,6 +32,13 @@ std::string header_column(std::size_t i) {
   return i < cols.size() ? cols[i] : "";
 }
 }  // namespace
+
+std::vector<std::string> recording_files(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const char* f : {kRawLogFile, kFramesFile, kMirrorFile, kStatsFile, kScenarioFile})
+    if (std::filesystem::exists(std::filesystem::path(dir) / f)) out.emplace_back(f);
+  return out;
+}
 
 RecordedFrame to_recorded_frame(const TwinSample& s) {
   RecordedFrame r;

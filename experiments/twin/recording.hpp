@@ -30,6 +30,10 @@ inline constexpr const char* kMirrorFile = "mirror.csv";
 inline constexpr const char* kStatsFile = "stats.json";
 inline constexpr const char* kScenarioFile = "scenario.toml";
 
+// The files of a session's recording that exist in `dir` (raw.atwr, frames.csv, mirror.csv,
+// stats.json, scenario.toml, in that order).
+std::vector<std::string> recording_files(const std::string& dir);
+
 // One row of frames.csv.
 struct RecordedFrame {
   double t_s = 0.0, rx_s = 0.0;

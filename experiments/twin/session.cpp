@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 
 namespace armtwin::experiments::twin {
@@ -43,6 +44,17 @@ void Session::accept(const TwinSample& s) {
   if (frames_) frames_->write(s);
   if (feed_) feed_->publish(s);
   if (on_sample_) on_sample_(s);
+}
+
+std::string new_session_dir() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, "out/twin/session-%Y%m%d-%H%M%S", &tm);
+  std::string dir = buf;
+  for (int i = 2; fs::exists(dir); ++i) dir = std::string(buf) + "-" + std::to_string(i);
+  return dir;
 }
 
 nlohmann::json node_status_json(const IngestCounters& c) {

@@ -62,6 +62,10 @@ class Session {
   bool finished_ = false;
 };
 
+// A directory for a new recording: out/twin/session-<local date>-<time>, with -2, -3 ... appended
+// when one of that name exists (two sessions started in the same second).
+std::string new_session_dir();
+
 // Both nodes' health as the frames reported it (keys: docs/twin.md), for stats.json and
 // /api/status: {"upper": {...}, "forearm": {...}}, each with "flags" (the newest status word's
 // bit names), "seen" (every bit any frame carried), "status_word", "fault_events", "resets",

@@ -3,6 +3,7 @@
 #include "experiments/runner/run_config.hpp"
 #include "experiments/twin/byte_source.hpp"
 #include "experiments/twin/device.hpp"
+#include "experiments/twin/receive_loop.hpp"
 #include "experiments/twin/recording.hpp"
 #include "experiments/twin/score.hpp"
 #include "experiments/twin/session.hpp"
@@ -34,24 +35,15 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-// Receives from `source` into a recording until the device thread is done and the source has
-// been quiet for 300 ms (or it ends).
+// Receives from `source` into a recording with the twin's own loop until the device thread is
+// done and the source has been quiet for 300 ms (or it ends).
 IngestCounters receive(ByteSource& source, Session& session, const std::atomic<bool>& device_done) {
-  std::vector<uint8_t> buf;
-  SessionClock clock;
-  int64_t quiet_since = -1;
-  for (;;) {
-    int64_t rx_ns = 0;
-    const ReadStatus st = source.read(buf, 20, rx_ns);
-    if (st == ReadStatus::kEnd) break;
-    if (st == ReadStatus::kData) {
-      session.on_bytes(buf.data(), buf.size(), rx_ns);
-      quiet_since = -1;
-    } else if (device_done) {
-      if (quiet_since < 0) quiet_since = clock.now_ns();
-      if (clock.now_ns() - quiet_since > 300'000'000) break;
-    }
-  }
+  ReceiveParams params;
+  params.read_timeout_ms = 20;
+  params.idle_timeout_s = 0.3;
+  ReceiveHooks hooks;
+  hooks.idle_armed = &device_done;
+  twin::receive(source, session, params, hooks);
   return session.finish();
 }
 

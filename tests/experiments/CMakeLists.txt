@@ -1,5 +1,3 @@
 foreach(part scenario scoring recordings runner cli tuning gates suite twin realism)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
+  add_subdirectory(${part})
 endforeach()

@@ -2,13 +2,11 @@
 # BROAD trial run by the host build and by the STM32F405 image armtwin_filters under QEMU must give
 # bit-identical outputs (firmware/ports/stm32f405/filter_replay.hpp); the image links no heap.
 # firmware_filter_replay_test checks the replay stream itself on the host.
-if(TARGET armtwin::fusion)
-  armtwin_add_test(NAME firmware_filter_replay_test
-                   SOURCES filter_replay_test.cpp
-                   LIBS armtwin::firmware armtwin::fusion)
-  target_compile_options(firmware_filter_replay_test PRIVATE ${ARMTWIN_FUSION_HOST_WARNINGS})
-endif()
-if(ARMTWIN_BUILD_TARGET AND ARMTWIN_STM32_FILTERS_ELF AND TARGET armtwin::experiments)
+armtwin_add_test(NAME firmware_filter_replay_test
+                 SOURCES filter_replay_test.cpp
+                 LIBS armtwin::firmware armtwin::fusion)
+target_compile_options(firmware_filter_replay_test PRIVATE ${ARMTWIN_FUSION_HOST_WARNINGS})
+if(ARMTWIN_BUILD_TARGET)
   add_executable(armtwin_filters_tool filters_tool.cpp)
   target_link_libraries(armtwin_filters_tool PRIVATE armtwin::firmware armtwin::experiments
                                                      armtwin::sim_io)
@@ -35,8 +33,6 @@ endif()
 
 # Faults the host port injects: UART bytes dropped or corrupted, node resets, chip faults through
 # the two-node system.
-if(TARGET armtwin::firmware_host)
-  armtwin_add_test(NAME firmware_ports_faults_test
-                   SOURCES host/faults_test.cpp
-                   LIBS armtwin::firmware_host)
-endif()
+armtwin_add_test(NAME firmware_ports_faults_test
+                 SOURCES host/faults_test.cpp
+                 LIBS armtwin::firmware_host)

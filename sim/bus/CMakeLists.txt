@@ -6,3 +6,8 @@ add_library(armtwin_sim_bus
   virtual_icm20602.cpp)
 add_library(armtwin::sim_bus ALIAS armtwin_sim_bus)
 target_link_libraries(armtwin_sim_bus PUBLIC armtwin::root armtwin::sim_sensors)
+
+# The chip models beside the register-level chips, timed per tick (not a test).
+if(ARMTWIN_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

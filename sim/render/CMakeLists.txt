@@ -11,6 +11,6 @@ target_link_libraries(armtwin_sim_render PUBLIC armtwin::models armtwin::sim_tru
                                                 Eigen3::Eigen
                                          PRIVATE ${ARMTWIN_OSMESA_LIBRARY} PNG::PNG)
 
-if(ARMTWIN_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(ARMTWIN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

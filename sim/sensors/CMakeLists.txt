@@ -8,7 +8,3 @@ add_library(armtwin_sim_sensors
   param_file.cpp)
 add_library(armtwin::sim_sensors ALIAS armtwin_sim_sensors)
 target_link_libraries(armtwin_sim_sensors PUBLIC armtwin::root armtwin::sim_io Eigen3::Eigen tomlplusplus::tomlplusplus)
-
-if(ARMTWIN_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
-  add_subdirectory(bench)
-endif()

@@ -5,6 +5,6 @@ add_library(armtwin::sim_truth ALIAS armtwin_sim_truth)
 target_link_libraries(armtwin_sim_truth PUBLIC armtwin::models armtwin::root Eigen3::Eigen
                                         PRIVATE armtwin::sim_io)
 
-if(ARMTWIN_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+if(ARMTWIN_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

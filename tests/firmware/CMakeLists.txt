@@ -13,7 +13,8 @@ armtwin_add_test(NAME firmware_node_core_test
                  SOURCES node/node_core_test.cpp
                  LIBS armtwin::firmware_host)
 armtwin_add_test(NAME firmware_node_faults_test
-                 SOURCES node/node_faults_test.cpp node/roles_faults_test.cpp node/clock_margin_test.cpp
+                 SOURCES node/node_faults_test.cpp node/calibration_test.cpp node/roles_faults_test.cpp
+                 node/clock_margin_test.cpp
                  LIBS armtwin::firmware_host)
 armtwin_add_test(NAME firmware_system_test
                  SOURCES ports/host/simulated_system_test.cpp

@@ -8,77 +8,16 @@
 
 #include "firmware/node/node_core.hpp"
 #include "sim/sensors/random.hpp"
-#include "tests/firmware/node/fake_chips.hpp"
+#include "tests/firmware/node/node_rig.hpp"
 
 namespace armtwin::firmware::node {
 namespace {
 
 using drivers::Status;
-using testing::FakeAk;
-using testing::FakeClock;
-using testing::FakeIcm;
-
-constexpr double kDeg = M_PI / 180.0;
-
-bool has(uint32_t word, HealthBit b) {
-  return (word & health_mask(b)) != 0;
-}
-
-// One node on the scripted chips, ticking at 1 kHz on node time; the chips' readings get a
-// little noise each tick (as real ones do: the stuck checks must not fire on them).
-struct Rig {
-  explicit Rig(const NodeParams& p = NodeParams{}, uint64_t seed = 1)
-      : core(imu, mag, clock, p), rng(seed) {}
-
-  Status power_up(uint32_t boots = 0) {
-    const Status s = core.power_up(boots);
-    tick = static_cast<uint32_t>((clock.t_us + 999) / 1000);  // the first tick after the boot
-    return s;
-  }
-  void step() {
-    clock.t_us = uint64_t{tick} * 1000;
-    if (noisy) {
-      for (int i = 0; i < 7; ++i) {
-        if (i == 3) continue;
-        imu.raw[i] = clamp16(imu_base[i] + noise(2));
-      }
-      for (int i = 0; i < 3; ++i) mag.raw[i] = clamp16(mag_base[i] + noise(1));
-    }
-    core.tick(tick, clock.t_us);
-    ++tick;
-  }
-  void run(int n) {
-    for (int i = 0; i < n; ++i) step();
-  }
-  static int16_t clamp16(int v) {
-    return static_cast<int16_t>(v > INT16_MAX ? INT16_MAX : v < INT16_MIN ? INT16_MIN : v);
-  }
-  int noise(int amplitude) {
-    return static_cast<int>(rng.next_u64() % static_cast<uint64_t>(2 * amplitude + 1)) - amplitude;
-  }
-  uint32_t word() const { return core.status_word(); }
-  const HealthCounters& counters() const { return core.health().counters(); }
-  HealthAction action(HealthBit b) const { return core.health().record(b).action; }
-
-  FakeClock clock;
-  FakeIcm imu{clock};
-  FakeAk mag;
-  NodeCore core;
-  sim::sensors::Rng rng;
-  uint32_t tick = 0;
-  bool noisy = true;
-  int imu_base[7] = {0, 0, 4096, 0, 0, 0, 0};  // level at rest, +1 g on z
-  int mag_base[3] = {100, 10, -120};
-};
-
-// A rig after power-up and calibration (1000 ticks), running.
-struct RunningRig : Rig {
-  explicit RunningRig(const NodeParams& p = NodeParams{}) : Rig(p) {
-    EXPECT_EQ(power_up(), Status::kOk);
-    run(1001);
-    EXPECT_EQ(core.phase(), NodePhase::kRunning);
-  }
-};
+using testing::has;
+using testing::kDeg;
+using testing::Rig;
+using testing::RunningRig;
 
 TEST(NodeHealth, GivenAnEventAndAConditionWhenRaisedThenTheWordKeepsEachForItsHold) {
   NodeHealth h;  // hold_ticks 1000
@@ -253,95 +192,6 @@ TEST(NodeFaults, GivenAShortHoldWhenTheImuAnswersThenTheFilterRunsOnFromItsEstim
   // THEN a hold shorter than reseed_after_hold_ticks does not restart the filter
   EXPECT_EQ(r.counters().filter_reseeds, 0u);
   EXPECT_GE(r.counters().held_ticks, 1u);
-}
-
-// A node that (re)starts while the arm turns about x at 30 deg/s for its first 0.5 s.
-struct TurningStartRig : Rig {
-  explicit TurningStartRig(const NodeParams& p) : Rig(p) {
-    imu_base[4] = static_cast<int>(std::lround(30.0 * 16.4));  // 30 deg/s at 16.4 LSB/(deg/s)
-    EXPECT_EQ(power_up(1), Status::kOk);                         // a reset mid-run
-    run(500);
-    imu_base[4] = 0;
-  }
-};
-
-TEST(NodeFaults, GivenANodeThatTurnsDuringItsCalibrationWhenRunThenItCalibratesAgainOnceStill) {
-  // GIVEN a node reset while turning at 30 deg/s for the first 0.5 s of its 1 s calibration
-  TurningStartRig r{NodeParams{}};
-  // WHEN it runs on, still, for two more calibration periods
-  r.run(1501);
-  // THEN the first period is refused (30 deg/s for half of it: a mean of 15 deg/s, above the
-  // 3 deg/s a zero-rate offset can be), flagged
-  // and counted, and the second, still one gives the true zero drift: the mean of noise within
-  // +-2 counts, below 0.15 (deg/s) = 2/16.4
-  EXPECT_EQ(r.counters().calibration_restarts, 1u);
-  EXPECT_TRUE(r.core.health().record(HealthBit::kCalibrationMotion).seen);
-  EXPECT_EQ(r.action(HealthBit::kCalibrationMotion), HealthAction::kRecalibrate);
-  EXPECT_EQ(r.core.phase(), NodePhase::kRunning);
-  for (int i = 0; i < 3; ++i) EXPECT_LT(std::fabs(r.core.gyro_bias_rad_s()[i]), 0.15 * kDeg);
-}
-
-TEST(NodeFaults, GivenTheMotionTestOffWhenTheNodeTurnsDuringCalibrationThenTheTurnBecomesTheBias) {
-  // GIVEN the same start with the test switched off
-  NodeParams p;
-  p.health.calibration_mean_max_rad_s = 0.0f;
-  TurningStartRig r{p};
-  r.run(501);
-  // THEN the mean rate of the period, 30 deg/s for half of it = 15 deg/s, is taken as zero drift
-  EXPECT_EQ(r.counters().calibration_restarts, 0u);
-  EXPECT_EQ(r.core.phase(), NodePhase::kRunning);
-  EXPECT_NEAR(r.core.gyro_bias_rad_s()[0], 15.0 * kDeg, 0.2 * kDeg);
-}
-
-TEST(NodeFaults, GivenASteadyTurnThroughTheCalibrationWhenRunThenItsMeanRateIsRefusedAsBias) {
-  // GIVEN a node reset while it turns at a steady 10 deg/s for 1.5 s
-  Rig r{NodeParams{}};
-  r.imu_base[5] = static_cast<int>(std::lround(10.0 * 16.4));
-  ASSERT_EQ(r.power_up(1), Status::kOk);
-  r.run(1500);
-  r.imu_base[5] = 0;
-  // WHEN it is still from then on, for 1.5 s
-  r.run(1501);
-  // THEN 10 deg/s is above the 3 deg/s a zero-rate offset can be: refused; the period that ends
-  // at 2 s still holds 0.5 s of the turn (mean 5 deg/s): refused too; the third is still
-  EXPECT_EQ(r.counters().calibration_restarts, 2u);
-  EXPECT_EQ(r.core.phase(), NodePhase::kRunning);
-  EXPECT_LT(std::fabs(r.core.gyro_bias_rad_s()[1]), 0.15 * kDeg);
-}
-
-TEST(NodeFaults, GivenTapsDuringTheCalibrationWhenRunThenTheyAreNoTurn) {
-  // GIVEN a still node whose gyro jolts +-100 deg/s on y for 5 ms every 0.25 s (taps: it turns a
-  // little and back)
-  Rig r{NodeParams{}};
-  ASSERT_EQ(r.power_up(), Status::kOk);
-  for (int k = 0; k < 1001; ++k) {
-    const int phase = k % 250;
-    r.imu_base[5] = phase < 5 ? 1640 : phase < 10 ? -1640 : 0;
-    r.run(1);
-  }
-  // THEN the taps' mean is 0: no restart, and the zero drift is that of the noise
-  EXPECT_EQ(r.counters().calibration_restarts, 0u);
-  EXPECT_EQ(r.core.phase(), NodePhase::kRunning);
-  EXPECT_LT(std::fabs(r.core.gyro_bias_rad_s()[1]), 0.15 * kDeg);
-}
-
-TEST(NodeFaults, GivenANodeThatNeverStopsTurningWhenRestartsRunOutThenItComesUpFlagged) {
-  // GIVEN a node that keeps turning, and at most 2 restarts
-  NodeParams p;
-  p.health.calibration_max_restarts = 2;
-  Rig r{p};
-  r.imu_base[4] = static_cast<int>(std::lround(30.0 * 16.4));
-  ASSERT_EQ(r.power_up(1), Status::kOk);
-  // WHEN it alternates 30 deg/s and rest every 0.5 s for three calibration periods
-  for (int k = 0; k < 6; ++k) {
-    r.imu_base[4] = k % 2 == 0 ? static_cast<int>(std::lround(30.0 * 16.4)) : 0;
-    r.run(500);
-  }
-  r.run(1);
-  // THEN after two restarts the third period is accepted (the node must come up), and reported
-  EXPECT_EQ(r.counters().calibration_restarts, 2u);
-  EXPECT_EQ(r.action(HealthBit::kCalibrationMotion), HealthAction::kReport);
-  EXPECT_EQ(r.core.phase(), NodePhase::kRunning);
 }
 
 TEST(NodeFaults,

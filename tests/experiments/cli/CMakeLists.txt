@@ -115,8 +115,8 @@ set_tests_properties(Cli.GivenLogWithANegativeToleranceInItsFusionFileThenExit2N
                      LABELS "experiments;cli")
 
 # Tables of bad inputs, each run through the real executable (bad_input.hpp): scenario files and
-# `check`/`run`; logs, URDFs, gates and options.
-foreach(t bad_input_scenario_test bad_input_logs_test)
+# `check`/`run`; logs, gates and options; URDFs.
+foreach(t bad_input_scenario_test bad_input_logs_test bad_input_urdf_test)
   armtwin_add_test(NAME ${t} SOURCES ${t}.cpp LABELS experiments cli)
   add_dependencies(${t} armtwin)
   target_compile_definitions(${t} PRIVATE

@@ -409,13 +409,15 @@ ArmModel load_arm_urdf(const std::string& path) {
     throw ModelError(path + ": not a regular file (a URDF must be a file)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path + ": cannot open the URDF file");
-  std::string text(kMaxUrdfBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  std::string text;
+  char chunk[1 << 14];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxUrdfBytes)
+      throw ModelError(path + ": larger than " + std::to_string(kMaxUrdfBytes) +
+                       " bytes; the arm's URDF is a few kB");
+  }
   if (in.bad()) throw ModelError(path + ": cannot read the URDF file");
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > kMaxUrdfBytes)
-    throw ModelError(path + ": larger than " + std::to_string(kMaxUrdfBytes) +
-                     " bytes; the arm's URDF is a few kB");
   return parse_arm_urdf(text, path);
 }
 

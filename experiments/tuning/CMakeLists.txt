@@ -11,7 +11,9 @@ find_package(Threads REQUIRED)
 target_link_libraries(armtwin_experiments_tuning PUBLIC Threads::Threads)
 # The SIMD lanes (lanes/lane_replay.cpp) select AVX2 for their own functions by pragma; D8 values
 # passed between them do not cross any public ABI.
-set_source_files_properties(lanes/lane_replay.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
+# -O3 whatever the build type: below it GCC 12.2 leaves the fusion templates instantiated for the
+# AVX2 vectors out of line and stops with an internal compiler error (convert_move, expr.cc:220).
+set_source_files_properties(lanes/lane_replay.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-O3")
 
 if(ARMTWIN_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
 
 namespace armtwin::experiments {
 namespace {
@@ -43,6 +44,10 @@ constexpr HealthField kHealthFields[] = {
     {"slave_resets", &fn::HealthCounters::slave_resets},
     {"nonfinite_trips", &fn::HealthCounters::nonfinite_trips},
 };
+// Every counter but `boots` (reported from the boot records): a counter added to HealthCounters
+// without its line here fails the build.
+static_assert(sizeof(fn::HealthCounters) == (std::size(kHealthFields) + 1) * sizeof(uint32_t),
+              "kHealthFields must list every HealthCounters field but boots");
 
 Counters decoder_counters(const firmware::link::DecoderCounters& c) {
   return {{"frames", c.frames},

@@ -9,7 +9,7 @@
 #include "firmware/link/decoder.hpp"
 #include "firmware/node/roles.hpp"
 #include "sim/sensors/random.hpp"
-#include "tests/firmware/node/fake_chips.hpp"
+#include "tests/firmware/node/node_rig.hpp"
 
 namespace armtwin::firmware::node {
 namespace {
@@ -18,10 +18,7 @@ using drivers::Status;
 using testing::FakeAk;
 using testing::FakeClock;
 using testing::FakeIcm;
-
-bool has(uint32_t word, HealthBit b) {
-  return (word & health_mask(b)) != 0;
-}
+using testing::has;
 
 // A byte pipe: everything sent arrives at the next receive (the line's timing is not the
 // subject here). `corrupt_every` > 0 flips a bit in every n-th byte.

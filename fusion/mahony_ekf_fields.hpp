@@ -27,8 +27,9 @@ struct MahonyEkfFields {
   using Q = FieldQuantity;
   // Ordered as the structs; a band's maximum after its minimum, as the readers' checks expect.
   static constexpr ParamField<P, T> kFields[] = {
+      // kp·dt above 1 at the 1 kHz loop overshoots the error each tick.
       M::number("mahony.kp", "kp", R::kMahonyGain, Q::kNumber, "rad/s", 0, false,
-                [](P& p) { return &p.mahony.kp; }),
+                [](P& p) { return &p.mahony.kp; }, 1000.0),
       M::number("mahony.ki", "ki", R::kMahonyGain, Q::kNumber, "rad/s^2", 0, false,
                 [](P& p) { return &p.mahony.ki; }),
       M::number("mahony.integral_limit_rad_s", "integral_limit", R::kMahonyGain, Q::kAngularRate,

@@ -97,30 +97,43 @@ namespace detail {
 template <typename T>
 constexpr T kMaxReduce = T(1e4);
 
-// x - j*pi/2 with the 3-part constant.
-template <typename T>
-inline T reducePio2(T x, std::int32_t j) {
+// The reduction and the kernels take a value type V on which + - * / act element by element with
+// scalars of T: T itself, or the tuner's SIMD lanes of T (experiments/tuning/lanes/lane_math.hpp),
+// so every lane runs exactly these operations.
+
+// The scalar s in every element of V (V{} + s is exact: 0 + s = s for every s but -0).
+template <typename V, typename T>
+inline V splat(T s) {
+  if constexpr (std::is_same_v<V, T>) {
+    return s;
+  } else {
+    return V{} + s;
+  }
+}
+
+// x - j*pi/2 with the 3-part constant; fj is the integer j as a T.
+template <typename T, typename V>
+inline V reducePio2(V x, V fj) {
   using C = Consts<T>;
-  const T fj = static_cast<T>(j);
   return ((x - fj * C::pio2_1) - fj * C::pio2_2) - fj * C::pio2_3;
 }
 
 // sin(r) and cos(r) for |r| <= pi/4 (a little more is fine) by Taylor series.
-template <typename T>
-inline void sinCosKernel(T r, T& s, T& c) {
-  const T z = r * r;
+template <typename T, typename V>
+inline void sinCosKernel(V r, V& s, V& c) {
+  const V z = r * r;
   if constexpr (std::is_same_v<T, float>) {
     // Truncation after r^9 / r^10: < 2e-9 relative at pi/4.
-    const T ps =
+    const V ps =
         T(-1.0 / 6.0) + z * (T(1.0 / 120.0) + z * (T(-1.0 / 5040.0) + z * T(1.0 / 362880.0)));
-    const T pc =
+    const V pc =
         T(-0.5) + z * (T(1.0 / 24.0) +
                        z * (T(-1.0 / 720.0) + z * (T(1.0 / 40320.0) + z * T(-1.0 / 3628800.0))));
     s = r + r * (z * ps);
     c = T(1) + z * pc;
   } else {
     // Truncation after r^17 / r^16: < 1e-16 relative at pi/4.
-    const T ps =
+    const V ps =
         T(-1.0 / 6.0) +
         z * (T(1.0 / 120.0) +
              z * (T(-1.0 / 5040.0) +
@@ -128,7 +141,7 @@ inline void sinCosKernel(T r, T& s, T& c) {
                        z * (T(-1.0 / 39916800.0) +
                             z * (T(1.0 / 6227020800.0) + z * (T(-1.0 / 1307674368000.0) +
                                                               z * T(1.0 / 355687428096000.0)))))));
-    const T pc =
+    const V pc =
         T(-0.5) +
         z * (T(1.0 / 24.0) +
              z * (T(-1.0 / 720.0) +
@@ -142,17 +155,17 @@ inline void sinCosKernel(T r, T& s, T& c) {
 }
 
 // atan(t) for |t| <= tan(pi/12) by Taylor series.
-template <typename T>
-inline T atanKernel(T t) {
-  const T z = t * t;
-  T p;
+template <typename T, typename V>
+inline V atanKernel(V t) {
+  const V z = t * t;
+  V p;
   if constexpr (std::is_same_v<T, float>) {
     // Truncation after t^11: < 1.2e-8 relative.
     p = T(-1.0 / 3.0) +
         z * (T(1.0 / 5.0) + z * (T(-1.0 / 7.0) + z * (T(1.0 / 9.0) + z * T(-1.0 / 11.0))));
   } else {
     // Truncation after t^27: < 4e-18 relative.
-    p = T(-1.0 / 27.0);
+    p = splat<V>(T(-1.0 / 27.0));
     p = T(1.0 / 25.0) + z * p;
     p = T(-1.0 / 23.0) + z * p;
     p = T(1.0 / 21.0) + z * p;
@@ -174,12 +187,12 @@ template <typename T>
 inline T atanUnit(T a) {
   using C = Consts<T>;
   if (a <= C::tan_pio12) {
-    return atanKernel(a);
+    return atanKernel<T>(a);
   }
   // atan(a) = pi/6 + atan((a - 1/sqrt3) / (1 + a/sqrt3)); 1/sqrt3 and pi/6 carry a low part
   // so that neither constant's rounding shows in the result.
   const T t = ((a - C::inv_sqrt3_hi) - C::inv_sqrt3_lo) / (T(1) + a * C::inv_sqrt3_hi);
-  return C::pio6_hi + (C::pio6_lo + atanKernel(t));
+  return C::pio6_hi + (C::pio6_lo + atanKernel<T>(t));
 }
 
 }  // namespace detail
@@ -197,10 +210,10 @@ inline void sinCos(T x, T& s, T& c) {
     x = T(0);  // beyond the stated range: a defined, meaningless value
   }
   const std::int32_t j = roundToInt(x * C::two_over_pi);
-  const T r = detail::reducePio2(x, j);
+  const T r = detail::reducePio2<T>(x, static_cast<T>(j));
   T sr;
   T cr;
-  detail::sinCosKernel(r, sr, cr);
+  detail::sinCosKernel<T>(r, sr, cr);
   switch (j & 3) {
     case 0:
       s = sr;
@@ -293,7 +306,7 @@ inline T wrapPi(T x) {
     return x;
   }
   const std::int32_t k = roundToInt(x * (T(0.5) * C::two_over_pi * T(0.5)));
-  T r = detail::reducePio2(x, 4 * k);
+  T r = detail::reducePio2<T>(x, static_cast<T>(4 * k));
   if (r > C::pi_hi) {
     r = r - T(2) * C::pi_hi;
   } else if (r <= -C::pi_hi) {

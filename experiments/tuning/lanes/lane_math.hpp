@@ -1,6 +1,7 @@
 // Values side by side in one AVX2 register (GCC vector extensions): eight floats or four doubles,
-// and the portable elementary functions of fusion/portable_math.hpp on them, operation for
-// operation: each lane gives the bits the scalar function gives (tests/experiments/tuning/lanes).
+// and the portable elementary functions of fusion/portable_math.hpp on them: its reduction and
+// kernels themselves, and its branches as selects, so each lane gives the bits the scalar
+// function gives (tests/experiments/tuning/lanes).
 // (Eight doubles would span two registers, and GCC lowers comparisons of such vectors lane by
 // lane, so double work goes four lanes at a time.)
 // Branches of the scalar code become selects: both sides are computed, each lane keeps the side
@@ -57,7 +58,7 @@ struct Lanes<double> {
 
 template <typename V>
 inline V splat(decltype(V{}[0]) s) {
-  return V{} + s;
+  return fusion::pm::detail::splat<V>(s);
 }
 
 // Per lane m ? a : b.
@@ -99,71 +100,10 @@ inline typename Lanes<S>::I roundToInt(typename Lanes<S>::V v) {
 
 namespace detail {
 
+// pm::detail::reducePio2 with j given as lanes of integers.
 template <typename S>
 inline typename Lanes<S>::V reducePio2(typename Lanes<S>::V x, typename Lanes<S>::I j) {
-  using C = fusion::pm::Consts<S>;
-  const auto fj = Lanes<S>::from_int(j);
-  return ((x - fj * C::pio2_1) - fj * C::pio2_2) - fj * C::pio2_3;
-}
-
-template <typename S>
-inline void sinCosKernel(typename Lanes<S>::V r, typename Lanes<S>::V& s, typename Lanes<S>::V& c) {
-  using T = S;
-  const auto z = r * r;
-  if constexpr (std::is_same_v<S, float>) {
-    const auto ps =
-        T(-1.0 / 6.0) + z * (T(1.0 / 120.0) + z * (T(-1.0 / 5040.0) + z * T(1.0 / 362880.0)));
-    const auto pc =
-        T(-0.5) + z * (T(1.0 / 24.0) +
-                       z * (T(-1.0 / 720.0) + z * (T(1.0 / 40320.0) + z * T(-1.0 / 3628800.0))));
-    s = r + r * (z * ps);
-    c = T(1) + z * pc;
-  } else {
-    const auto ps =
-        T(-1.0 / 6.0) +
-        z * (T(1.0 / 120.0) +
-             z * (T(-1.0 / 5040.0) +
-                  z * (T(1.0 / 362880.0) +
-                       z * (T(-1.0 / 39916800.0) +
-                            z * (T(1.0 / 6227020800.0) + z * (T(-1.0 / 1307674368000.0) +
-                                                              z * T(1.0 / 355687428096000.0)))))));
-    const auto pc =
-        T(-0.5) +
-        z * (T(1.0 / 24.0) +
-             z * (T(-1.0 / 720.0) +
-                  z * (T(1.0 / 40320.0) +
-                       z * (T(-1.0 / 3628800.0) +
-                            z * (T(1.0 / 479001600.0) +
-                                 z * (T(-1.0 / 87178291200.0) + z * T(1.0 / 20922789888000.0)))))));
-    s = r + r * (z * ps);
-    c = T(1) + z * pc;
-  }
-}
-
-template <typename S>
-inline typename Lanes<S>::V atanKernel(typename Lanes<S>::V t) {
-  using T = S;
-  const auto z = t * t;
-  typename Lanes<S>::V p;
-  if constexpr (std::is_same_v<S, float>) {
-    p = T(-1.0 / 3.0) +
-        z * (T(1.0 / 5.0) + z * (T(-1.0 / 7.0) + z * (T(1.0 / 9.0) + z * T(-1.0 / 11.0))));
-  } else {
-    p = splat<typename Lanes<S>::V>(T(-1.0 / 27.0));
-    p = T(1.0 / 25.0) + z * p;
-    p = T(-1.0 / 23.0) + z * p;
-    p = T(1.0 / 21.0) + z * p;
-    p = T(-1.0 / 19.0) + z * p;
-    p = T(1.0 / 17.0) + z * p;
-    p = T(-1.0 / 15.0) + z * p;
-    p = T(1.0 / 13.0) + z * p;
-    p = T(-1.0 / 11.0) + z * p;
-    p = T(1.0 / 9.0) + z * p;
-    p = T(-1.0 / 7.0) + z * p;
-    p = T(1.0 / 5.0) + z * p;
-    p = T(-1.0 / 3.0) + z * p;
-  }
-  return t + t * (z * p);
+  return fusion::pm::detail::reducePio2<S>(x, Lanes<S>::from_int(j));
 }
 
 // pm::detail::atanUnit: one kernel evaluation on the argument each lane's branch takes.
@@ -172,7 +112,7 @@ inline typename Lanes<S>::V atanUnit(typename Lanes<S>::V a) {
   using C = fusion::pm::Consts<S>;
   const auto small = a <= C::tan_pio12;
   const auto t = ((a - C::inv_sqrt3_hi) - C::inv_sqrt3_lo) / (S(1) + a * C::inv_sqrt3_hi);
-  const auto k = atanKernel<S>(sel(small, a, t));
+  const auto k = fusion::pm::detail::atanKernel<S>(sel(small, a, t));
   return sel(small, k, C::pio6_hi + (C::pio6_lo + k));
 }
 
@@ -189,7 +129,7 @@ inline void sinCos(typename Lanes<S>::V x, typename Lanes<S>::V& s, typename Lan
   const auto j = roundToInt<S>(xr * C::two_over_pi);
   const V r = detail::reducePio2<S>(xr, j);
   V sr, cr;
-  detail::sinCosKernel<S>(r, sr, cr);
+  fusion::pm::detail::sinCosKernel<S>(r, sr, cr);
   const auto quadrant = j & 3;
   const auto q1 = Lanes<S>::mask(quadrant == 1), q2 = Lanes<S>::mask(quadrant == 2),
              q3 = Lanes<S>::mask(quadrant == 3);

@@ -86,19 +86,20 @@ TuneDefinition load_tune_definition(const std::string& path) {
     // Madgwick's and VQF's own.
     const bool mahony_family = def.algorithm == fusion::Algorithm::kMahonyEkf ||
                                def.algorithm == fusion::Algorithm::kMahony;
-    const std::string prefix_of_filter = def.algorithm == fusion::Algorithm::kMadgwick ? "madgwick_"
-                                         : def.algorithm == fusion::Algorithm::kVqf    ? "vqf_"
-                                                                                       : "";
     if (mahony_family && !is_param_key(p.key))
       r.fail("key", "\"" + p.key +
                         "\" is not a numeric [fusion] key (docs/fusion.md: e.g. kp, ki, "
                         "mag_gain_ratio, accel_rejection_angle, ekf_q and ekf_r0 optionally "
                         ".roll/.pitch/.yaw)");
-    if (!mahony_family && !(is_filter_param_key(p.key) && p.key.rfind(prefix_of_filter, 0) == 0))
+    const firmware::tools::FilterKey* filter_key = firmware::tools::find_filter_key(p.key);
+    if (!mahony_family && !(is_filter_param_key(p.key) && filter_key->algorithm == def.algorithm)) {
+      std::string keys;
+      for (const auto& k : firmware::tools::filter_keys())
+        if (k.algorithm == def.algorithm && k.kind != firmware::tools::FusionKey::Kind::kFlag)
+          keys += std::string(keys.empty() ? "" : ", ") + k.name;
       r.fail("key", "\"" + p.key + "\" is not a numeric key of " +
-                        fusion::algorithmName(def.algorithm) + " (e.g. " + prefix_of_filter +
-                        (def.algorithm == fusion::Algorithm::kMadgwick ? "beta" : "tau_acc") +
-                        "; docs/fusion.md)");
+                        fusion::algorithmName(def.algorithm) + " (" + keys + "; docs/fusion.md)");
+    }
     p.min = r.number("min");
     p.max = r.number("max");
     if (!std::isfinite(p.min)) r.fail("min", "must be a finite number");

@@ -10,6 +10,7 @@
 #include "firmware/tools/fusion_file.hpp"
 #include "tuning_test_util.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -294,6 +295,12 @@ TEST(TuneLogDefinition, GivenAnotherFilter_WhenItsKeysOrStreamsDoNotFit_ThenErro
                   "max = 5.0\n[[train]]\nlog = \"cut.csv\"\n"));
   EXPECT_EQ(wrong_key.key(), "param[0].key") << wrong_key.what();
   EXPECT_EQ(wrong_key.line(), 4) << wrong_key.what();
+  const ScenarioError other_filters_key = load_error(write(
+      "def3.toml", "[tune]\nalgorithm = \"madgwick\"\n[[param]]\nkey = \"vqf_tau_acc\"\n"
+                   "min = 0.5\nmax = 5.0\n[[train]]\nlog = \"cut.csv\"\n"));
+  EXPECT_EQ(other_filters_key.key(), "param[0].key") << other_filters_key.what();
+  EXPECT_THAT(other_filters_key.what(), ::testing::HasSubstr("madgwick_beta"));
+  EXPECT_THAT(other_filters_key.what(), ::testing::Not(::testing::HasSubstr("vqf_tau_acc,")));
   const ScenarioError simulated = load_error(write(
       "def2.toml", "[tune]\nalgorithm = \"vqf\"\n[[param]]\nkey = \"vqf_tau_acc\"\nmin = 0.5\n"
                    "max = 5.0\n[[train]]\nscenario = \"sc.toml\"\n"));

@@ -3,7 +3,7 @@
 // them at 1 kHz; its outputs are scored against the truth of the same tick.
 #pragma once
 
-#include "experiments/runner/faults_report.hpp"
+#include "experiments/runner/faults_summary.hpp"
 #include "experiments/runner/run_config.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/scoring/metrics.hpp"
@@ -53,8 +53,8 @@ struct RunResult {
   uint32_t sync_every_ticks = 1000;
   RunningStats clock_skew_us;
   // Both nodes' health, the faults injected, the link and overflow counters, and why the run
-  // failed (a node without an attitude, no host frames): faults_report.hpp.
-  FaultReport faults;
+  // failed (a node without an attitude, no host frames): faults_summary.hpp.
+  FaultSummary faults;
   double wall_s = 0.0;
 
   nlohmann::json to_json() const;  // keys: docs/metrics.md

@@ -120,7 +120,7 @@ struct SuiteOptions {
 };
 
 // One generated run and its scores.
-struct RunRecord {
+struct SuiteRun {
   size_t experiment = 0, point = 0;
   std::string algorithm;  // a comparison run's algorithm; empty: the scenario's own (the paper's
                           // tables)
@@ -136,8 +136,8 @@ struct SuiteResult {
   std::string out_dir;
   std::string report_html;                // <out>/index.html
   std::string summary_json;               // <out>/summary.json
-  std::vector<RunRecord> runs;            // the scenarios as defined (the paper's tables)
-  std::vector<RunRecord> algorithm_runs;  // the side-by-side runs, one set per algorithm
+  std::vector<SuiteRun> runs;            // the scenarios as defined (the paper's tables)
+  std::vector<SuiteRun> algorithm_runs;  // the side-by-side runs, one set per algorithm
   std::optional<EkfSweepResult> ekf_sweep;  // [suite.ekf_sweep], when its experiment ran
   size_t runs_executed = 0;  // scenarios run (a "mahony_ekf" set served by the runs as defined
                              // is not run again)

@@ -31,7 +31,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // One run of the suite: its record (filled by the run), its scenario file and its truth.
 struct Job {
-  RunRecord rec;
+  SuiteRun rec;
   std::string scenario_path;
   bool runs_mahony_ekf = false;         // its scenario's nodes run the Mahony-EKF
   std::string truth_key;                // runs with the same key replay one truth
@@ -336,7 +336,7 @@ void execute_runs(const RunPlan& plan, const SuiteOptions& opt,
   res.runs_executed = jobs.size();
   res.truths_generated = truths;
   for (size_t k : reused) {
-    RunRecord r = jobs[k].rec;
+    SuiteRun r = jobs[k].rec;
     r.algorithm = "mahony_ekf";
     res.algorithm_runs.push_back(std::move(r));
   }

@@ -199,7 +199,7 @@ std::array<int, 2> paper_goniometer_tables(int angle) {
 }
 
 ExperimentTables make_tables(const SuiteDefinition& def, size_t ei,
-                             const std::vector<RunRecord>& runs, std::vector<std::string>& notes) {
+                             const std::vector<SuiteRun>& runs, std::vector<std::string>& notes) {
   switch (def.experiments.at(ei).kind) {
     case Kind::kStatic:
       return detail::static_tables(def, ei, runs);

@@ -73,7 +73,7 @@ std::array<int, 2> paper_goniometer_tables(int angle);
 
 // Builds an experiment's tables and summary plots from its runs; warnings go into `notes`.
 ExperimentTables make_tables(const SuiteDefinition& def, size_t experiment,
-                             const std::vector<RunRecord>& runs, std::vector<std::string>& notes);
+                             const std::vector<SuiteRun>& runs, std::vector<std::string>& notes);
 
 // The side-by-side algorithms on recorded trials (every *.csv / *.mat of `dir`): one row per
 // trial and a mean row, per algorithm the RMS total, heading and inclination error of its
@@ -87,7 +87,7 @@ Table recordings_table(const std::vector<std::string>& algorithms, const std::st
 // (the chosen filter's) per node, mean ± std over the seeds [deg]. `runs`: the comparison runs.
 Table algorithm_table(const SuiteDefinition& def, const std::vector<size_t>& chosen,
                       const std::vector<std::string>& algorithms,
-                      const std::vector<RunRecord>& runs);
+                      const std::vector<SuiteRun>& runs);
 
 std::string html_escape(const std::string& s);
 

@@ -15,7 +15,7 @@ using detail::node_name;
 
 Table algorithm_table(const SuiteDefinition& def, const std::vector<size_t>& chosen,
                       const std::vector<std::string>& algorithms,
-                      const std::vector<RunRecord>& runs) {
+                      const std::vector<SuiteRun>& runs) {
   Table t;
   t.id = "algorithms";
   t.title = "Algorithms side by side: RMS attitude error [deg]";
@@ -33,21 +33,21 @@ Table algorithm_table(const SuiteDefinition& def, const std::vector<size_t>& cho
     const Experiment& e = def.experiments[ei];
     for (size_t pi = 0; pi < e.points.size(); ++pi)
       for (const std::string& a : algorithms) {
-        std::vector<const RunRecord*> rs;
+        std::vector<const SuiteRun*> rs;
         for (const auto& r : runs)
           if (r.experiment == ei && r.point == pi && r.algorithm == a) rs.push_back(&r);
         std::vector<Cell> row = {Cell::of_text(e.title), Cell::of_text(e.points[pi].label),
                                  Cell::of_text(a)};
         for (int n = 0; n < 2; ++n) {
-          const auto& at = [n](const RunRecord& r) -> const NodeScore& {
+          const auto& at = [n](const SuiteRun& r) -> const NodeScore& {
             return r.result.node[n][kAfter];
           };
           row.push_back(Cell::of_values(
-              collect(rs, [&](const RunRecord& r) { return at(r).total.rms() * kRadToDeg; })));
+              collect(rs, [&](const SuiteRun& r) { return at(r).total.rms() * kRadToDeg; })));
           row.push_back(Cell::of_values(
-              collect(rs, [&](const RunRecord& r) { return at(r).heading.rms() * kRadToDeg; })));
+              collect(rs, [&](const SuiteRun& r) { return at(r).heading.rms() * kRadToDeg; })));
           row.push_back(Cell::of_values(collect(
-              rs, [&](const RunRecord& r) { return at(r).inclination.rms() * kRadToDeg; })));
+              rs, [&](const SuiteRun& r) { return at(r).inclination.rms() * kRadToDeg; })));
         }
         t.rows.push_back(std::move(row));
       }

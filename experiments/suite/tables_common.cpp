@@ -14,8 +14,8 @@ double wrap180(double d) {
   return d - 180.0;
 }
 
-std::vector<const RunRecord*> point_runs(const std::vector<RunRecord>& runs, size_t e, size_t p) {
-  std::vector<const RunRecord*> out;
+std::vector<const SuiteRun*> point_runs(const std::vector<SuiteRun>& runs, size_t e, size_t p) {
+  std::vector<const SuiteRun*> out;
   for (const auto& r : runs)
     if (r.experiment == e && r.point == p) out.push_back(&r);
   return out;
@@ -71,17 +71,17 @@ PaperComparison comparison(const Table& t, const std::string& row, size_t col, K
   return c;
 }
 
-void add_run_facts(PaperComparison& c, const std::vector<const RunRecord*>& rs, int n, int m,
+void add_run_facts(PaperComparison& c, const std::vector<const SuiteRun*>& rs, int n, int m,
                    int angle) {
   c.node = n;
   c.method = m;
   c.angle = angle;
   c.true_pitch_max_deg = mean_of(collect(
-      rs, [&](const RunRecord& r) { return r.result.truth_pitch[n].max_abs() * kRadToDeg; }));
+      rs, [&](const SuiteRun& r) { return r.result.truth_pitch[n].max_abs() * kRadToDeg; }));
   c.total_rms_deg = mean_of(
-      collect(rs, [&](const RunRecord& r) { return r.result.node[n][m].total.rms() * kRadToDeg; }));
+      collect(rs, [&](const SuiteRun& r) { return r.result.node[n][m].total.rms() * kRadToDeg; }));
   if (angle >= 0 && !rs.empty() && rs[0]->result.worn) {
-    const Cell drawn = Cell::of_values(collect(rs, [&](const RunRecord& r) {
+    const Cell drawn = Cell::of_values(collect(rs, [&](const SuiteRun& r) {
       return r.result.misalignment_rpy_rad[n][angle] * kRadToDeg;
     }));
     c.misalignment_mean_deg = drawn.mean;

@@ -24,10 +24,10 @@ const char* node_name(int n);  // "upper arm", "forearm"
 double wrap180(double d);
 
 // The runs of one point of one experiment, in seed order.
-std::vector<const RunRecord*> point_runs(const std::vector<RunRecord>& runs, size_t e, size_t p);
+std::vector<const SuiteRun*> point_runs(const std::vector<SuiteRun>& runs, size_t e, size_t p);
 
 template <class F>
-std::vector<double> collect(const std::vector<const RunRecord*>& rs, F f) {
+std::vector<double> collect(const std::vector<const SuiteRun*>& rs, F f) {
   std::vector<double> v;
   for (const auto* r : rs) v.push_back(f(*r));
   return v;
@@ -53,21 +53,21 @@ PaperComparison comparison(const Table& t, const std::string& row, size_t col, K
 
 // The facts of the runs the rules read: the node's largest true |pitch| and its quaternion error
 // by the method, means over the seeds.
-void add_run_facts(PaperComparison& c, const std::vector<const RunRecord*>& rs, int n, int m,
+void add_run_facts(PaperComparison& c, const std::vector<const SuiteRun*>& rs, int n, int m,
                    int angle);
 
 // The tables, summary plots and headline of one experiment of each kind; the goniometer's
 // warnings go into `notes`.
 ExperimentTables static_tables(const SuiteDefinition& def, size_t ei,
-                               const std::vector<RunRecord>& runs);
+                               const std::vector<SuiteRun>& runs);
 ExperimentTables rig_tables(const SuiteDefinition& def, size_t ei,
-                            const std::vector<RunRecord>& runs);
+                            const std::vector<SuiteRun>& runs);
 ExperimentTables elbow_tables(const SuiteDefinition& def, size_t ei,
-                              const std::vector<RunRecord>& runs);
+                              const std::vector<SuiteRun>& runs);
 ExperimentTables goniometer_tables(const SuiteDefinition& def, size_t ei,
-                                   const std::vector<RunRecord>& runs,
+                                   const std::vector<SuiteRun>& runs,
                                    std::vector<std::string>& notes);
 ExperimentTables tracking_tables(const SuiteDefinition& def, size_t ei,
-                                 const std::vector<RunRecord>& runs);
+                                 const std::vector<SuiteRun>& runs);
 
 }  // namespace armtwin::experiments::suite::detail

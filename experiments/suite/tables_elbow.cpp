@@ -5,7 +5,7 @@
 namespace armtwin::experiments::suite::detail {
 
 ExperimentTables elbow_tables(const SuiteDefinition& def, size_t ei,
-                              const std::vector<RunRecord>& runs) {
+                              const std::vector<SuiteRun>& runs) {
   const Experiment& e = def.experiments.at(ei);
   ExperimentTables out;
   out.experiment = ei;
@@ -38,9 +38,9 @@ ExperimentTables elbow_tables(const SuiteDefinition& def, size_t ei,
       const auto& pv = e.paper[n][a];
       paper.push_back(p < pv.size() ? Cell::of_value(pv[p]) : Cell::of_text("-"));
       after.push_back(Cell::of_values(
-          collect(rs, [&](const RunRecord& r) { return deg(r.result.node[n][1].rpy[a].rms()); })));
+          collect(rs, [&](const SuiteRun& r) { return deg(r.result.node[n][1].rpy[a].rms()); })));
       before.push_back(Cell::of_values(
-          collect(rs, [&](const RunRecord& r) { return deg(r.result.node[n][0].rpy[a].rms()); })));
+          collect(rs, [&](const SuiteRun& r) { return deg(r.result.node[n][0].rpy[a].rms()); })));
       row.push_back(paper.back());
       row.push_back(after.back());
       row.push_back(before.back());
@@ -88,7 +88,7 @@ ExperimentTables elbow_tables(const SuiteDefinition& def, size_t ei,
       for (size_t p = 0; p < e.points.size(); ++p) {
         const auto rs = point_runs(runs, ei, p);
         for (int m : {1, 0})
-          row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+          row.push_back(Cell::of_values(collect(rs, [&](const SuiteRun& r) {
             const NodeScore& sc = r.result.node[n][m];
             return deg(part == 0   ? sc.total.rms()
                        : part == 1 ? sc.heading.rms()

@@ -7,7 +7,7 @@
 namespace armtwin::experiments::suite::detail {
 
 ExperimentTables goniometer_tables(const SuiteDefinition& def, size_t ei,
-                                   const std::vector<RunRecord>& runs,
+                                   const std::vector<SuiteRun>& runs,
                                    std::vector<std::string>& notes) {
   const Experiment& e = def.experiments.at(ei);
   ExperimentTables out;
@@ -54,11 +54,11 @@ ExperimentTables goniometer_tables(const SuiteDefinition& def, size_t ei,
       std::vector<Cell> row = {Cell::of_value(g.set_deg, 0), Cell::of_value(g.paper_before_deg),
                                Cell::of_value(g.paper_after_deg)};
       for (int m = 0; m < 2; ++m)
-        row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+        row.push_back(Cell::of_values(collect(rs, [&](const SuiteRun& r) {
           return paper_conv(r.truth_mean_rad[n][e.angle] + r.result.node[n][m].rpy[e.angle].mean());
         })));
       const Cell truth = Cell::of_values(collect(
-          rs, [&](const RunRecord& r) { return paper_conv(r.truth_mean_rad[n][e.angle]); }));
+          rs, [&](const SuiteRun& r) { return paper_conv(r.truth_mean_rad[n][e.angle]); }));
       row.push_back(truth);
       const ErrorSources sources = point_sources(def, ei, p);
       for (int m = 0; m < 2; ++m) {

@@ -8,7 +8,7 @@
 namespace armtwin::experiments::suite::detail {
 
 ExperimentTables rig_tables(const SuiteDefinition& def, size_t ei,
-                            const std::vector<RunRecord>& runs) {
+                            const std::vector<SuiteRun>& runs) {
   const Experiment& e = def.experiments.at(ei);
   ExperimentTables out;
   out.experiment = ei;
@@ -62,40 +62,40 @@ ExperimentTables rig_tables(const SuiteDefinition& def, size_t ei,
       for (int m = 0; m < 2; ++m)
         row.push_back(Cell::of_values(
             collect(rs,
-                    [&](const RunRecord& r) { return deg(r.result.node[n][m].rpy[ax].stddev()); }),
+                    [&](const SuiteRun& r) { return deg(r.result.node[n][m].rpy[ax].stddev()); }),
             3));
       for (int m = 0; m < 2; ++m)
         row.push_back(Cell::of_values(collect(rs,
-                                              [&](const RunRecord& r) {
+                                              [&](const SuiteRun& r) {
                                                 const double s =
                                                     deg(r.result.node[n][m].rpy[ax].stddev());
                                                 return s * s;
                                               }),
                                       4));
-      const auto summary = [&](const RunRecord& r, int m) {
+      const auto summary = [&](const SuiteRun& r, int m) {
         return summarize_rig_moves(r.result.rig_moves, n, m);
       };
       for (int m = 0; m < 2; ++m)
         row.push_back(Cell::of_values(collect(
-            rs, [&](const RunRecord& r) { return deg(summary(r, m).overshoot_mean_rad); })));
+            rs, [&](const SuiteRun& r) { return deg(summary(r, m).overshoot_mean_rad); })));
       for (int m = 0; m < 2; ++m) {
         row.push_back(Cell::of_values(
-            collect(rs, [&](const RunRecord& r) { return deg(summary(r, m).overshoot_max_rad); })));
+            collect(rs, [&](const SuiteRun& r) { return deg(summary(r, m).overshoot_max_rad); })));
         (m == 0 ? ob : oa).push_back(row.back());
       }
       for (int m = 0; m < 2; ++m)
         row.push_back(Cell::of_values(collect(
-            rs, [&](const RunRecord& r) { return deg(summary(r, m).offset_mean_abs_rad); })));
+            rs, [&](const SuiteRun& r) { return deg(summary(r, m).offset_mean_abs_rad); })));
       for (int m = 0; m < 2; ++m)
         row.push_back(Cell::of_values(
-            collect(rs, [&](const RunRecord& r) { return deg(summary(r, m).offset_worst_rad); })));
-      row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+            collect(rs, [&](const SuiteRun& r) { return deg(summary(r, m).offset_worst_rad); })));
+      row.push_back(Cell::of_values(collect(rs, [&](const SuiteRun& r) {
         double w = 0.0;
         for (const auto& mv : r.result.rig_moves) w = std::max(w, mv.truth_overshoot_rad);
         return deg(w);
       })));
       row.push_back(Cell::of_values(collect(rs,
-                                            [&](const RunRecord& r) {
+                                            [&](const SuiteRun& r) {
                                               return static_cast<double>(r.result.rig_moves.size());
                                             }),
                                     0));

@@ -6,7 +6,7 @@
 namespace armtwin::experiments::suite::detail {
 
 ExperimentTables static_tables(const SuiteDefinition& def, size_t ei,
-                               const std::vector<RunRecord>& runs) {
+                               const std::vector<SuiteRun>& runs) {
   const Experiment& e = def.experiments.at(ei);
   ExperimentTables out;
   out.experiment = ei;
@@ -37,7 +37,7 @@ ExperimentTables static_tables(const SuiteDefinition& def, size_t ei,
       for (int what = 0; what < 3; ++what)
         for (int m = 0; m < 2; ++m) {
           row.push_back(Cell::of_values(collect(rs,
-                                                [&](const RunRecord& r) {
+                                                [&](const SuiteRun& r) {
                                                   const NodeScore& s = r.result.node[n][m];
                                                   if (what == 0) return deg(s.rpy[a].max_abs());
                                                   if (what == 1) return deg(s.rpy[a].rms());

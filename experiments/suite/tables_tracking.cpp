@@ -5,7 +5,7 @@
 namespace armtwin::experiments::suite::detail {
 
 ExperimentTables tracking_tables(const SuiteDefinition& def, size_t ei,
-                                 const std::vector<RunRecord>& runs) {
+                                 const std::vector<SuiteRun>& runs) {
   const Experiment& e = def.experiments.at(ei);
   ExperimentTables out;
   out.experiment = ei;
@@ -26,7 +26,7 @@ ExperimentTables tracking_tables(const SuiteDefinition& def, size_t ei,
       std::vector<Cell> row = {Cell::of_text(std::string(node_name(n)) + " " + qn[q] + " RMS"),
                                Cell::of_text("qualitative")};
       for (int m = 0; m < 2; ++m)
-        row.push_back(Cell::of_values(collect(rs, [&](const RunRecord& r) {
+        row.push_back(Cell::of_values(collect(rs, [&](const SuiteRun& r) {
           const NodeScore& s = r.result.node[n][m];
           return deg(q == 0 ? s.total.rms() : q == 1 ? s.heading.rms() : s.inclination.rms());
         })));
@@ -44,7 +44,7 @@ ExperimentTables tracking_tables(const SuiteDefinition& def, size_t ei,
                              Cell::of_text("qualitative")};
     for (int w = 0; w < 2; ++w)
       row.push_back(Cell::of_values(
-          collect(rs, [&](const RunRecord& r) { return deg(r.result.joint[w][k].rms()); })));
+          collect(rs, [&](const SuiteRun& r) { return deg(r.result.joint[w][k].rms()); })));
     j.rows.push_back(row);
   }
   out.tables.push_back(j);
@@ -68,12 +68,12 @@ ExperimentTables tracking_tables(const SuiteDefinition& def, size_t ei,
       auto of = [&](auto get, int digits) { return Cell::of_values(collect(prs, get), digits); };
       p.rows.push_back(
           {Cell::of_text(e.points[pi].label),
-           of([&](const RunRecord& r) { return deg(r.result.joint[1][0].rms()); }, 3),
-           of([&](const RunRecord& r) { return deg(r.result.joint[1][1].rms()); }, 3),
-           of([&](const RunRecord& r) { return deg(r.result.node[0][kAfter].total.rms()); }, 3),
-           of([&](const RunRecord& r) { return deg(r.result.node[1][kAfter].total.rms()); }, 3),
-           of([&](const RunRecord& r) { return r.result.clock_skew_us.rms(); }, 0),
-           of([&](const RunRecord& r) { return r.result.clock_skew_us.max_abs(); }, 0)});
+           of([&](const SuiteRun& r) { return deg(r.result.joint[1][0].rms()); }, 3),
+           of([&](const SuiteRun& r) { return deg(r.result.joint[1][1].rms()); }, 3),
+           of([&](const SuiteRun& r) { return deg(r.result.node[0][kAfter].total.rms()); }, 3),
+           of([&](const SuiteRun& r) { return deg(r.result.node[1][kAfter].total.rms()); }, 3),
+           of([&](const SuiteRun& r) { return r.result.clock_skew_us.rms(); }, 0),
+           of([&](const SuiteRun& r) { return r.result.clock_skew_us.max_abs(); }, 0)});
     }
     out.tables.push_back(p);
   }

@@ -128,8 +128,8 @@ void score_node_tick(const Output& o, const StreamTruth& tr, double t, const boo
     if (!m_on[meth]) continue;
     Eigen::Quaterniond q_est;  // read only for the quaternion part
     if (opt.quaternion)
-      q_est = meth == kBefore ? Eigen::Quaterniond(o.q_mahony_WS[0], o.q_mahony_WS[1],
-                                                   o.q_mahony_WS[2], o.q_mahony_WS[3])
+      q_est = meth == kBefore ? Eigen::Quaterniond(o.q_before_WS[0], o.q_before_WS[1],
+                                                   o.q_before_WS[2], o.q_before_WS[3])
                               : from_rpy(o.rpy_rad[kAfter]);
     score_tick(score[meth], t, o.rpy_rad[meth], q_est, tr.rpy_rad, q_true,
                TickParts{opt.euler, opt.quaternion});
@@ -180,7 +180,7 @@ void replay_node(const SensorStream& s, int node, const fusion::MahonyEkfParams<
           for (int a = 0; a < 3; ++a) o.rpy_rad[kAfter][a] = x[a];
         }
         for (int a = 0; a < 3; ++a) o.rpy_rad[kBefore][a] = c.z_rad[a];
-        for (int a = 0; a < 4; ++a) o.q_mahony_WS[a] = c.q_WS[a];
+        for (int a = 0; a < 4; ++a) o.q_before_WS[a] = c.q_WS[a];
       } else {
         const V omega(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]);
         const V f(tk.f_S[0], tk.f_S[1], tk.f_S[2]);
@@ -206,10 +206,10 @@ void replay_node(const SensorStream& s, int node, const fusion::MahonyEkfParams<
         o.rpy_rad[kBefore][0] = before.roll_rad;
         o.rpy_rad[kBefore][1] = before.pitch_rad;
         o.rpy_rad[kBefore][2] = before.yaw_rad;
-        o.q_mahony_WS[0] = q.w;
-        o.q_mahony_WS[1] = q.x;
-        o.q_mahony_WS[2] = q.y;
-        o.q_mahony_WS[3] = q.z;
+        o.q_before_WS[0] = q.w;
+        o.q_before_WS[1] = q.x;
+        o.q_before_WS[2] = q.y;
+        o.q_before_WS[3] = q.z;
       }
     }
     // As the runner: a node is scored from its first fusion update on.

@@ -94,7 +94,7 @@ using StreamScore = std::array<std::array<NodeScore, 2>, 2>;  // [node][method],
 // One node's estimates after a replayed fusion update, as NodeCore::output() holds them.
 struct ReplayOutput {
   float rpy_rad[2][3] = {};              // [method] z-y-x Euler angles: Mahony, Mahony-EKF
-  float q_mahony_WS[4] = {1, 0, 0, 0};  // Mahony's quaternion (w x y z)
+  float q_before_WS[4] = {1, 0, 0, 0};  // Mahony's quaternion (w x y z)
 };
 
 // True if a and b agree bit for bit in every Mahony parameter but the gains (kp, ki,

@@ -46,7 +46,7 @@ bool Ingest::plausible(const link::HostJointPayload& p, float max_quat_norm_erro
     if (!(std::fabs(std::sqrt(n2) - 1.0f) <= max_quat_norm_error)) return false;
   }
   constexpr float kTwoPi = 6.2831855f;
-  for (const float* a : {p.rpy_mahony_U, p.rpy_mahony_F, p.joint_paper, p.joint_relative})
+  for (const float* a : {p.rpy_before_U, p.rpy_before_F, p.joint_paper, p.joint_relative})
     for (int i = 0; i < 3; ++i)
       if (!(std::fabs(a[i]) <= kTwoPi)) return false;  // also false for NaN
   return true;

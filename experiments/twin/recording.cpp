@@ -49,8 +49,8 @@ RecordedFrame to_recorded_frame(const TwinSample& s) {
   r.flags = f.flags;
   r.q_after_WS[0] = Eigen::Quaterniond(f.q_WU[0], f.q_WU[1], f.q_WU[2], f.q_WU[3]);
   r.q_after_WS[1] = Eigen::Quaterniond(f.q_WF[0], f.q_WF[1], f.q_WF[2], f.q_WF[3]);
-  r.q_before_WS[0] = from_rpy(f.rpy_mahony_U);
-  r.q_before_WS[1] = from_rpy(f.rpy_mahony_F);
+  r.q_before_WS[0] = from_rpy(f.rpy_before_U);
+  r.q_before_WS[1] = from_rpy(f.rpy_before_F);
   r.joint = joint_angles(f);
   return r;
 }

@@ -98,8 +98,8 @@ std::size_t encode(const FrameHeader& h0, const SlaveEulerPayload& p, uint8_t* o
   FrameHeader h = h0;
   h.type = FrameType::kSlaveEuler;
   Writer w{begin_frame(h, out)};
-  w.f32s(p.rpy_ekf, 3);
-  w.f32s(p.rpy_mahony, 3);
+  w.f32s(p.rpy_after, 3);
+  w.f32s(p.rpy_before, 3);
   w.u8(p.flags);
   w.u8(p.reserved);
   w.u32(p.status);
@@ -122,8 +122,8 @@ std::size_t encode(const FrameHeader& h0, const HostJointPayload& p, uint8_t* ou
   Writer w{begin_frame(h, out)};
   w.f32s(p.q_WU, 4);
   w.f32s(p.q_WF, 4);
-  w.f32s(p.rpy_mahony_U, 3);
-  w.f32s(p.rpy_mahony_F, 3);
+  w.f32s(p.rpy_before_U, 3);
+  w.f32s(p.rpy_before_F, 3);
   w.f32s(p.joint_paper, 3);
   w.f32s(p.joint_relative, 3);
   w.u32(p.slave_t_us);
@@ -138,8 +138,8 @@ std::size_t encode(const FrameHeader& h0, const HostJointPayload& p, uint8_t* ou
 
 void parse(const uint8_t* payload, SlaveEulerPayload& p) {
   Reader r{payload};
-  r.f32s(p.rpy_ekf, 3);
-  r.f32s(p.rpy_mahony, 3);
+  r.f32s(p.rpy_after, 3);
+  r.f32s(p.rpy_before, 3);
   p.flags = r.u8();
   p.reserved = r.u8();
   p.status = r.u32();
@@ -156,8 +156,8 @@ void parse(const uint8_t* payload, HostJointPayload& p) {
   Reader r{payload};
   r.f32s(p.q_WU, 4);
   r.f32s(p.q_WF, 4);
-  r.f32s(p.rpy_mahony_U, 3);
-  r.f32s(p.rpy_mahony_F, 3);
+  r.f32s(p.rpy_before_U, 3);
+  r.f32s(p.rpy_before_F, 3);
   r.f32s(p.joint_paper, 3);
   r.f32s(p.joint_relative, 3);
   p.slave_t_us = r.u32();

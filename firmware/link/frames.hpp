@@ -42,8 +42,8 @@ inline constexpr uint8_t kFlagSlaveAttitudeInvalid = 0x10;  // (host frame) the 
 // Slave Euler angles, z-y-x of q_WS (roll, pitch, yaw) [rad]: after (Mahony-EKF) and before
 // (Mahony) correction, and the slave's health (node/health.hpp). 32 bytes.
 struct SlaveEulerPayload {
-  float rpy_ekf[3] = {};
-  float rpy_mahony[3] = {};
+  float rpy_after[3] = {};
+  float rpy_before[3] = {};
   uint8_t flags = 0;  // kFlagMagValid, kFlagAttitudeInvalid
   uint8_t reserved = 0;
   uint32_t status = 0;        // the slave's status word (node::HealthBit bits)
@@ -63,8 +63,8 @@ struct SlaveSyncPayload {
 struct HostJointPayload {
   float q_WU[4] = {1, 0, 0, 0};  // upper-arm node (master) attitude after the EKF, w x y z
   float q_WF[4] = {1, 0, 0, 0};  // forearm node (slave), rebuilt from its Euler angles
-  float rpy_mahony_U[3] = {};    // before correction [rad]
-  float rpy_mahony_F[3] = {};
+  float rpy_before_U[3] = {};    // before correction [rad]
+  float rpy_before_F[3] = {};
   // The paper's joint angles: forearm minus upper-arm Euler angles, yaw wrapped to +-pi [rad].
   float joint_paper[3] = {};  // roll_F - roll_U, pitch_F - pitch_U, yaw_F - yaw_U
   // From the relative rotation q_UF = q_WU^-1 * q_WF = Ry(b) Rz(c) Rx(a), stored a, b, c [rad]:

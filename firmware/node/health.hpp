@@ -203,7 +203,7 @@ struct HealthParams {
 };
 
 // One bit's history. Ticks are the node's 1 kHz tick numbers (0 before the loop runs).
-struct HealthRecord {
+struct BitHistory {
   uint32_t first_tick = 0;  // first occurrence since power-up
   uint32_t since_tick = 0;  // start of the current episode (occurrences <= hold_ticks apart)
   uint32_t last_tick = 0;   // last occurrence
@@ -254,7 +254,7 @@ class NodeHealth {
   // The fault occurred (or its condition held) on this tick; `action` is what the node did.
   // Out of line: called from many places, one copy keeps the image small.
   [[gnu::noinline]] void raise(HealthBit b, uint32_t tick, HealthAction action) {
-    HealthRecord& r = rec_[static_cast<uint8_t>(b)];
+    BitHistory& r = rec_[static_cast<uint8_t>(b)];
     if (!r.seen) {
       r.first_tick = tick;
       r.since_tick = tick;
@@ -272,7 +272,7 @@ class NodeHealth {
   uint32_t word(uint32_t tick) const {
     uint32_t w = 0;
     for (int i = 0; i < kHealthBitCount; ++i) {
-      const HealthRecord& r = rec_[i];
+      const BitHistory& r = rec_[i];
       if (r.seen && tick - r.last_tick <= hold(i)) w |= 1u << i;
     }
     return w;
@@ -284,14 +284,14 @@ class NodeHealth {
   bool active(HealthBit b, uint32_t tick) const { return (word(tick) & health_mask(b)) != 0; }
   // Every bit raised since power-up.
   uint32_t latched() const { return latched_; }
-  const HealthRecord& record(HealthBit b) const { return rec_[static_cast<uint8_t>(b)]; }
+  const BitHistory& record(HealthBit b) const { return rec_[static_cast<uint8_t>(b)]; }
   HealthCounters& counters() { return counters_; }
   const HealthCounters& counters() const { return counters_; }
   const HealthParams& params() const { return params_; }
 
  private:
   HealthParams params_;
-  HealthRecord rec_[kHealthBitCount] = {};
+  BitHistory rec_[kHealthBitCount] = {};
   uint32_t latched_ = 0;
   HealthCounters counters_{};
 };

@@ -353,16 +353,16 @@ void NodeCore::update_other_filter() {
 void NodeCore::set_output(const fusion::EulerAngles<Real>& before,
                           const fusion::EulerAngles<Real>& after, const fusion::Quat<Real>& q_WS,
                           bool mag_used) {
-  out_.rpy_mahony[0] = before.roll_rad;
-  out_.rpy_mahony[1] = before.pitch_rad;
-  out_.rpy_mahony[2] = before.yaw_rad;
-  out_.rpy_ekf[0] = after.roll_rad;
-  out_.rpy_ekf[1] = after.pitch_rad;
-  out_.rpy_ekf[2] = after.yaw_rad;
-  out_.q_mahony_WS[0] = q_WS.w;
-  out_.q_mahony_WS[1] = q_WS.x;
-  out_.q_mahony_WS[2] = q_WS.y;
-  out_.q_mahony_WS[3] = q_WS.z;
+  out_.rpy_before[0] = before.roll_rad;
+  out_.rpy_before[1] = before.pitch_rad;
+  out_.rpy_before[2] = before.yaw_rad;
+  out_.rpy_after[0] = after.roll_rad;
+  out_.rpy_after[1] = after.pitch_rad;
+  out_.rpy_after[2] = after.yaw_rad;
+  out_.q_before_WS[0] = q_WS.w;
+  out_.q_before_WS[1] = q_WS.x;
+  out_.q_before_WS[2] = q_WS.y;
+  out_.q_before_WS[3] = q_WS.z;
   out_.mag_used = mag_used;
   out_.updated = true;
 }

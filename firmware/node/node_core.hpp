@@ -55,14 +55,14 @@ enum class NodePhase : uint8_t {
 };
 
 // What the node computed on the last tick. With the Mahony-EKF "before" is Mahony alone and
-// "after" the EKF; every other filter has one estimate, which fills both (and q_mahony_WS), so a
+// "after" the EKF; every other filter has one estimate, which fills both (and q_before_WS), so a
 // consumer of before/after reads that filter's estimate from either.
 struct NodeOutput {
   uint32_t tick = 0;                   // tick number of the sample
   uint64_t t_us = 0;                   // its time [us]
-  Real rpy_mahony[3] = {};             // before correction [rad]
-  Real rpy_ekf[3] = {};                // after correction (Mahony-EKF) [rad]
-  Real q_mahony_WS[4] = {1, 0, 0, 0};  // the before estimate's quaternion, w x y z
+  Real rpy_before[3] = {};             // before correction [rad]
+  Real rpy_after[3] = {};                // after correction (Mahony-EKF) [rad]
+  Real q_before_WS[4] = {1, 0, 0, 0};  // the before estimate's quaternion, w x y z
   // The last update used the magnetometer: Mahony's or Madgwick's own flag; VQF: a fresh sample
   // went into its heading filter (which weighs it 0 while it rejects a magnetic disturbance).
   bool mag_used = false;

@@ -79,8 +79,8 @@ void SlaveNode::tick(uint32_t tick, uint64_t t_us) {
     const NodeOutput& o = core_.output();
     link::SlaveEulerPayload p;
     for (int i = 0; i < 3; ++i) {
-      p.rpy_ekf[i] = o.rpy_ekf[i];
-      p.rpy_mahony[i] = o.rpy_mahony[i];
+      p.rpy_after[i] = o.rpy_after[i];
+      p.rpy_before[i] = o.rpy_before[i];
     }
     p.flags = static_cast<uint8_t>((o.mag_used ? link::kFlagMagValid : 0) |
                                    (o.valid ? 0 : link::kFlagAttitudeInvalid));
@@ -212,7 +212,7 @@ void MasterNode::tick(uint32_t tick, uint64_t t_us) {
   if (params_.pairing == JointPairing::kSameInstant) {
     const NodeOutput& o = core_.output();
     hist_t_us_[hist_head_] = t_us;
-    for (int i = 0; i < 3; ++i) hist_rpy_[hist_head_][i] = o.rpy_ekf[i];
+    for (int i = 0; i < 3; ++i) hist_rpy_[hist_head_][i] = o.rpy_after[i];
     hist_head_ = (hist_head_ + 1) % kHistory;
     if (hist_n_ < kHistory) ++hist_n_;
   }
@@ -269,13 +269,13 @@ void MasterNode::send_host(uint32_t tick, uint64_t t_us) {
     joint_t_us_ = clock_.master_at_slave_us(slave_t64_us_);
     float rpy_U[3];
     own_angles_at(joint_t_us_, rpy_U);
-    joint_ = joint_angles(euler(rpy_U), euler(slave_.rpy_ekf));
+    joint_ = joint_angles(euler(rpy_U), euler(slave_.rpy_after));
   } else {
-    joint_ = joint_angles(euler(o.rpy_ekf), euler(slave_.rpy_ekf));
+    joint_ = joint_angles(euler(o.rpy_after), euler(slave_.rpy_after));
   }
   link::HostJointPayload h;
-  const fusion::Quat<float> q_WU = fusion::fromEuler(euler(o.rpy_ekf));
-  const fusion::Quat<float> q_WF = fusion::fromEuler(euler(slave_.rpy_ekf));
+  const fusion::Quat<float> q_WU = fusion::fromEuler(euler(o.rpy_after));
+  const fusion::Quat<float> q_WF = fusion::fromEuler(euler(slave_.rpy_after));
   const float qu[4] = {q_WU.w, q_WU.x, q_WU.y, q_WU.z};
   const float qf[4] = {q_WF.w, q_WF.x, q_WF.y, q_WF.z};
   for (int i = 0; i < 4; ++i) {
@@ -283,8 +283,8 @@ void MasterNode::send_host(uint32_t tick, uint64_t t_us) {
     h.q_WF[i] = qf[i];
   }
   for (int i = 0; i < 3; ++i) {
-    h.rpy_mahony_U[i] = o.rpy_mahony[i];
-    h.rpy_mahony_F[i] = slave_.rpy_mahony[i];
+    h.rpy_before_U[i] = o.rpy_before[i];
+    h.rpy_before_F[i] = slave_.rpy_before[i];
     h.joint_paper[i] = joint_.paper_rad[i];
     h.joint_relative[i] = joint_.relative_rad[i];
   }

@@ -99,10 +99,10 @@ ReplayError run_replay(ByteSource& in, ByteSink& out, ByteSink* instructions,
       uint8_t r[kOutputTickBytes];
       put_u32(r, o.tick);
       for (int i = 0; i < 3; ++i) {
-        put_f32(r + 4 + 4 * i, o.rpy_mahony[i]);
-        put_f32(r + 16 + 4 * i, o.rpy_ekf[i]);
+        put_f32(r + 4 + 4 * i, o.rpy_before[i]);
+        put_f32(r + 16 + 4 * i, o.rpy_after[i]);
       }
-      for (int i = 0; i < 4; ++i) put_f32(r + 28 + 4 * i, o.q_mahony_WS[i]);
+      for (int i = 0; i < 4; ++i) put_f32(r + 28 + 4 * i, o.q_before_WS[i]);
       out.write(r, sizeof r);
       if (instructions) {
         uint8_t c[4];

@@ -4,7 +4,7 @@
 //
 // Output stream, little-endian:
 //   header 8 bytes: "ATOU" | u16 version (1) | u8 imu status | u8 mag status
-//   per running tick, 44 bytes: u32 tick | f32 rpy_mahony[3] | f32 rpy_ekf[3] | f32 q_mahony[4]
+//   per running tick, 44 bytes: u32 tick | f32 rpy_before[3] | f32 rpy_after[3] | f32 q_before[4]
 //   trailer 12 bytes: "ATEN" | u32 ticks replayed | u32 replay error (ReplayError)
 // Instruction stream (target only): one u32 per running tick, the instructions of
 // NodeCore::update() (the Mahony-EKF update) as counted by the port's counter.

@@ -109,7 +109,7 @@ int compare(const std::string& a_path, const std::string& b_path) {
     const std::size_t rec = (i - fw::record::kOutputHeaderBytes) / fw::record::kOutputTickBytes;
     const std::size_t field =
         ((i - fw::record::kOutputHeaderBytes) % fw::record::kOutputTickBytes) / 4;
-    std::printf(" (tick record %zu, field %zu of tick,rpy_mahony[3],rpy_ekf[3],q[4])", rec, field);
+    std::printf(" (tick record %zu, field %zu of tick,rpy_before[3],rpy_after[3],q[4])", rec, field);
   }
   std::printf("\n");
   return 1;

@@ -107,7 +107,7 @@ struct SimulatedSystem::NodeRig {
   std::vector<int64_t> reset_at_ns;  // ascending
   std::size_t next_reset = 0;        // index of the next reset to come
   uint32_t boots = 0;                // boots after the first
-  std::vector<BootRecord> earlier;   // the boots before the present one
+  std::vector<BootSummary> earlier;   // the boots before the present one
   int64_t boot_start_ns = 0;         // true time the present boot began
   sim::NodeTruth held{};
   sim::NodeTruth chip_truth{};    // the truth the chips last ran to
@@ -366,9 +366,9 @@ const SerialLine& SimulatedSystem::tx_line(sim::Node n) const {
 uint32_t SimulatedSystem::resets(sim::Node n) const {
   return rig_[static_cast<int>(n)]->boots;
 }
-BootRecord SimulatedSystem::present_boot(int i) const {
+BootSummary SimulatedSystem::present_boot(int i) const {
   const NodeRig& r = *rig_[i];
-  BootRecord b;
+  BootSummary b;
   b.start_true_ns = r.boot_start_ns;
   b.health = r.core->health();
   b.mag = r.core->mag_counters();
@@ -380,8 +380,8 @@ BootRecord SimulatedSystem::present_boot(int i) const {
   }
   return b;
 }
-std::vector<BootRecord> SimulatedSystem::boots(sim::Node n) const {
-  std::vector<BootRecord> out = rig_[static_cast<int>(n)]->earlier;
+std::vector<BootSummary> SimulatedSystem::boots(sim::Node n) const {
+  std::vector<BootSummary> out = rig_[static_cast<int>(n)]->earlier;
   out.push_back(present_boot(static_cast<int>(n)));
   return out;
 }

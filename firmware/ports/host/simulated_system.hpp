@@ -62,7 +62,7 @@ struct ClockSkew {
 
 // What one boot of a node left: its health and counters (a reset re-creates the firmware, so the
 // port keeps those of the boots before).
-struct BootRecord {
+struct BootSummary {
   int64_t start_true_ns = 0;  // true time the boot began (its power-up)
   node::NodeHealth health;
   drivers::Ak8975Counters mag{};
@@ -109,7 +109,7 @@ class SimulatedSystem {
   // Resets of node n injected so far (boots after the first).
   uint32_t resets(sim::Node n) const;
   // Every boot of node n so far, the present one last.
-  std::vector<BootRecord> boots(sim::Node n) const;
+  std::vector<BootSummary> boots(sim::Node n) const;
 
   // The raw record of node n so far, completed with its end block (record_format.hpp).
   std::vector<uint8_t> record(sim::Node n) const;
@@ -122,7 +122,7 @@ class SimulatedSystem {
   void tick_node(int i);  // node i's next tick (its clock moves there)
   void reboot(int i);     // node i powers on again at its clock's present instant
   void make_role(int i);  // node i's program on its (new) core
-  BootRecord present_boot(int i) const;
+  BootSummary present_boot(int i) const;
   double next_tick_true_ns(int i) const;  // true time of node i's next tick
 
   SimulatedSystemParams params_;

@@ -270,7 +270,7 @@ TEST(Suite, GivenAShortSuiteWhenRunThenEveryArtefactIsWrittenAndConsistent) {
   EXPECT_DOUBLE_EQ(row[2]["mean"].get<double>(), 29.31);
   EXPECT_NEAR(row[5]["mean"].get<double>(), 30.0, 0.5);
   for (int s = 0; s < 2; ++s) {
-    const RunRecord* run = nullptr;
+    const SuiteRun* run = nullptr;
     for (const auto& x : r.runs)
       if (x.dir.find("gonio") != std::string::npos && x.seed_index == s) run = &x;
     ASSERT_NE(run, nullptr);

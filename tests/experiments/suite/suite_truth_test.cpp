@@ -69,7 +69,7 @@ SuiteOptions options(const fs::path& def, const fs::path& out) {
 }
 
 // A run's metrics without what names its directory or times it.
-std::string metrics_text(const RunRecord& r) {
+std::string metrics_text(const SuiteRun& r) {
   RunResult res = r.result;
   res.wall_s = 0.0;
   return res.to_json().dump();

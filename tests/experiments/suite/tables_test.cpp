@@ -46,8 +46,8 @@ TEST(PaperTables, GivenTheShippedSuiteThenEachGoniometerTitleNamesItsTables) {
 
 // Two rig moves per run whose after-estimates of the upper arm carry known offsets and
 // overshoots, different per seed.
-RunRecord rig_run(size_t experiment, size_t point, int seed_index) {
-  RunRecord r;
+SuiteRun rig_run(size_t experiment, size_t point, int seed_index) {
+  SuiteRun r;
   r.experiment = experiment;
   r.point = point;
   r.seed_index = seed_index;
@@ -69,7 +69,7 @@ TEST(RigTable, GivenKnownMovesThenOvershootAndOffsetCellsAreTheirMeansOverSeeds)
   // GIVEN the shipped rig experiment with two seeds per point
   const SuiteDefinition def = load_suite_definition(default_suite_path());
   const size_t ei = experiment_index(def, "rig");
-  std::vector<RunRecord> runs;
+  std::vector<SuiteRun> runs;
   for (size_t p = 0; p < def.experiments[ei].points.size(); ++p)
     for (int s = 0; s < 2; ++s) runs.push_back(rig_run(ei, p, s));
   // WHEN tabled

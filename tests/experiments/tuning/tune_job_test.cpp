@@ -83,7 +83,7 @@ TEST(TuneJob, GivenTwoShardsWhenMergedThenBestTraceAndScoresEqualTheUnshardedRun
   o.quiet = true;
   o.stream_dir = dir() + "/streams";
   o.out_dir = dir() + "/whole";
-  const TuneReport whole = run_tune(def, o);
+  const TuneResult whole = run_tune(def, o);
   for (int i = 0; i < 2; ++i) {
     TuneDefinition d = def;
     d.search.shard_index = i;
@@ -95,13 +95,13 @@ TEST(TuneJob, GivenTwoShardsWhenMergedThenBestTraceAndScoresEqualTheUnshardedRun
   TuneOptions mo = o;
   mo.out_dir = dir() + "/merged";
   mo.merge_dirs = {dir() + "/shard0", dir() + "/shard1"};
-  const TuneReport merged = run_tune(def, mo);
+  const TuneResult merged = run_tune(def, mo);
   EXPECT_EQ(merged.result.evaluated, whole.result.evaluated - 9);  // the 3 x 3 grid came merged
   for (const char* f : {"best.toml", "trace.csv", "scores.csv", "sensitivity.csv", "journal.tsv"})
     EXPECT_EQ(slurp(dir() + "/merged/" + f), slurp(dir() + "/whole/" + f)) << f;
 
   // A rerun replays the journal: nothing new is evaluated, the same best comes out.
-  const TuneReport again = run_tune(def, o);
+  const TuneResult again = run_tune(def, o);
   EXPECT_EQ(again.result.evaluated, 0);
   EXPECT_EQ(again.best_values, whole.best_values);
 
@@ -132,10 +132,10 @@ TEST(TuneJob, GivenOnlyEkfParamsTunedWhenRunWithTheMahonyCacheThenOutputsEqualTh
   o.stream_dir = dir() + "/streams";
   // WHEN tuned with the cache and without it
   o.out_dir = dir() + "/cached";
-  const TuneReport cached = run_tune(def, o);
+  const TuneResult cached = run_tune(def, o);
   o.out_dir = dir() + "/full";
   o.cache_mahony = false;
-  const TuneReport full = run_tune(def, o);
+  const TuneResult full = run_tune(def, o);
   // THEN every output file is byte-identical (each evaluation gave the same bits)
   EXPECT_GT(cached.result.evaluated, 9);
   EXPECT_EQ(cached.result.evaluated, full.result.evaluated);

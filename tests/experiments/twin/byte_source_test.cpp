@@ -209,7 +209,7 @@ TEST(UdpDelivery, GivenABurstWithFramesMissingAtItsStartMiddleAndEnd_WhenReceive
   feed.set_kernel_drops(source.kernel_drops());
   // THEN the sequence numbers show the 7 before the first and the 10 inside; of the 10 after the
   // last they show nothing, and the decoder's lost counter sees only the ones inside
-  const DeliveryReport d = feed.status().delivery;
+  const DeliveryCounts d = feed.status().delivery;
   EXPECT_EQ(d.received, 173u);
   EXPECT_EQ(d.first_seq, 7u);
   EXPECT_EQ(d.last_seq, 189u);
@@ -224,7 +224,7 @@ TEST(UdpDelivery, GivenABurstWithFramesMissingAtItsStartMiddleAndEnd_WhenReceive
   EXPECT_EQ(*d.kernel_drops, 0u);
   // WHEN the number of frames the device sent is known THEN the 10 after the last are counted too
   feed.set_expected_frames(200);
-  const DeliveryReport e = feed.status().delivery;
+  const DeliveryCounts e = feed.status().delivery;
   ASSERT_TRUE(e.missing_after_last.has_value());
   EXPECT_EQ(*e.missing_after_last, 10u);
   EXPECT_EQ(e.expected(), 200u);
@@ -248,7 +248,7 @@ TEST(UdpDelivery, GivenABurstThatOverflowsTheSocket_WhenRead_ThenTheKernelsDrops
   feed.set_expected_frames(kSent);
   // THEN the frames received and the kernel's drops add up to those sent; the sequence numbers
   // saw no hole (the drops were the burst's end), only the count of frames sent reveals them
-  const DeliveryReport d = feed.status().delivery;
+  const DeliveryCounts d = feed.status().delivery;
   ASSERT_TRUE(d.kernel_drops.has_value());
   EXPECT_GT(*d.kernel_drops, 0u);
   EXPECT_EQ(d.received + *d.kernel_drops, static_cast<uint64_t>(kSent));
@@ -265,7 +265,7 @@ TEST(DeliveryTally, GivenSequencesThatWrap_WhenTallied_ThenTheDeviceClockCountsT
   int64_t t_us = 300'000'000;  // 300 s after power-up: room for 150,000 frames before the first
   uint64_t n = 0;
   for (int k = 0; k < 12; ++k, t_us += 2000, ++n) t.add(static_cast<uint16_t>(65530 + k), t_us);
-  const DeliveryReport a = t.report();
+  const DeliveryCounts a = t.counts();
   EXPECT_EQ(a.received, 12u);
   EXPECT_EQ(a.last_seq, 65530u + 11u);
   EXPECT_EQ(a.missing_inside, 0u);
@@ -276,7 +276,7 @@ TEST(DeliveryTally, GivenSequencesThatWrap_WhenTallied_ThenTheDeviceClockCountsT
   // a repeat of that frame is not counted twice
   t.add(static_cast<uint16_t>((65530 + 11 + 70'000) % 65536), t_us - 2000 + gap_us);
   // THEN
-  const DeliveryReport b = t.report();
+  const DeliveryCounts b = t.counts();
   EXPECT_EQ(b.received, 13u);
   EXPECT_EQ(b.last_seq, 65530u + 11u + 70'000u);
   EXPECT_EQ(b.missing_inside, 69'999u);

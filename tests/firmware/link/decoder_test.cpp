@@ -10,7 +10,7 @@ namespace {
 
 std::vector<uint8_t> euler_frame(uint16_t seq) {
   SlaveEulerPayload p;
-  p.rpy_ekf[0] = static_cast<float>(seq);
+  p.rpy_after[0] = static_cast<float>(seq);
   uint8_t buf[kMaxFrameBytes];
   const std::size_t n = encode({FrameType::kSlaveEuler, seq, seq * 2000u}, p, buf);
   return {buf, buf + n};

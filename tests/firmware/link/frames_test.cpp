@@ -73,8 +73,8 @@ TEST(Frames, GivenASyncFrameWhenEncodedThenBytesFollowTheDocumentedLayout) {
 TEST(Frames, GivenEachFrameTypeWhenEncodedAndDecodedThenEveryFieldRoundTrips) {
   SlaveEulerPayload e;
   for (int i = 0; i < 3; ++i) {
-    e.rpy_ekf[i] = 0.1f * static_cast<float>(i + 1);
-    e.rpy_mahony[i] = -1.5f * static_cast<float>(i + 1);
+    e.rpy_after[i] = 0.1f * static_cast<float>(i + 1);
+    e.rpy_before[i] = -1.5f * static_cast<float>(i + 1);
   }
   e.flags = kFlagMagValid;
   e.status = 0x00812345;
@@ -85,7 +85,7 @@ TEST(Frames, GivenEachFrameTypeWhenEncodedAndDecodedThenEveryFieldRoundTrips) {
   for (float* f : {h.q_WU, h.q_WF}) {
     for (int i = 0; i < 4; ++i) f[i] = (v += 0.125f);
   }
-  for (float* f : {h.rpy_mahony_U, h.rpy_mahony_F, h.joint_paper, h.joint_relative}) {
+  for (float* f : {h.rpy_before_U, h.rpy_before_F, h.joint_paper, h.joint_relative}) {
     for (int i = 0; i < 3; ++i) f[i] = (v -= 0.375f);
   }
   h.slave_t_us = 123456789;
@@ -117,8 +117,8 @@ TEST(Frames, GivenEachFrameTypeWhenEncodedAndDecodedThenEveryFieldRoundTrips) {
   SlaveEulerPayload e2;
   parse(c.payloads[0].data(), e2);
   for (int i = 0; i < 3; ++i) {
-    EXPECT_TRUE(same_bits(e2.rpy_ekf[i], e.rpy_ekf[i]));
-    EXPECT_TRUE(same_bits(e2.rpy_mahony[i], e.rpy_mahony[i]));
+    EXPECT_TRUE(same_bits(e2.rpy_after[i], e.rpy_after[i]));
+    EXPECT_TRUE(same_bits(e2.rpy_before[i], e.rpy_before[i]));
   }
   EXPECT_EQ(e2.flags, kFlagMagValid);
   EXPECT_EQ(e2.status, 0x00812345u);
@@ -136,8 +136,8 @@ TEST(Frames, GivenEachFrameTypeWhenEncodedAndDecodedThenEveryFieldRoundTrips) {
     EXPECT_TRUE(same_bits(h2.q_WF[i], h.q_WF[i]));
   }
   for (int i = 0; i < 3; ++i) {
-    EXPECT_TRUE(same_bits(h2.rpy_mahony_U[i], h.rpy_mahony_U[i]));
-    EXPECT_TRUE(same_bits(h2.rpy_mahony_F[i], h.rpy_mahony_F[i]));
+    EXPECT_TRUE(same_bits(h2.rpy_before_U[i], h.rpy_before_U[i]));
+    EXPECT_TRUE(same_bits(h2.rpy_before_F[i], h.rpy_before_F[i]));
     EXPECT_TRUE(same_bits(h2.joint_paper[i], h.joint_paper[i]));
     EXPECT_TRUE(same_bits(h2.joint_relative[i], h.joint_relative[i]));
   }

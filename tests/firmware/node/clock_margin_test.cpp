@@ -36,7 +36,7 @@ Booted boot(double master_ppm, double slave_ppm) {
     b.awake[n] = !sys.imu_chip(node)->asleep();
     b.status[n] = sys.power_up_status(node);
     b.phase[n] = sys.core(node).phase();
-    for (int i = 0; i < 3; ++i) b.rpy[n][i] = sys.core(node).output().rpy_ekf[i];
+    for (int i = 0; i < 3; ++i) b.rpy[n][i] = sys.core(node).output().rpy_after[i];
   }
   b.master = sys.master().phase();
   return b;

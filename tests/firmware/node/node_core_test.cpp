@@ -87,7 +87,7 @@ class DirectFilter {
 
 // The node's current attitude estimate (the before quaternion) as Eigen.
 Eigen::Quaterniond estimate(const NodeOutput& o) {
-  return Eigen::Quaterniond(o.q_mahony_WS[0], o.q_mahony_WS[1], o.q_mahony_WS[2], o.q_mahony_WS[3]);
+  return Eigen::Quaterniond(o.q_before_WS[0], o.q_before_WS[1], o.q_before_WS[2], o.q_before_WS[3]);
 }
 
 // Angle between the estimated and true up-vector in S [rad].
@@ -141,10 +141,10 @@ RunCheck run_node(FusionAlgorithm algorithm, bool mag_fails, sim::Node n,
                      : algorithm == FusionAlgorithm::kMadgwick ? core.madgwick().quat_WS()
                                                                : core.vqf().quat_WS();
       NodeOutput start;
-      start.q_mahony_WS[0] = q.w;
-      start.q_mahony_WS[1] = q.x;
-      start.q_mahony_WS[2] = q.y;
-      start.q_mahony_WS[3] = q.z;
+      start.q_before_WS[0] = q.w;
+      start.q_before_WS[1] = q.x;
+      start.q_before_WS[2] = q.y;
+      start.q_before_WS[3] = q.z;
       r.start_tilt_rad = tilt_error_rad(start, q_true);
       continue;
     }
@@ -153,12 +153,12 @@ RunCheck run_node(FusionAlgorithm algorithm, bool mag_fails, sim::Node n,
     EXPECT_EQ(o.algorithm, algorithm);
     const Expected e = direct->update(core.last_sample());
     ++r.updates;
-    const bool same = o.rpy_mahony[0] == e.before.roll_rad &&
-                      o.rpy_mahony[1] == e.before.pitch_rad &&
-                      o.rpy_mahony[2] == e.before.yaw_rad && o.rpy_ekf[0] == e.after.roll_rad &&
-                      o.rpy_ekf[1] == e.after.pitch_rad && o.rpy_ekf[2] == e.after.yaw_rad &&
-                      o.q_mahony_WS[0] == e.q_WS.w && o.q_mahony_WS[1] == e.q_WS.x &&
-                      o.q_mahony_WS[2] == e.q_WS.y && o.q_mahony_WS[3] == e.q_WS.z;
+    const bool same = o.rpy_before[0] == e.before.roll_rad &&
+                      o.rpy_before[1] == e.before.pitch_rad &&
+                      o.rpy_before[2] == e.before.yaw_rad && o.rpy_after[0] == e.after.roll_rad &&
+                      o.rpy_after[1] == e.after.pitch_rad && o.rpy_after[2] == e.after.yaw_rad &&
+                      o.q_before_WS[0] == e.q_WS.w && o.q_before_WS[1] == e.q_WS.x &&
+                      o.q_before_WS[2] == e.q_WS.y && o.q_before_WS[3] == e.q_WS.z;
     if (!same) ++r.mismatches;
     if (o.mag_used) ++r.mag_used;
     r.worst_tilt_rad = std::max(r.worst_tilt_rad, tilt_error_rad(o, q_true));

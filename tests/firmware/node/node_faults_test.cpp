@@ -35,7 +35,7 @@ TEST(NodeHealth, GivenAnEventAndAConditionWhenRaisedThenTheWordKeepsEachForItsHo
   EXPECT_EQ(h.latched(), both);
   // AND a second event 2000 ticks later starts a new episode, the first occurrence kept
   h.raise(HealthBit::kImuBusError, 2010, HealthAction::kRetry);
-  const HealthRecord& r = h.record(HealthBit::kImuBusError);
+  const BitHistory& r = h.record(HealthBit::kImuBusError);
   EXPECT_EQ(r.first_tick, 10u);
   EXPECT_EQ(r.since_tick, 2010u);
   EXPECT_EQ(r.last_tick, 2010u);
@@ -101,8 +101,8 @@ TEST(NodeFaults, GivenAnImuThatAppearsLaterWhenRetriedThenTheNodeCalibratesAndRu
   EXPECT_EQ(r.counters().imu_reinit_ok, 1u);
   EXPECT_FALSE(has(r.word(), HealthBit::kImuAbsent));
   EXPECT_FALSE(has(r.word(), HealthBit::kNoAttitude));
-  EXPECT_LT(std::fabs(r.core.output().rpy_ekf[0]), 0.5 * kDeg);
-  EXPECT_LT(std::fabs(r.core.output().rpy_ekf[1]), 0.5 * kDeg);
+  EXPECT_LT(std::fabs(r.core.output().rpy_after[0]), 0.5 * kDeg);
+  EXPECT_LT(std::fabs(r.core.output().rpy_after[1]), 0.5 * kDeg);
 }
 
 TEST(NodeFaults, GivenOneFailedBurstWhenReadThenItIsRetriedInTheTickAndCounted) {
@@ -124,11 +124,11 @@ TEST(NodeFaults, GivenOneFailedBurstWhenReadThenItIsRetriedInTheTickAndCounted) 
 
 TEST(NodeFaults, GivenThreeFailedBurstsInATickWhenReadThenTheTickHoldsTheEstimate) {
   RunningRig r;
-  const float roll = r.core.output().rpy_ekf[0];
+  const float roll = r.core.output().rpy_after[0];
   r.imu.fail_bursts = 3;  // the read and both retries
   r.step();
   EXPECT_FALSE(r.core.output().updated);
-  EXPECT_EQ(r.core.output().rpy_ekf[0], roll);
+  EXPECT_EQ(r.core.output().rpy_after[0], roll);
   EXPECT_EQ(r.counters().imu_bus_errors, 3u);
   EXPECT_EQ(r.counters().imu_retries, 2u);
   EXPECT_TRUE(has(r.word(), HealthBit::kHolding));
@@ -149,7 +149,7 @@ TEST(NodeFaults, GivenAnImuThatStopsAnsweringWhenRunThenItHoldsReinitialisesAndC
   EXPECT_TRUE(has(r.word(), HealthBit::kImuLost));
   EXPECT_TRUE(has(r.word(), HealthBit::kHolding));
   EXPECT_TRUE(r.core.output().valid);
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(r.core.output().rpy_ekf[i], before.rpy_ekf[i]);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(r.core.output().rpy_after[i], before.rpy_after[i]);
   EXPECT_GE(r.counters().imu_reinit_attempts, 2u);
   EXPECT_EQ(r.counters().held_ticks, 1000u);
   // WHEN it answers again
@@ -180,7 +180,7 @@ TEST(NodeFaults, GivenALongHoldWhileTheBodyTiltedWhenTheImuAnswersThenTheFilterR
   // roll is 30 deg at once (converging from 0 at the Mahony gain would take seconds)
   EXPECT_EQ(r.counters().filter_reseeds, 1u);
   EXPECT_EQ(r.action(HealthBit::kHolding), HealthAction::kResetFilter);
-  EXPECT_NEAR(r.core.output().rpy_mahony[0], roll, 0.5 * kDeg);
+  EXPECT_NEAR(r.core.output().rpy_before[0], roll, 0.5 * kDeg);
   EXPECT_TRUE(r.core.output().valid);
 }
 
@@ -245,8 +245,8 @@ TEST(NodeFaults, GivenASaturatedAccelerometerWhenRunThenItDoesNotPullTheEstimate
   EXPECT_TRUE(has(r.word(), HealthBit::kAccSaturated));
   EXPECT_TRUE(has(r.word(), HealthBit::kAccGated));
   EXPECT_EQ(r.counters().acc_saturated_samples, 3000u);
-  EXPECT_LT(std::fabs(r.core.output().rpy_ekf[0]), 0.2 * kDeg);
-  EXPECT_LT(std::fabs(r.core.output().rpy_ekf[1]), 0.2 * kDeg);
+  EXPECT_LT(std::fabs(r.core.output().rpy_after[0]), 0.2 * kDeg);
+  EXPECT_LT(std::fabs(r.core.output().rpy_after[1]), 0.2 * kDeg);
   EXPECT_TRUE(r.core.output().valid);
 }
 
@@ -257,14 +257,14 @@ TEST(NodeFaults, GivenZeroGWhenRunThenTheAccelerometerIsGatedAndTheEstimateKept)
   EXPECT_TRUE(has(r.word(), HealthBit::kAccGated));
   EXPECT_FALSE(has(r.word(), HealthBit::kAccSaturated));
   EXPECT_TRUE(r.core.output().updated);
-  EXPECT_LT(std::fabs(r.core.output().rpy_ekf[0]), 0.2 * kDeg);
-  EXPECT_LT(std::fabs(r.core.output().rpy_ekf[1]), 0.2 * kDeg);
+  EXPECT_LT(std::fabs(r.core.output().rpy_after[0]), 0.2 * kDeg);
+  EXPECT_LT(std::fabs(r.core.output().rpy_after[1]), 0.2 * kDeg);
 }
 
 TEST(NodeFaults, GivenASaturatedGyroWhenRunThenItIsFlaggedCountedAndTheEstimateHeld) {
   RunningRig r;
   r.step();
-  const float yaw_before = r.core.output().rpy_ekf[2];
+  const float yaw_before = r.core.output().rpy_after[2];
   r.imu.raw[6] = INT16_MIN;  // -2000 dps about z: integrated, 2 deg in one tick
   r.noisy = false;
   r.step();
@@ -273,7 +273,7 @@ TEST(NodeFaults, GivenASaturatedGyroWhenRunThenItIsFlaggedCountedAndTheEstimateH
   EXPECT_EQ(r.counters().gyro_saturated_samples, 1u);
   EXPECT_EQ(r.action(HealthBit::kGyroSaturated), HealthAction::kHold);
   EXPECT_FALSE(r.core.output().updated);
-  EXPECT_EQ(r.core.output().rpy_ekf[2], yaw_before);
+  EXPECT_EQ(r.core.output().rpy_after[2], yaw_before);
 }
 
 TEST(NodeFaults, GivenNoMagnetometerWhenRunThenSixAxisIsFlagged) {
@@ -439,11 +439,11 @@ TEST(NodeFaults,
     r.step();
     const NodeOutput& o = r.core.output();
     for (int i = 0; i < 3; ++i) {
-      ASSERT_TRUE(std::isfinite(o.rpy_ekf[i])) << "tick " << k;
-      ASSERT_TRUE(std::isfinite(o.rpy_mahony[i])) << "tick " << k;
+      ASSERT_TRUE(std::isfinite(o.rpy_after[i])) << "tick " << k;
+      ASSERT_TRUE(std::isfinite(o.rpy_before[i])) << "tick " << k;
       ASSERT_TRUE(std::isfinite(r.core.last_sample().f_S[i]));
     }
-    for (int i = 0; i < 4; ++i) ASSERT_TRUE(std::isfinite(o.q_mahony_WS[i])) << "tick " << k;
+    for (int i = 0; i < 4; ++i) ASSERT_TRUE(std::isfinite(o.q_before_WS[i])) << "tick " << k;
     const uint32_t w = r.word();
     // The word against the node's state.
     ASSERT_EQ((w & ~r.core.health().latched()), 0u);

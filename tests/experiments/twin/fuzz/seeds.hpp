@@ -24,7 +24,7 @@ inline link::HostJointPayload host_payload() {
   link::HostJointPayload p;
   p.q_WF[0] = 0.6f;
   p.q_WF[2] = 0.8f;
-  p.rpy_mahony_F[1] = 1.75f;
+  p.rpy_before_F[1] = 1.75f;
   p.joint_paper[1] = 1.75f;
   p.joint_relative[1] = 1.75f;
   p.flags = link::kFlagMagValid | link::kFlagSlaveFresh;
@@ -43,8 +43,8 @@ inline Bytes host(uint16_t seq, uint32_t t_us, link::HostJointPayload p = host_p
 }
 inline Bytes euler(uint16_t seq, uint32_t t_us) {
   link::SlaveEulerPayload p;
-  p.rpy_ekf[0] = 0.25f;
-  p.rpy_mahony[2] = -0.5f;
+  p.rpy_after[0] = 0.25f;
+  p.rpy_before[2] = -0.5f;
   return frame(link::FrameType::kSlaveEuler, seq, t_us, p);
 }
 inline Bytes sync(uint32_t count, uint32_t t_us) {
@@ -120,7 +120,7 @@ inline Bytes hostile_stream() {
   p.q_WU[0] = std::numeric_limits<float>::quiet_NaN();
   add(s, zero_crc(host(0, 2000u, p)));
   p = host_payload();
-  p.rpy_mahony_U[2] = -std::numeric_limits<float>::infinity();
+  p.rpy_before_U[2] = -std::numeric_limits<float>::infinity();
   add(s, zero_crc(host(1, 4000u, p)));
   p = host_payload();
   p.q_WF[0] = 1.06f;  // norm just beyond the 0.05 tolerance

@@ -141,7 +141,7 @@ TEST(SimulatedSystem, GivenAForearmSwingWhenRunThenTheMahonyEkfTracksTheTruth) {
     sys.step(s);
     const auto& o = sys.core(sim::Node::kForearm).output();
     if (k > 2000 && o.updated) {
-      worst = std::max(worst, std::abs(o.rpy_ekf[1] - s.node[1].rpy[1]));
+      worst = std::max(worst, std::abs(o.rpy_after[1] - s.node[1].rpy[1]));
     }
   }
   EXPECT_LT(worst, 4 * kDeg);
@@ -153,10 +153,10 @@ void append_output(std::vector<uint8_t>& out, const node::NodeOutput& o) {
   record::put_u32(r, o.tick);
   auto f = [&](int at, float v) { std::memcpy(r + at, &v, 4); };
   for (int i = 0; i < 3; ++i) {
-    f(4 + 4 * i, o.rpy_mahony[i]);
-    f(16 + 4 * i, o.rpy_ekf[i]);
+    f(4 + 4 * i, o.rpy_before[i]);
+    f(16 + 4 * i, o.rpy_after[i]);
   }
-  for (int i = 0; i < 4; ++i) f(28 + 4 * i, o.q_mahony_WS[i]);
+  for (int i = 0; i < 4; ++i) f(28 + 4 * i, o.q_before_WS[i]);
   out.insert(out.end(), r, r + sizeof r);
 }
 

@@ -16,7 +16,7 @@
 
 namespace armtwin::experiments {
 
-struct NodeFaultReport {
+struct NodeFaultSummary {
   // Status bits raised since power-up (over every boot), by name, and those of the status word
   // at the end; per bit: times raised, the first occurrence [s of true time, from the boot's
   // start plus its ticks], the last action.
@@ -41,8 +41,8 @@ struct NodeFaultReport {
   std::vector<std::pair<std::string, uint64_t>> link;
 };
 
-struct FaultReport {
-  std::array<NodeFaultReport, 2> node;  // sim::Node
+struct FaultSummary {
+  std::array<NodeFaultSummary, 2> node;  // sim::Node
   // The master's decoder of the slave's frames, and the host's decoder (link::DecoderCounters).
   std::vector<std::pair<std::string, uint64_t>> slave_link, host_link;
   // Why the run failed: a node that never gave an attitude, a host that got no frames.
@@ -57,7 +57,7 @@ struct FaultReport {
 };
 
 // At the end of a run. `attitude_samples`: per node, the ticks the runner scored its estimate on.
-FaultReport collect_fault_report(const firmware::host::SimulatedSystem& system,
+FaultSummary collect_fault_summary(const firmware::host::SimulatedSystem& system,
                                  const firmware::host::SimulatedSystemParams& params,
                                  const std::array<int64_t, 2>& attitude_samples);
 

@@ -1,4 +1,4 @@
-#include "experiments/runner/faults_report.hpp"
+#include "experiments/runner/faults_summary.hpp"
 
 #include "firmware/node/health.hpp"
 #include "sim/bus/faults.hpp"
@@ -44,7 +44,7 @@ constexpr HealthField kHealthFields[] = {
     {"slave_resets", &fn::HealthCounters::slave_resets},
     {"nonfinite_trips", &fn::HealthCounters::nonfinite_trips},
 };
-// Every counter but `boots` (reported from the boot records): a counter added to HealthCounters
+// Every counter but `boots` (counted from the boot summaries): a counter added to HealthCounters
 // without its line here fails the build.
 static_assert(sizeof(fn::HealthCounters) == (std::size(kHealthFields) + 1) * sizeof(uint32_t),
               "kHealthFields must list every HealthCounters field but boots");
@@ -83,21 +83,21 @@ std::string nonzero(const Counters& c, const std::vector<std::string>& skip = {}
   return s;
 }
 
-NodeFaultReport node_report(const firmware::host::SimulatedSystem& sys,
+NodeFaultSummary node_summary(const firmware::host::SimulatedSystem& sys,
                             const firmware::host::NodeSetup& setup, int n) {
   const auto node = static_cast<sim::Node>(n);
-  const std::vector<firmware::host::BootRecord> boots = sys.boots(node);
+  const std::vector<firmware::host::BootSummary> boots = sys.boots(node);
   const double tick_s = setup.firmware.tick_us * 1e-6;
-  NodeFaultReport r;
+  NodeFaultSummary r;
   r.boots = static_cast<uint32_t>(boots.size());
   r.power_up_status = firmware::drivers::to_string(sys.power_up_status(node));
 
   for (int b = 0; b < fn::kHealthBitCount; ++b) {
-    NodeFaultReport::Bit bit;
+    NodeFaultSummary::Bit bit;
     bit.name = fn::health_bit_name(b);
     bool seen = false;
     for (const auto& boot : boots) {
-      const fn::HealthRecord& rec = boot.health.record(static_cast<fn::HealthBit>(b));
+      const fn::BitHistory& rec = boot.health.record(static_cast<fn::HealthBit>(b));
       if (!rec.seen) continue;
       if (!seen) bit.first_s = boot.start_true_ns * 1e-9 + rec.first_tick * tick_s;
       seen = true;
@@ -155,12 +155,12 @@ NodeFaultReport node_report(const firmware::host::SimulatedSystem& sys,
 
 }  // namespace
 
-FaultReport collect_fault_report(const firmware::host::SimulatedSystem& system,
+FaultSummary collect_fault_summary(const firmware::host::SimulatedSystem& system,
                                  const firmware::host::SimulatedSystemParams& params,
                                  const std::array<int64_t, 2>& attitude_samples) {
-  FaultReport rep;
+  FaultSummary rep;
   for (int n = 0; n < 2; ++n) {
-    rep.node[n] = node_report(system, params.node[n], n);
+    rep.node[n] = node_summary(system, params.node[n], n);
     rep.node[n].attitude_samples = attitude_samples[n];
   }
   for (const auto& boot : system.boots(sim::Node::kUpperArm))
@@ -168,7 +168,7 @@ FaultReport collect_fault_report(const firmware::host::SimulatedSystem& system,
   rep.host_link = decoder_counters(system.host_link());
 
   for (int n = 0; n < 2; ++n) {
-    const NodeFaultReport& r = rep.node[n];
+    const NodeFaultSummary& r = rep.node[n];
     if (r.attitude_samples > 0) continue;
     std::string why = std::string("the ") + kNodeWords[n] +
                       " node never produced an attitude (IMU " + r.power_up_status;
@@ -182,9 +182,9 @@ FaultReport collect_fault_report(const firmware::host::SimulatedSystem& system,
   return rep;
 }
 
-void FaultReport::add_to(nlohmann::json& j) const {
+void FaultSummary::add_to(nlohmann::json& j) const {
   for (int n = 0; n < 2; ++n) {
-    const NodeFaultReport& r = node[n];
+    const NodeFaultSummary& r = node[n];
     auto& o = j["nodes"][kNodeNames[n]];
     nlohmann::json h;
     h["boots"] = r.boots;
@@ -207,10 +207,10 @@ void FaultReport::add_to(nlohmann::json& j) const {
   j["failures"] = failures;
 }
 
-std::vector<std::string> FaultReport::summary() const {
+std::vector<std::string> FaultSummary::summary() const {
   std::vector<std::string> out;
   for (int n = 0; n < 2; ++n) {
-    const NodeFaultReport& r = node[n];
+    const NodeFaultSummary& r = node[n];
     const std::string who = std::string(kNodeNames[n]) + ": ";
     if (const std::string s = nonzero(r.injected); !s.empty()) out.push_back(who + "injected " + s);
     // no_attitude is left out: a node that never gave an attitude is a failure of its own.

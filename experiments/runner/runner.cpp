@@ -4,7 +4,7 @@
 #include "sim/truth/truth_generator.hpp"
 #include "sim/truth/truth_io.hpp"
 #include "sim/world/disturbances.hpp"
-#include "sim/world/wear.hpp"
+#include "sim/world/sensed_world.hpp"
 
 #include "fusion/quaternion.hpp"
 
@@ -288,21 +288,14 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
 
   // The chips see the worn node's truth plus the scenario's disturbances; the estimate is scored
   // against the bone's undisturbed truth `s`, from the time the nodes are worn.
-  std::optional<sim::world::WearModel> wear;
-  if (sc.wear) {
-    wear.emplace(*sc.wear, sc.seed);
+  sim::world::SensedWorld world(sc.wear, sc.disturbances, sc.seed);
+  if (const sim::world::WearModel* wear = world.wear()) {
     r.worn = true;
     for (int n = 0; n < 2; ++n)
       for (int a = 0; a < 3; ++a) r.misalignment_rpy_rad[n][a] = wear->misalignment_rpy_rad(n)[a];
   }
-  std::optional<sim::world::DisturbanceModel> world;
-  if (sc.disturbances.any()) world.emplace(sc.disturbances, sc.seed);
-  const bool see_other = wear || world;
-  sim::TruthSample seen;
-  const double worn_from_s = wear ? wear->params().worn_from_s() : 0.0;
-  int64_t don_ns = wear && wear->params().calibration == sim::world::CalibrationPose::kTable
-                             ? static_cast<int64_t>(std::llround(wear->params().table_time_s * 1e9))
-                             : -1;
+  const double worn_from_s = world.worn_from_s();
+  int64_t don_ns = world.don_ns();
 
   const int64_t total = gen.total_samples();
   sim::TruthSample s;
@@ -313,19 +306,13 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   while (gen.next(s)) {
     if (nonfinite_truth_s < 0 && !truth_is_finite(s))
       nonfinite_truth_s = static_cast<double>(s.t_ns) * 1e-9;
-    if (see_other) {
-      seen = s;
-      for (int n = 0; n < sim::kNodeCount; ++n) {
-        if (wear) wear->apply(n, s.t_ns, seen.node[static_cast<size_t>(n)]);
-        if (world) world->apply(n, s.t_ns, seen.node[static_cast<size_t>(n)]);
-      }
-    }
+    const sim::TruthSample& seen = world.sensed(s);
     // Donning moves the nodes: their calibration must be over by then.
     if (don_ns >= 0 && s.t_ns >= don_ns) {
       throw_if_calibrating_at_donning(sc, system, s.t_ns);
       don_ns = -1;
     }
-    system.step(see_other ? seen : s);
+    system.step(seen);
     // The runner scores the nodes' own outputs; the host frames count only through the link's
     // counters, so they are dropped as they arrive (memory stays flat in the run's length).
     system.take_host_frames();
@@ -353,10 +340,10 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
         continue;
       }
       ++attitude_samples[n];
-      const Eigen::Quaterniond q_est[2] = {Eigen::Quaterniond(o.q_mahony_WS[0], o.q_mahony_WS[1],
-                                                              o.q_mahony_WS[2], o.q_mahony_WS[3]),
-                                           from_rpy(o.rpy_ekf)};
-      const float* rpy[2] = {o.rpy_mahony, o.rpy_ekf};
+      const Eigen::Quaterniond q_est[2] = {Eigen::Quaterniond(o.q_before_WS[0], o.q_before_WS[1],
+                                                              o.q_before_WS[2], o.q_before_WS[3]),
+                                           from_rpy(o.rpy_after)};
+      const float* rpy[2] = {o.rpy_before, o.rpy_after};
       q_out[0][n] = q_est[0];
       q_out[1][n] = q_est[1];
       if (in_window) r.truth_pitch[n].add(truth.rpy[1]);
@@ -431,7 +418,7 @@ RunResult run_scenario(const Scenario& sc, const RunConfig& rc, const RunOutputs
   for (int n = 0; n < 2; ++n)
     r.clock_ppm[n] = system.clock(static_cast<sim::Node>(n)).initial_error_ppm();
   r.sync_every_ticks = rc.system.slave.sync_every_ticks;
-  r.faults = collect_fault_report(system, rc.system, attitude_samples);
+  r.faults = collect_fault_summary(system, rc.system, attitude_samples);
   // Errors against a non-finite truth, or over no sample, would read as a perfect score.
   if (nonfinite_truth_s >= 0)
     r.faults.failures.push_back("the simulated truth became non-finite at t = " +

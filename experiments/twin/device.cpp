@@ -4,6 +4,7 @@
 #include "sim/io/text_io.hpp"
 #include "sim/truth/truth_generator.hpp"
 #include "sim/truth/truth_io.hpp"
+#include "sim/world/sensed_world.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -159,6 +160,9 @@ DeviceResult run_device(const Scenario& sc, const RunConfig& rc, FrameSink& sink
                         const DeviceOptions& opt, const std::atomic<bool>* stop) {
   namespace link = firmware::link;
   sim::TruthGenerator gen(sc.truth);
+  // The chips see the worn node and the world's disturbances, as in `armtwin run`; truth.csv
+  // holds the bone's truth, which the run scores against.
+  sim::world::SensedWorld world(sc.wear, sc.disturbances, sc.seed);
   firmware::host::SimulatedSystem system(rc.system);
   std::optional<sim::TruthCsvWriter> truth_csv;
   if (!opt.out_dir.empty()) {
@@ -172,12 +176,13 @@ DeviceResult run_device(const Scenario& sc, const RunConfig& rc, FrameSink& sink
   int64_t k = 0;
   while (gen.next(s)) {
     if (stop && *stop) break;
-    system.step(s);
+    system.step(world.sensed(s));
     if (truth_csv && k % std::max(opt.truth_every, 1) == 0) truth_csv->write(s);
     ++k;
     for (const auto& f : system.take_host_frames()) {
       ++r.frames;
       if (opt.keep_frames) r.frames_made.push_back(f);
+      if (opt.on_frame) opt.on_frame(f, s);
       if (opt.drop_every > 0 && r.frames % opt.drop_every == 0) {
         ++r.dropped;
         r.dropped_seq.push_back(f.header.seq);

@@ -8,6 +8,7 @@
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/twin/byte_source.hpp"
 #include "firmware/ports/host/simulated_system.hpp"
+#include "sim/truth/truth_sample.hpp"
 
 #include <atomic>
 #include <cstdint>
@@ -41,6 +42,9 @@ struct DeviceOptions {
   std::string out_dir;         // truth.csv, scenario.toml and device.json; empty: none
   int truth_every = 1;         // truth.csv keeps every n-th 1 kHz sample
   bool keep_frames = false;    // DeviceResult::frames holds every frame the firmware made
+  // Called for every frame the firmware made (dropped and corrupted ones too, as made), with the
+  // truth sample of the step that made it: a live view of the device shows both.
+  std::function<void(const firmware::host::HostFrame&, const sim::TruthSample&)> on_frame;
 };
 
 struct DeviceResult {

@@ -40,6 +40,20 @@ add_test(NAME Cli.GivenADeviceCaptureWhenTheTwinReplaysItThenTheRecordingScoresA
 set_tests_properties(Cli.GivenADeviceCaptureWhenTheTwinReplaysItThenTheRecordingScoresAndRenders PROPERTIES
                      LABELS "experiments;cli;twin" TIMEOUT 300)
 
+# A worn scenario (calibrated lying on a table, then donned, with level calibration) through the
+# simulated device: its chips see the worn nodes as `armtwin run`'s do, so the twin's scores of
+# the device's frames against the device's truth equal the run's within 0.05 deg (over the worn
+# window; the frames are 1 in 2 ticks). A device that ignored [wear] scored 45 deg here.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/twin_worn.toml
+     "[scenario]\nname = \"twin_worn\"\nseed = 8\n[truth]\nscene = \"arm\"\n[motion]\nkind = \"random\"\nduration = \"8 s\"\nbandwidth = \"0.8 Hz\"\nmax_rate = \"90 deg/s\"\nlead_in = \"2.5 s\"\n[wear]\nmisalignment_std = \"2 deg\"\ncalibration = \"table\"\ntable_time = \"1.2 s\"\ndon_time = \"1 s\"\n[fusion]\nlevel_calibration = true\n[scoring]\nwindow = [\"2.5 s\", \"8 s\"]\n")
+set(twin_worn_out ${CMAKE_CURRENT_BINARY_DIR}/twin_worn_out)
+add_test(NAME Cli.GivenAWornScenarioWhenTheDeviceIsMirroredThenTheTwinScoresAsTheRun
+         COMMAND sh -c "set -e; rm -rf \"$2\"; mkdir -p \"$2\"; \"$0\" device \"$1\" --file \"$2/capture.bin\" --speed 0 -q -o \"$2/dev\"; \"$0\" twin --replay \"$2/capture.bin\" --speed 0 --no-http -q -o \"$2/rec\"; \"$0\" twin-score \"$2/rec\" --truth \"$2/dev/truth.csv\" --window 2.5 8 -q --json \"$2/twin.json\"; \"$0\" run \"$1\" -q -o \"$2/run\"; /usr/bin/python3 -c 'import json,sys; t=json.load(open(sys.argv[1]))[\"nodes\"]; r=json.load(open(sys.argv[2]))[\"nodes\"]; d=[abs(t[n][\"after\"][\"total\"][\"rms_deg\"] - r[n][\"after\"][\"total\"][\"rms_deg\"]) for n in (\"upper_arm\", \"forearm\")]; print(\"twin vs run, after, total rms [deg]:\", [(t[n][\"after\"][\"total\"][\"rms_deg\"], r[n][\"after\"][\"total\"][\"rms_deg\"]) for n in (\"upper_arm\", \"forearm\")]); sys.exit(max(d) > 0.05)' \"$2/twin.json\" \"$2/run/metrics.json\""
+                 $<TARGET_FILE:armtwin> ${CMAKE_CURRENT_BINARY_DIR}/twin_worn.toml ${twin_worn_out}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Cli.GivenAWornScenarioWhenTheDeviceIsMirroredThenTheTwinScoresAsTheRun PROPERTIES
+                     LABELS "experiments;cli;twin" TIMEOUT 300)
+
 # Bad input: a port out of range, and a replay file that is neither a raw log nor readable.
 add_test(NAME Cli.GivenAPortOutOfRangeWhenTheTwinStartsThenItExitsNonZeroNamingIt
          COMMAND sh -c "out=$(\"$0\" twin --udp 99999 --no-http -o \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -ne 0 && echo \"$out\" | grep -q 'endpoint \"99999\": port must be 0..65535'"
@@ -115,8 +129,8 @@ set_tests_properties(Cli.GivenLogWithANegativeToleranceInItsFusionFileThenExit2N
                      LABELS "experiments;cli")
 
 # Tables of bad inputs, each run through the real executable (bad_input.hpp): scenario files and
-# `check`/`run`; logs, gates and options; URDFs.
-foreach(t bad_input_scenario_test bad_input_logs_test bad_input_urdf_test)
+# `check`/`run`; logs, gates and options; URDFs; usage errors of the command line.
+foreach(t bad_input_scenario_test bad_input_logs_test bad_input_urdf_test bad_input_usage_test)
   armtwin_add_test(NAME ${t} SOURCES ${t}.cpp LABELS experiments cli)
   add_dependencies(${t} armtwin)
   target_compile_definitions(${t} PRIVATE
@@ -124,3 +138,19 @@ foreach(t bad_input_scenario_test bad_input_logs_test bad_input_urdf_test)
     ARMTWIN_BAD_INPUT_DATA="${CMAKE_BINARY_DIR}/data/broad"
     ARMTWIN_BAD_INPUT_MODELS="${PROJECT_SOURCE_DIR}/models")
 endforeach()
+
+# `armtwin --version`: the project's version and the git revision the build was made from
+# (`git describe --always --dirty`, "unknown" without git), exit 0. The revision is the one of the
+# last build, so it is checked to name a commit of the repository, not to equal today's HEAD.
+add_test(NAME Cli.GivenVersionFlagWhenRunThenProjectVersionAndGitRevisionAndExit0
+         COMMAND sh -c "out=$(\"$0\" --version); rc=$?; echo \"$out\"; test $rc -eq 0 || exit 1; rev=$(echo \"$out\" | sed -n \"s/^armtwin $1 (git \\(.*\\))$/\\1/p\"); test -n \"$rev\" || exit 1; if git -C \"$2\" rev-parse HEAD >/dev/null 2>&1; then git -C \"$2\" rev-parse -q --verify \"\${rev%-dirty}^{commit}\" >/dev/null; else test \"$rev\" = unknown; fi"
+                 $<TARGET_FILE:armtwin> ${PROJECT_VERSION} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Cli.GivenVersionFlagWhenRunThenProjectVersionAndGitRevisionAndExit0 PROPERTIES
+                     LABELS "experiments;cli")
+
+# A usage error goes to stderr alone (stdout stays empty, for scripts) and exits 2.
+add_test(NAME Cli.GivenAnUnknownOptionWhenParsedThenTheMessageIsOnStderrAndExit2
+         COMMAND sh -c "err=$(\"$0\" check --bogus x 2>&1 >/dev/null); out=$(\"$0\" check --bogus x 2>/dev/null); \"$0\" check --bogus x >/dev/null 2>&1; rc=$?; echo \"$err\"; test $rc -eq 2 && test -z \"$out\" && echo \"$err\" | grep -q -- '--bogus'"
+                 $<TARGET_FILE:armtwin>)
+set_tests_properties(Cli.GivenAnUnknownOptionWhenParsedThenTheMessageIsOnStderrAndExit2 PROPERTIES
+                     LABELS "experiments;cli")

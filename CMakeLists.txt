@@ -31,23 +31,32 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(yaml-cpp REQUIRED)  # Kalibr imu.yaml (sim/sensors/kalibr_yaml)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 set(ARMTWIN_MODELS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models)
 
-# Every part includes headers by their path from the repository root: #include "sim/truth/...".
+# Every part includes headers by their path from the repository root: #include "sim/truth/...";
+# installed, from <prefix>/include/armtwin. Only the build knows its source tree (the tests' and
+# benchmarks' files); installed code finds its data with sim::io::data_path (sim/io/data_dir.hpp).
+include(GNUInstallDirs)
 add_library(armtwin_root INTERFACE)
 add_library(armtwin::root ALIAS armtwin_root)
-target_include_directories(armtwin_root INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(armtwin_root INTERFACE ARMTWIN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_include_directories(armtwin_root INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/armtwin>)
+target_compile_definitions(armtwin_root INTERFACE
+                           $<BUILD_INTERFACE:ARMTWIN_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}">)
 
 add_subdirectory(models)
 add_subdirectory(fusion)
 add_subdirectory(sim)
 add_subdirectory(firmware)
 add_subdirectory(experiments)
+
+# install(), the CMake package and CPack's .deb (cmake/armtwin_install.cmake).
+include(armtwin_install)
 
 if(ARMTWIN_BUILD_TESTS)
   enable_testing()

@@ -55,7 +55,8 @@ function(armtwin_add_fuzzer)
     file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/bin)
     add_custom_command(OUTPUT ${fuzzer}
       COMMAND ${ARMTWIN_FUZZ_CXX} ${ARMTWIN_FUZZ_FLAGS} -I${PROJECT_SOURCE_DIR}
-              -DARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${F_DEFINES} ${F_SOURCES} -o ${fuzzer}
+              -DARMTWIN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" -DARMTWIN_BINARY_DIR="${PROJECT_BINARY_DIR}"
+              -DARMTWIN_INSTALL_BIN_TO_DATA="../share/armtwin" ${F_DEFINES} ${F_SOURCES} -o ${fuzzer}
               ${F_LINK}
       DEPENDS ${F_SOURCES} ${F_DEPENDS} ${_armtwin_fuzz_support}
       COMMENT "clang++ -fsanitize=fuzzer,address,undefined: ${F_NAME}"

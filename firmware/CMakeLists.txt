@@ -45,7 +45,7 @@ add_custom_target(armtwin_build_fusion_params DEPENDS ${_armtwin_fusion_header})
 
 target_sources(armtwin_firmware PRIVATE ${ARMTWIN_FIRMWARE_NODE_SOURCES} ${ARMTWIN_FIRMWARE_REPLAY_SOURCES})
 target_link_libraries(armtwin_firmware PUBLIC armtwin::fusion)
-target_include_directories(armtwin_firmware PUBLIC ${ARMTWIN_GENERATED_DIR})
+target_include_directories(armtwin_firmware PUBLIC $<BUILD_INTERFACE:${ARMTWIN_GENERATED_DIR}>)
 add_dependencies(armtwin_firmware armtwin_build_fusion_params)
 
 add_library(armtwin_firmware_host STATIC ports/host/simulated_system.cpp ports/host/serial_line.cpp)

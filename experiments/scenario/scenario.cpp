@@ -2,6 +2,7 @@
 
 #include "experiments/scenario/scenario_tables.hpp"
 #include "models/arm_model.hpp"
+#include "sim/io/data_dir.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -110,13 +111,17 @@ Scenario read(toml::table root_table, const std::string& path) {
     // Relative paths are taken from the working directory first (the repo root for the shipped
     // scenarios), then from the scenario file's directory.
     std::string urdf = truth->string("urdf");
-    if (!std::filesystem::exists(urdf) && std::filesystem::exists(base / urdf))
+    if (!sim::io::path_exists(urdf) && sim::io::path_exists((base / urdf).string()))
       urdf = (base / urdf).string();
-    if (!std::filesystem::exists(urdf)) truth->fail("urdf", "no such file: " + urdf);
+    if (!sim::io::path_exists(urdf)) truth->fail("urdf", "no such file: " + urdf);
     tc.arm_urdf_path = urdf;
-  } else if (!std::filesystem::exists(tc.arm_urdf_path)) {
-    // The default model, found from the source tree when run from elsewhere.
-    tc.arm_urdf_path = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+  } else if (!sim::io::path_exists(tc.arm_urdf_path)) {
+    // The default model, found in the data directory when run from elsewhere.
+    tc.arm_urdf_path = sim::io::data_path("models/arm.urdf");
+    if (tc.scene == sim::SceneKind::kArm && !sim::io::path_exists(tc.arm_urdf_path))
+      truth->fail("scene", "the arm's model " + tc.arm_urdf_path +
+                               " is missing (give [truth] urdf, or set ARMTWIN_DATA_DIR to "
+                               "armtwin's data directory)");
   }
   // The truth generator's rules (sim/truth/truth_generator.cpp), checked here to name the key.
   tc.rate_hz = truth->quantity("rate", Dimension::kFrequency, tc.rate_hz);
@@ -237,7 +242,7 @@ Scenario parse_scenario(std::string_view toml_text, const std::string& path) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw ScenarioError(path, 0, 0, "", "no such scenario file");
+  if (!sim::io::path_exists(path)) throw ScenarioError(path, 0, 0, "", "no such scenario file");
   return read(parse_toml_file(path), path);
 }
 

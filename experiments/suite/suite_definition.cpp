@@ -2,6 +2,7 @@
 // naming the file, the line and the key.
 #include "experiments/suite/suite.hpp"
 
+#include "sim/io/data_dir.hpp"
 #include "sim/io/toml_reader.hpp"
 
 #include "experiments/suite/suite_internal.hpp"
@@ -63,7 +64,7 @@ std::string check_algorithms(const std::vector<std::string>& names,
 
 std::string default_suite_path() {
   if (fs::exists("experiments/suite/suite.toml")) return "experiments/suite/suite.toml";
-  return std::string(ARMTWIN_SOURCE_DIR) + "/experiments/suite/suite.toml";
+  return sim::io::data_path("experiments/suite/suite.toml");
 }
 
 SuiteDefinition load_suite_definition(const std::string& path) {

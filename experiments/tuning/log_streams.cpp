@@ -3,6 +3,7 @@
 #include "experiments/tuning/log_streams.hpp"
 
 #include "experiments/runner/parallel.hpp"
+#include "sim/io/data_dir.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -62,7 +63,7 @@ StreamMetrics log_metrics(const ImuLog& log, const LogFilter& filter, const Obje
 }
 
 std::string shipped_broad_dir() {
-  return std::string(ARMTWIN_BINARY_DIR) + "/data/broad";
+  return sim::io::broad_dir();
 }
 
 std::string find_trial(const std::string& trial, const std::string& dir) {

@@ -36,7 +36,8 @@ LogFilter log_params_at(const TuneDefinition& def, const std::vector<double>* u)
 // Another filter than the Mahony-EKF has one output: "before" and "after" both take it.
 StreamMetrics log_metrics(const ImuLog& log, const LogFilter& filter, const ObjectiveSpec& o);
 
-// The directory the build extracts the shipped BROAD trials into (<build>/data/broad).
+// The shipped BROAD trials: sim::io::broad_dir() (<build>/data/broad, or share/armtwin/data/broad
+// of an installed armtwin).
 std::string shipped_broad_dir();
 
 // The shipped trial named `trial` in `dir`: the *.csv or *.mat file whose stem is `trial` or

@@ -2,6 +2,7 @@
 
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/twin/recording.hpp"
+#include "sim/io/data_dir.hpp"
 
 #include <filesystem>
 
@@ -27,10 +28,11 @@ sim::render::RenderJob render_job_for(const std::string& input, const std::strin
       job.rig = sc.truth.rig;
       job.arm_urdf = sc.truth.arm_urdf_path;
     } else {
-      job.arm_urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+      job.arm_urdf = sim::io::data_path("models/arm.urdf");
     }
   } else {
     job.truth_csv = input;
+    job.arm_urdf = sim::io::data_path("models/arm.urdf");
     job.out_dir = out_dir.empty() ? (fs::path(input).parent_path() / "render").string() : out_dir;
   }
   return job;

@@ -2,6 +2,7 @@
 
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/twin/arm_mirror.hpp"
+#include "sim/io/data_dir.hpp"
 #include "sim/io/text_io.hpp"
 #include "sim/truth/truth_io.hpp"
 
@@ -133,7 +134,7 @@ MirrorCsvResult write_mirror_csv(const std::string& dir_text, int every_n_frames
                                  bool align_heading) {
   const fs::path dir(dir_text);
   models::SceneOptions scene;
-  std::string urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+  std::string urdf = sim::io::data_path("models/arm.urdf");
   if (fs::exists(dir / kScenarioFile)) {
     const Scenario sc = load_scenario((dir / kScenarioFile).string());
     if (sc.truth.scene == sim::SceneKind::kRig) return {};  // a rig has no arm to mirror

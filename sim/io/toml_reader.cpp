@@ -1,5 +1,7 @@
 #include "sim/io/toml_reader.hpp"
 
+#include "sim/io/data_dir.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -43,11 +45,11 @@ int column_of(const toml::node& n) {
 
 std::string resolve_path(const std::string& p, const std::string& file) {
   namespace fs = std::filesystem;
-  if (fs::exists(p) || fs::path(p).is_absolute()) return p;
+  if (path_exists(p) || fs::path(p).is_absolute()) return p;
   const auto beside = fs::path(file).parent_path() / p;
-  if (fs::exists(beside)) return beside.string();
-  const auto src = fs::path(ARMTWIN_SOURCE_DIR) / p;
-  if (fs::exists(src)) return src.string();
+  if (path_exists(beside.string())) return beside.string();
+  const std::string data = data_path(p);
+  if (path_exists(data)) return data;
   return p;
 }
 

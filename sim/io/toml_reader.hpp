@@ -26,7 +26,8 @@ int line_of(const toml::node& n);
 int column_of(const toml::node& n);
 
 // A path written in `file`: kept as given when it exists from the working directory or is
-// absolute, else the first that exists of <file's folder>/p and <source tree>/p, else as given.
+// absolute, else the first that exists of <file's folder>/p and data_path(p) (the data
+// directory: an installed share/armtwin, or the source tree; sim/io/data_dir.hpp), else as given.
 std::string resolve_path(const std::string& p, const std::string& file);
 
 // A view of one table of a parsed file. Reading a key marks it used; finish() rejects the rest.

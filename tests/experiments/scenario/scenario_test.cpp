@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <numbers>
 
@@ -157,6 +158,41 @@ TEST(Scenario, GivenEveryShippedScenarioWhenLoadedThenValid) {
     ++n;
   }
   EXPECT_GE(n, 10);
+}
+
+// The default model comes from the data directory (sim/io/data_dir.hpp) when the working
+// directory has no models/arm.urdf; an arm scenario without it names the path and the way out.
+TEST(Scenario, GivenADataDirectoryWithoutTheArmWhenAnArmScenarioIsParsedThenErrorNamesThePath) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "armtwin_scenario_no_model";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "data");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);  // no models/ here
+  ASSERT_EQ(::setenv("ARMTWIN_DATA_DIR", (dir / "data").c_str(), 1), 0);
+  // GIVEN kHold without its urdf key (scene = "arm" on line 7), and a rig scenario
+  std::string arm = kHold;
+  arm.erase(arm.find("urdf = "), std::string("urdf = \"models/arm.urdf\"\n").size());
+  const std::string rig =
+      "[scenario]\nname = \"r\"\n[truth]\nscene = \"rig\"\n[motion]\nkind = \"rig_swing\"\n"
+      "amplitude = \"30 deg\"\ncycles = 1\n";
+  // WHEN both are parsed
+  const auto e = error_of([&] { parse_scenario(arm, "arm.toml"); });
+  bool rig_ok = true;
+  try {
+    parse_scenario(rig, "rig.toml");
+  } catch (const std::exception&) {
+    rig_ok = false;
+  }
+  ::unsetenv("ARMTWIN_DATA_DIR");
+  fs::current_path(cwd);
+  // THEN the arm's names the scene key and the missing file; the rig needs no model
+  EXPECT_EQ(e.key(), "truth.scene");
+  EXPECT_EQ(e.line(), 7);
+  EXPECT_NE(std::string(e.what()).find((dir / "data" / "models" / "arm.urdf").string()),
+            std::string::npos)
+      << e.what();
+  EXPECT_TRUE(rig_ok);
 }
 
 }  // namespace

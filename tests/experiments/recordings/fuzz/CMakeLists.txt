@@ -16,11 +16,11 @@ set(src ${PROJECT_SOURCE_DIR})
 armtwin_add_fuzzer(NAME imu_log_fuzzer TEST experiments_imu_log_fuzz CORPUS ${corpus}
   RUNS 60000 MAX_LEN 2048
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/imu_log_fuzzer.cpp ${src}/experiments/recordings/imu_log.cpp
-          ${src}/experiments/recordings/broad_mat.cpp ${src}/sim/io/toml_reader.cpp
+          ${src}/experiments/recordings/broad_mat.cpp ${src}/sim/io/toml_reader.cpp ${src}/sim/io/data_dir.cpp
           ${src}/sim/io/quantity.cpp ${src}/sim/io/config_error.cpp
           ${src}/sim/io/text_io.cpp
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/imu_log_fuzz_check.hpp ${src}/tests/support/fuzz_files.hpp
-          ${src}/experiments/recordings/imu_log.hpp ${src}/sim/io/toml_reader.hpp
+          ${src}/experiments/recordings/imu_log.hpp ${src}/sim/io/toml_reader.hpp ${src}/sim/io/data_dir.hpp
           ${src}/sim/io/quantity.hpp
   DEFINES -isystem ${EIGEN3_INCLUDE_DIRS} -DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1
   LINK -lmatio -ltomlplusplus)

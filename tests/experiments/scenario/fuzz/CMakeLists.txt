@@ -17,12 +17,12 @@ armtwin_add_fuzzer(NAME scenario_fuzzer TEST experiments_scenario_fuzz CORPUS ${
   RUNS 40000 MAX_LEN 4096 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scenario_fuzzer.cpp ${src}/experiments/scenario/scenario.cpp
           ${src}/experiments/scenario/truth_tables.cpp ${src}/experiments/scenario/world_tables.cpp
-          ${src}/sim/io/toml_reader.cpp ${src}/sim/io/quantity.cpp
+          ${src}/sim/io/toml_reader.cpp ${src}/sim/io/data_dir.cpp ${src}/sim/io/quantity.cpp
           ${src}/sim/io/config_error.cpp ${src}/models/arm_model.cpp ${src}/models/scene.cpp
           ${src}/sim/truth/motion.cpp ${src}/sim/world/wear.cpp ${src}/sim/world/disturbances.cpp
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/scenario_fuzz_check.hpp
           ${src}/experiments/scenario/scenario.hpp ${src}/experiments/scenario/scenario_tables.hpp
-          ${src}/sim/io/toml_reader.hpp
+          ${src}/sim/io/toml_reader.hpp ${src}/sim/io/data_dir.hpp
           ${src}/sim/io/quantity.hpp ${src}/models/arm_model.hpp
           ${src}/models/scene.hpp ${src}/sim/truth/motion.hpp ${src}/sim/truth/truth_generator.hpp
           ${src}/sim/world/wear.hpp ${src}/sim/world/disturbances.hpp

@@ -2,6 +2,7 @@
 
 #include "experiments/runner/faults_config.hpp"
 #include "firmware/tools/fusion_file.hpp"
+#include "sim/io/data_dir.hpp"
 #include "sim/sensors/identify.hpp"
 #include "sim/sensors/param_file.hpp"
 
@@ -55,7 +56,7 @@ RunConfig load_run_config(const Scenario& sc) {
     // the working directory, else to the scenario's folder (sim::io::resolve_path).
     if (sensors->has("file")) {
       const std::string file = sensors->path("file");
-      if (!std::filesystem::exists(file)) sensors->fail("file", "no such file: " + file);
+      if (!sim::io::path_exists(file)) sensors->fail("file", "no such file: " + file);
       const sim::sensors::SensorFile f = sim::sensors::load_sensor_file(file);
       imu = f.imu;
       mag = f.mag;

@@ -4,6 +4,7 @@
 #include "experiments/tuning/log_streams.hpp"
 #include "firmware/tools/fusion_file.hpp"
 #include "sim/io/toml_reader.hpp"
+#include "sim/io/data_dir.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -141,10 +142,10 @@ TuneDefinition load_tune_definition(const std::string& path) {
         LogRef lr;
         if (t->contains("log")) {
           lr.path = r.path("log");
-          if (!std::filesystem::is_regular_file(lr.path)) r.fail("log", "no such file: " + lr.path);
+          if (std::error_code ec; !std::filesystem::is_regular_file(lr.path, ec)) r.fail("log", "no such file: " + lr.path);
           if (t->contains("format")) {
             lr.format_path = r.path("format");
-            if (!std::filesystem::is_regular_file(lr.format_path))
+            if (std::error_code ec; !std::filesystem::is_regular_file(lr.format_path, ec))
               r.fail("format", "no such file: " + lr.format_path);
           }
         } else {
@@ -166,7 +167,7 @@ TuneDefinition load_tune_definition(const std::string& path) {
       }
       r.only({"scenario", "seeds"});
       const std::string sc = r.path("scenario");
-      if (!std::filesystem::exists(sc)) r.fail("scenario", "no such file: " + sc);
+      if (!sim::io::path_exists(sc)) r.fail("scenario", "no such file: " + sc);
       std::vector<uint64_t> seeds;
       if (const auto* node = t->get("seeds")) {
         const auto* a = node->as_array();

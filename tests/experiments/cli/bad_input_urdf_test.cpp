@@ -233,6 +233,14 @@ const BadInputCase kCases[] = {
      .words = {"{dir}/s.toml:6:", "key 'truth.urdf'", at_urdf_line(kForearmMass),
                "link 'forearm'", "mass -1.12 kg"},
      .absent = {"out/metrics.json"}},
+    // A name longer than the system's 255 bytes: the path lookup fails, and the reader says so.
+    {.name = "UrdfOfAScenarioNameTooLong",
+     .files = {{"s.toml", "[scenario]\nname = \"t\"\nseed = 1\n[truth]\nscene = \"arm\"\nurdf = \"" +
+                              std::string(300, 's') +
+                              "\"\n[motion]\nkind = \"hold\"\nduration = \"2 s\"\n"}},
+     .args = {"check", "{dir}/s.toml"},
+     .exit_code = 2,
+     .words = {"{dir}/s.toml:6:", "key 'truth.urdf'", "no such file"}},
     {.name = "UrdfEndlessDevice",
      .args = {"scene", "--urdf", "/dev/zero", "-o", "{dir}/a.xml"},
      .exit_code = 2,

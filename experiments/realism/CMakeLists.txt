@@ -5,6 +5,6 @@ add_library(armtwin::experiments_realism ALIAS armtwin_experiments_realism)
 target_link_libraries(armtwin_experiments_realism
   PUBLIC armtwin::experiments armtwin::sim_truth armtwin::sim_sensors armtwin::sim_world
          nlohmann_json::nlohmann_json
-  PRIVATE armtwin::firmware_fusion_file armtwin::experiments_suite
+  PRIVATE armtwin::firmware_fusion_file armtwin::experiments_report armtwin::experiments_runner
           armtwin::sim_io)
 

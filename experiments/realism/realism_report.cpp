@@ -1,6 +1,7 @@
 // The realism table's outputs: JSON, the printed table, and the HTML page with its plots.
 #include "experiments/realism/realism.hpp"
-#include "experiments/suite/report.hpp"
+#include "experiments/report/python.hpp"
+#include "sim/io/data_dir.hpp"
 #include "sim/io/text_io.hpp"
 
 #include <cmath>
@@ -11,6 +12,7 @@
 
 namespace armtwin::experiments::realism {
 namespace fs = std::filesystem;
+using sim::io::shell_quote;
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
@@ -37,12 +39,6 @@ std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) o += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return o + "'";
 }
 
 }  // namespace
@@ -192,12 +188,11 @@ void write_realism_report(const std::vector<TrialRealism>& trials, const Realism
 
   std::vector<std::string> plots;
   if (o.plots) {
-    const std::string python = suite::check_python(o.python);
+    const std::string python = report::plotting_python(o.python);
     std::string script = "experiments/report/realism_plots.py";
-    if (!fs::exists(script)) script = std::string(ARMTWIN_SOURCE_DIR) + "/" + script;
+    if (!fs::exists(script)) script = sim::io::data_path(script);
     std::string allan_script = "sim/sensors/plot_allan.py";
-    if (!fs::exists(allan_script))
-      allan_script = std::string(ARMTWIN_SOURCE_DIR) + "/" + allan_script;
+    if (!fs::exists(allan_script)) allan_script = sim::io::data_path(allan_script);
     for (const auto& t : trials) {
       const std::string dir = out + "/" + t.name;
       const std::string png = dir + "/errors.png";

@@ -9,9 +9,8 @@ add_library(armtwin::experiments_suite ALIAS armtwin_experiments_suite)
 # The EKF sweep replays the rig runs' sensor streams (experiments/tuning).
 target_link_libraries(armtwin_experiments_suite PUBLIC armtwin::experiments_runner
                                                        armtwin::experiments_tuning
+                                                       armtwin::experiments_report
                                                        nlohmann_json::nlohmann_json)
-# The shipped BROAD trials the build extracts (<build>/data/broad): the report's recordings table.
-target_compile_definitions(armtwin_experiments_suite PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
 find_package(Threads REQUIRED)
 target_link_libraries(armtwin_experiments_suite PRIVATE Threads::Threads)
 if(TARGET armtwin::sim_render)

@@ -173,4 +173,10 @@ void copy_file_atomically(const std::string& from, const std::string& to) {
   write_file_atomically(to, text);
 }
 
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 }  // namespace armtwin::sim::io

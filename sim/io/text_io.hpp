@@ -60,4 +60,7 @@ void write_file_atomically(const std::string& path, std::string_view text);
 // that cannot be read gives an empty file: a scenario parsed from text has no file behind it.
 void copy_file_atomically(const std::string& from, const std::string& to);
 
+// `s` quoted for a POSIX shell (popen, std::system): '...' with each ' written '\''.
+std::string shell_quote(const std::string& s);
+
 }  // namespace armtwin::sim::io

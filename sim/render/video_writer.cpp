@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 namespace armtwin::sim::render {
+using io::shell_quote;
 namespace {
 
 // Writes to a pipe whose reader died must fail with EPIPE instead of killing the process: block
@@ -39,12 +40,6 @@ class SigpipeGuard {
 };
 
 }  // namespace
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 std::string video_encoder() {
   static const std::string encoder = [] {

@@ -59,7 +59,4 @@ class FrameSequence {
   int64_t next_ = 0;
 };
 
-// Shell-quotes a path for popen() ('...' with embedded quotes escaped).
-std::string shell_quote(const std::string& s);
-
 }  // namespace armtwin::sim::render

@@ -2,6 +2,7 @@
 #include "render_test_util.hpp"
 #include "sim/render/image.hpp"
 #include "sim/render/render_job.hpp"
+#include "sim/io/text_io.hpp"
 #include "sim/render/video_writer.hpp"
 #include "sim/truth/truth_io.hpp"
 
@@ -14,6 +15,7 @@
 
 namespace armtwin::sim::render {
 namespace {
+using io::shell_quote;
 
 namespace fs = std::filesystem;
 

@@ -1,3 +1,3 @@
-foreach(part scenario scoring recordings runner cli tuning gates suite twin realism)
+foreach(part scenario scoring recordings runner cli tuning gates suite twin realism python)
   add_subdirectory(${part})
 endforeach()

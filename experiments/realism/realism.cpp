@@ -2,9 +2,9 @@
 
 #include "experiments/realism/synthesis.hpp"
 #include "experiments/runner/parallel.hpp"
-#include "experiments/suite/report.hpp"
 #include "firmware/tools/fusion_file.hpp"
 #include "sim/io/text_io.hpp"
+#include "sim/sensors/kalibr_yaml.hpp"
 
 #include <unistd.h>
 #include <algorithm>
@@ -106,10 +106,16 @@ SyntheticSetup synthetic_setup(const sim::sensors::SensorIdentification& id,
               : dir + "/sensor.toml";
   sim::sensors::write_sensor_params(id, path);
   sim::sensors::SensorFile file = sim::sensors::load_sensor_file(path);
-  if (scratch)
+  if (scratch) {
     fs::remove(path);
-  else
+  } else {
     sim::sensors::write_allan_csv(id, dir + "/allan.csv");
+    // The same four figures for Kalibr and the tools that read its file, at the log's rate.
+    sim::sensors::write_kalibr_imu_yaml(file.imu, id.rate_hz, dir + "/imu.yaml",
+                                        "identified by armtwin realism from " + name +
+                                            "\na 0 was not resolved by the rest data "
+                                            "(sensor.toml gives its bound)");
+  }
   SyntheticSetup s;
   s.imu = file.imu;
   s.mag = file.mag;
@@ -236,24 +242,22 @@ std::vector<TrialRealism> run_realism(const RealismOptions& o) {
   const std::vector<FilterSetting> filters = table_filters(o.tuned_file);
   std::vector<TrialRealism> out(files.size());
   std::vector<std::string> errors(files.size());
-  std::mutex progress_mutex;
-  size_t done = 0;
+  if (o.progress) o.progress->stage("trials", files.size(), "trials");
   parallel_for(files.size(), o.jobs, [&](size_t i) {
     try {
       out[i] = run_trial(files[i], o, filters);
     } catch (const std::exception& e) {
       errors[i] = e.what();
     }
-    if (o.progress) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      ++done;
-      std::fprintf(stderr, "realism: %zu/%zu trials (%s)\n", done, files.size(),
-                   fs::path(files[i]).filename().c_str());
-    }
+    if (o.progress) o.progress->step(fs::path(files[i]).filename().string());
   });
   for (const auto& e : errors)
     if (!e.empty()) throw std::runtime_error(e);
-  if (!o.out_dir.empty()) write_realism_report(out, o);
+  if (!o.out_dir.empty()) {
+    if (o.progress) o.progress->stage("report");
+    write_realism_report(out, o);
+  }
+  if (o.progress) o.progress->end_stage();
   return out;
 }
 

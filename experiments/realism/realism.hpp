@@ -8,6 +8,7 @@
 #include "experiments/realism/disturbance_fit.hpp"
 #include "experiments/recordings/log_run.hpp"
 #include "sim/sensors/identify.hpp"
+#include "experiments/runner/progress.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -60,7 +61,7 @@ struct RealismOptions {
   std::string out_dir;  // per-trial files (sensor.toml, traces, plots), index.html; "" none
   bool plots = true;
   std::string python = "python3";
-  bool progress = false;
+  Progress* progress = nullptr;  // stages "trials" (one step per trial) and "report"; null: none
 };
 
 std::vector<TrialRealism> run_realism(const RealismOptions& options);

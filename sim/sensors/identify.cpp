@@ -2,6 +2,7 @@
 
 #include "sim/io/text_io.hpp"
 #include "sim/io/toml_reader.hpp"
+#include "sim/sensors/kalibr_yaml.hpp"
 #include "sim/sensors/param_file.hpp"
 
 #include <algorithm>
@@ -487,6 +488,11 @@ void write_sensor_params(const SensorIdentification& id, const std::string& path
 }
 
 SensorFile load_sensor_file(const std::string& path) {
+  if (is_kalibr_yaml_path(path)) {
+    SensorFile out;
+    out.imu = load_kalibr_imu_yaml(path);
+    return out;
+  }
   const toml::table t = io::parse_toml_file(path);
   io::TableReader root(t, path, "");
   root.only({"icm20602", "ak8975", "field"});

@@ -125,6 +125,8 @@ struct SensorFile {
 };
 // Reads a file write_sensor_params wrote (or any with those tables): the sub-tables go through
 // load_icm20602_params / load_ak8975_params; errors are ParamError with file, line and key.
+// A .yaml / .yml path is a Kalibr imu.yaml (sim/sensors/kalibr_yaml.hpp): it sets `imu`, and
+// `mag` and `field_W_uT` keep their defaults.
 SensorFile load_sensor_file(const std::string& path);
 
 // CSV, one row per measured tau: tau_s, then per path (gyro, accel) and axis (x, y, z) the

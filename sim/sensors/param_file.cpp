@@ -1,6 +1,7 @@
 #include "sim/sensors/param_file.hpp"
 
 #include "sim/io/toml_reader.hpp"
+#include "sim/sensors/kalibr_yaml.hpp"
 
 #include <cmath>
 #include <map>
@@ -340,14 +341,11 @@ Icm20602Params load_icm20602_params(const toml::table& table, const std::string&
     p.config.accel_fs_sel = *accel_fs_m;
   }
   if (update_rate) {
-    // Kalibr's update_rate becomes SMPLRT_DIV (gyro path at 1 kHz only).
-    const double div = 1000.0 / *update_rate - 1.0;
-    if (gyro_dlpf(p.config.dlpf_cfg, p.config.gyro_fchoice_b).period_ns != 1'000'000 ||
-        !(div >= 0.0 && div <= 255.0) || std::abs(div - std::round(div)) > 1e-9)
-      r.fail("update_rate", "must be 1000 Hz / (1 + n), n = 0..255, with DLPF_CFG 1..6");
-    if (c && c->has("smplrt_div") && static_cast<int>(std::round(div)) != p.config.smplrt_div)
+    const std::optional<int> div = smplrt_div_for_update_rate(p.config, *update_rate);
+    if (!div) r.fail("update_rate", "must be 1000 Hz / (1 + n), n = 0..255, with DLPF_CFG 1..6");
+    if (c && c->has("smplrt_div") && *div != p.config.smplrt_div)
       r.fail("update_rate", "disagrees with config.smplrt_div");
-    p.config.smplrt_div = static_cast<int>(std::round(div));
+    p.config.smplrt_div = *div;
   }
   r.finish();
   if (!(p.reset_time_s >= 0.0)) r.fail("reset_time", "must be >= 0");
@@ -458,7 +456,15 @@ Ak8975Params load_ak8975_params(const toml::table& table, const std::string& fil
   return p;
 }
 
+std::optional<int> smplrt_div_for_update_rate(const Icm20602Config& config, double update_rate_hz) {
+  if (gyro_dlpf(config.dlpf_cfg, config.gyro_fchoice_b).period_ns != 1'000'000) return std::nullopt;
+  const double div = 1000.0 / update_rate_hz - 1.0;
+  if (!(div >= 0.0 && div <= 255.0) || std::abs(div - std::round(div)) > 1e-9) return std::nullopt;
+  return static_cast<int>(std::round(div));
+}
+
 Icm20602Params load_icm20602_params(const std::string& path) {
+  if (is_kalibr_yaml_path(path)) return load_kalibr_imu_yaml(path);
   const toml::table t = io::parse_toml_file(path);
   return load_icm20602_params(t, path);
 }

@@ -14,6 +14,7 @@
 
 #include <toml++/toml.h>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -35,8 +36,14 @@ Ak8975Params load_ak8975_params(const toml::table& table, const std::string& fil
                                 const std::string& key_prefix = "");
 
 // Whole-file overloads: the file's top-level table is the chip's table. Syntax errors become
-// ParamError with the parser's line.
+// ParamError with the parser's line. A .yaml / .yml path is read as Kalibr's imu.yaml
+// (sim/sensors/kalibr_yaml.hpp).
 Icm20602Params load_icm20602_params(const std::string& path);
 Ak8975Params load_ak8975_params(const std::string& path);
+
+// SMPLRT_DIV for Kalibr's update_rate [Hz] under `config`: 1000 Hz / (1 + n), n = 0..255, which
+// needs the gyro path at 1 kHz (DLPF_CFG 1..6, FCHOICE_B 0). nullopt for a rate the chip cannot
+// output.
+std::optional<int> smplrt_div_for_update_rate(const Icm20602Config& config, double update_rate_hz);
 
 }  // namespace armtwin::sim::sensors

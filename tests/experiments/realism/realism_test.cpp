@@ -3,6 +3,8 @@
 #include "experiments/realism/realism.hpp"
 
 #include "experiments/recordings/log_run.hpp"
+#include "sim/sensors/identify.hpp"
+#include "sim/sensors/kalibr_yaml.hpp"
 
 #include <gtest/gtest.h>
 
@@ -59,6 +61,22 @@ TEST(Realism, GivenSlowRotationTrialWhenTabledThenRealScoresMatchLogAndRatiosFol
   EXPECT_TRUE(fs::exists(dir / "out" / "realism.json"));
   EXPECT_TRUE(fs::exists(dir / "out" / "index.html"));
   EXPECT_TRUE(fs::exists(dir / "out" / "02_undisturbed_slow_rotation_B" / "sensor.toml"));
+  // Kalibr's imu.yaml beside it: the same four figures, at the log's rate (which the ICM-20602
+  // cannot output, so it is dropped before armtwin reads the figures back).
+  {
+    const fs::path trial = dir / "out" / "02_undisturbed_slow_rotation_B";
+    std::ifstream in(trial / "imu.yaml");
+    std::string yaml, line, rate;
+    while (std::getline(in, line))
+      (line.rfind("update_rate:", 0) == 0 ? rate : yaml) += line + "\n";
+    EXPECT_EQ(rate.rfind("update_rate: 28", 0), 0u) << rate;  // BROAD logs at about 286 Hz
+    const auto from_yaml = sim::sensors::parse_kalibr_imu_yaml(yaml, "imu.yaml");
+    const auto from_toml = sim::sensors::load_sensor_file((trial / "sensor.toml").string()).imu;
+    EXPECT_EQ(from_yaml.gyro.noise_density, from_toml.gyro.noise_density);
+    EXPECT_EQ(from_yaml.gyro.random_walk, from_toml.gyro.random_walk);
+    EXPECT_EQ(from_yaml.accel.noise_density, from_toml.accel.noise_density);
+    EXPECT_EQ(from_yaml.accel.random_walk, from_toml.accel.random_walk);
+  }
   const nlohmann::json j = to_json(trials);
   const auto& jf = j["trials"]["02_undisturbed_slow_rotation_B"]["filters"]["benchmark_mahony"];
   EXPECT_DOUBLE_EQ(jf["ratio"].get<double>(), t.filters[0].ratio_total);

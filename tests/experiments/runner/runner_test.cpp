@@ -1,8 +1,10 @@
 #include "experiments/runner/runner.hpp"
 #include "sim/sensors/identify.hpp"
+#include "sim/sensors/param_file.hpp"
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <numbers>
 
 namespace armtwin::experiments {
@@ -195,6 +197,40 @@ TEST(RunConfig, GivenIdentifiedSensorFileWhenNamedThenBothNodesUseIt) {
   } catch (const ScenarioError& e) {
     EXPECT_NE(std::string(e.what()).find("sensors.file"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("no_such_sensor.toml"), std::string::npos) << e.what();
+  }
+}
+
+// GIVEN Kalibr's imu.yaml WHEN a scenario's [sensors] file names it, with one figure overridden in
+// [sensors.icm20602.gyro], THEN both nodes' ICM-20602 carry its figures (Kalibr's units are the
+// model's) and the override, the AK8975 keeps the datasheet's, and an unknown key in the YAML is a
+// ParamError naming the YAML file, its line and the key.
+TEST(RunConfig, GivenKalibrImuYamlWhenNamedAsSensorsFileThenBothNodesUseIt) {
+  const std::string file = ::testing::TempDir() + "kalibr_imu.yaml";
+  std::ofstream(file) << "accelerometer_noise_density: 1.86e-03\n"
+                         "accelerometer_random_walk: 4.33e-04\n"
+                         "gyroscope_noise_density: 1.87e-04\n"
+                         "gyroscope_random_walk: 2.66e-05\n"
+                         "rostopic: /imu0\nupdate_rate: 500.0\n";
+  const Scenario sc =
+      static_scenario("[sensors]\nfile = \"" + file +
+                          "\"\n[sensors.icm20602.gyro]\nrandom_walk = \"1e-6 rad/s^2/sqrtHz\"\n",
+                      2.0);
+  const RunConfig rc = load_run_config(sc);
+  for (const auto& node : rc.system.node) {
+    EXPECT_EQ(node.imu.gyro.noise_density, 1.87e-4);
+    EXPECT_EQ(node.imu.gyro.random_walk, 1e-6);
+    EXPECT_EQ(node.imu.accel.noise_density, 1.86e-3);
+    EXPECT_EQ(node.imu.accel.random_walk, 4.33e-4);
+    EXPECT_EQ(node.mag.noise_sigma_uT, sim::sensors::Ak8975Params{}.noise_sigma_uT);
+  }
+  std::ofstream(file) << "accelerometer_noise_density: 1.86e-03\naccelerometer_bias: 0.1\n";
+  try {
+    load_run_config(sc);
+    FAIL() << "no error";
+  } catch (const sim::sensors::ParamError& e) {
+    EXPECT_EQ(e.file(), file);
+    EXPECT_EQ(e.line(), 2) << e.what();
+    EXPECT_EQ(e.key(), "accelerometer_bias") << e.what();
   }
 }
 

@@ -51,12 +51,12 @@ LivePoint to_live_point(const TwinSample& s, int64_t t0_device_us) {
   return p;
 }
 
-uint64_t DeliveryReport::expected() const {
+uint64_t DeliveryCounts::expected() const {
   if (expected_frames) return *expected_frames;
   return received == 0 ? 0 : last_seq + 1;
 }
 
-uint64_t DeliveryReport::missing() const {
+uint64_t DeliveryCounts::missing() const {
   const uint64_t e = expected();
   return e > received ? e - received : 0;
 }
@@ -98,8 +98,8 @@ void DeliveryTally::add(uint16_t seq, int64_t t_device_us) {
   last_t_us_ = t_device_us;
 }
 
-DeliveryReport DeliveryTally::report() const {
-  DeliveryReport d = r_;
+DeliveryCounts DeliveryTally::counts() const {
+  DeliveryCounts d = r_;
   if (d.received == 0) {
     d.first_seq = d.last_seq = 0;
     d.missing_before_first = 0;
@@ -116,7 +116,7 @@ DeliveryReport DeliveryTally::report() const {
   return d;
 }
 
-nlohmann::json delivery_json(const DeliveryReport& d) {
+nlohmann::json delivery_json(const DeliveryCounts& d) {
   using nlohmann::json;
   const auto opt = [](const std::optional<uint64_t>& v) { return v ? json(*v) : json(nullptr); };
   return json{{"received", d.received},
@@ -135,13 +135,24 @@ nlohmann::json delivery_json(const DeliveryReport& d) {
 
 LiveFeed::LiveFeed(std::size_t capacity) : ring_(std::max<std::size_t>(capacity, 1)) {}
 
-void LiveFeed::publish(const TwinSample& s) {
+void LiveFeed::publish(const TwinSample& s) { publish(s, nullptr); }
+
+void LiveFeed::publish(const TwinSample& s, const FrameTruth* truth) {
   std::lock_guard<std::mutex> lock(mu_);
   if (!have_t0_) {
     t0_us_ = s.t_device_us;
     have_t0_ = true;
   }
-  const LivePoint p = to_live_point(s, t0_us_);
+  LivePoint p = to_live_point(s, t0_us_);
+  if (truth) {
+    p.has_truth = true;
+    for (int i = 0; i < 4; ++i) {
+      p.q_WU_true[i] = static_cast<float>(truth->q_WU[i]);
+      p.q_WF_true[i] = static_cast<float>(truth->q_WF[i]);
+    }
+    p.elbow_flexion_true_deg = static_cast<float>(truth->elbow_flexion_rad * kRadToDeg);
+    p.pronation_true_deg = static_cast<float>(truth->pronation_rad * kRadToDeg);
+  }
   ring_[published_ % ring_.size()] = p;
   ++published_;
   last_publish_ns_ = steady_ns();
@@ -205,6 +216,18 @@ std::vector<LivePoint> LiveFeed::points_after(uint64_t after_index, std::size_t 
   return out;
 }
 
+std::vector<LivePoint> LiveFeed::points_from(uint64_t first_index, std::size_t max_points) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<LivePoint> out;
+  const uint64_t oldest = published_ - std::min<uint64_t>(published_, ring_.size());
+  const uint64_t first = std::max(oldest, first_index);
+  if (first >= published_) return out;
+  const uint64_t end = first + std::min<uint64_t>(published_ - first, max_points);
+  out.reserve(static_cast<std::size_t>(end - first));
+  for (uint64_t i = first; i < end; ++i) out.push_back(ring_[i % ring_.size()]);
+  return out;
+}
+
 std::vector<LivePoint> LiveFeed::all_points(std::size_t max_points) const {
   return points_after(UINT64_MAX, max_points);
 }
@@ -225,7 +248,7 @@ LiveStatus LiveFeed::status() const {
   std::lock_guard<std::mutex> lock(mu_);
   LiveStatus s = status_;
   const std::optional<uint64_t> kernel_drops = status_.delivery.kernel_drops;
-  s.delivery = delivery_.report();
+  s.delivery = delivery_.counts();
   s.delivery.kernel_drops = kernel_drops;
   if (published_ > 0) {
     s.frame_age_s = static_cast<double>(steady_ns() - last_publish_ns_) * 1e-9;

@@ -29,6 +29,17 @@ struct LivePoint {
   float ua_rpy_deg[3] = {}, fa_rpy_deg[3] = {};  // z-y-x of q_WU / q_WF after the EKF [deg]
   float q_WU[4] = {1, 0, 0, 0}, q_WF[4] = {1, 0, 0, 0};  // the node attitudes as received, w-x-y-z
   uint8_t flags = 0;
+  // From a source that knows the truth (the simulated device), at the frame's time: the nodes'
+  // true attitudes q_WS (w-x-y-z) and the model's joint angles [deg]. has_truth false otherwise.
+  bool has_truth = false;
+  float q_WU_true[4] = {1, 0, 0, 0}, q_WF_true[4] = {1, 0, 0, 0};
+  float elbow_flexion_true_deg = 0, pronation_true_deg = 0;
+};
+
+// The truth at a frame's time, as the simulated device knows it.
+struct FrameTruth {
+  double q_WU[4] = {1, 0, 0, 0}, q_WF[4] = {1, 0, 0, 0};  // w-x-y-z
+  double elbow_flexion_rad = 0, pronation_rad = 0;      // models/arm.urdf's joints
 };
 
 LivePoint to_live_point(const TwinSample& s, int64_t t0_device_us);
@@ -43,7 +54,7 @@ struct DeliveryParams {
   uint64_t expected_frames = 0;  // frames the device sent in all, when known; 0: unknown
 };
 
-struct DeliveryReport {
+struct DeliveryCounts {
   uint64_t received = 0;      // frames whose sequence moved forward (the first included)
   uint64_t out_of_order = 0;  // accepted frames whose sequence repeated or went back (not counted)
   uint64_t first_seq = 0;     // sequence of the first frame received, as sent (16 bits)
@@ -68,7 +79,7 @@ class DeliveryTally {
   explicit DeliveryTally(const DeliveryParams& params = {}) : params_(params) {}
   // One accepted frame: its sequence number and unwrapped device time [us].
   void add(uint16_t seq, int64_t t_device_us);
-  DeliveryReport report() const;
+  DeliveryCounts counts() const;
   void set_expected_frames(uint64_t n) { params_.expected_frames = n; }
 
  private:
@@ -76,11 +87,11 @@ class DeliveryTally {
   bool have_ = false;
   uint16_t last_seq16_ = 0;
   int64_t last_t_us_ = 0;
-  DeliveryReport r_;
+  DeliveryCounts r_;
 };
 
 // delivery in stats.json and /api/status (keys: docs/twin.md).
-nlohmann::json delivery_json(const DeliveryReport& d);
+nlohmann::json delivery_json(const DeliveryCounts& d);
 
 struct LiveImage {
   uint64_t id = 0;            // 1, 2, ... (0: none yet)
@@ -97,7 +108,7 @@ struct LiveStatus {
   // Wall time since the last frame was published [s]; empty before the first. The rate is 0
   // once this passes 1 s: no frame came in the last second.
   std::optional<double> frame_age_s;
-  DeliveryReport delivery;
+  DeliveryCounts delivery;
 };
 
 class LiveFeed {
@@ -106,6 +117,8 @@ class LiveFeed {
 
   // Receiver side.
   void publish(const TwinSample& s);
+  // The same with the truth at the frame's time (null: none known).
+  void publish(const TwinSample& s, const FrameTruth* truth);
   void set_counters(const IngestCounters& c);
   void set_source(const std::string& source);
   void set_running(bool running);
@@ -119,6 +132,9 @@ class LiveFeed {
   // receiver publishes in order, one point per accepted frame.
   std::vector<LivePoint> points_after(uint64_t after_index, std::size_t max_points) const;
   std::vector<LivePoint> all_points(std::size_t max_points) const;
+  // Points with index >= first_index (the oldest held when that one is gone), oldest first; at
+  // most max_points, the oldest ones: a reader pages through everything held in order.
+  std::vector<LivePoint> points_from(uint64_t first_index, std::size_t max_points) const;
   bool latest(LivePoint& out) const;  // false before the first frame
   LiveImage image() const;
   LiveStatus status() const;

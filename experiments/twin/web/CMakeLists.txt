@@ -19,10 +19,11 @@ add_custom_command(
   COMMENT "Embedding experiments/twin/web/index.html"
   VERBATIM)
 
-add_library(armtwin_experiments_twin_web web_view.cpp ${ARMTWIN_WEB_PAGE_CPP})
+add_library(armtwin_experiments_twin_web web_view.cpp web_json.cpp device_view.cpp ${ARMTWIN_WEB_PAGE_CPP})
 add_library(armtwin::experiments_twin_web ALIAS armtwin_experiments_twin_web)
 # httplib stays PRIVATE: web_view.hpp does not include it, so users need none of its flags.
-# experiments_twin for the session's node_status_json: /api/status carries what stats.json does.
+# experiments_twin for the session's node_status_json (/api/status carries what stats.json does)
+# and the simulated device's frames (device_view.hpp).
 target_link_libraries(armtwin_experiments_twin_web
-  PUBLIC armtwin::experiments_twin_ingest
-  PRIVATE armtwin::experiments_twin armtwin::httplib nlohmann_json::nlohmann_json)
+  PUBLIC armtwin::experiments_twin armtwin::models
+  PRIVATE armtwin::httplib nlohmann_json::nlohmann_json)

@@ -41,6 +41,38 @@ TEST(LiveFeed, GivenMorePointsThanItsCapacity_WhenRead_ThenTheNewestAreKeptInOrd
   EXPECT_NEAR(feed.status().rate_hz, 500.0, 1e-9);
 }
 
+TEST(LiveFeed, GivenMorePointsThanItsCapacity_WhenPagedFromAnIndex_ThenTheOldestFromThereComeFirst) {
+  // GIVEN a ring of 100 points and 250 published, the first 50 of them with the truth
+  LiveFeed feed(100);
+  FrameTruth t;
+  t.q_WU[0] = 0.0;
+  t.q_WU[2] = 1.0;
+  t.elbow_flexion_rad = 0.5;
+  for (uint64_t i = 0; i < 250; ++i)
+    feed.publish(sample(i, 1000000 + 2000 * i, 0.01f * i), i >= 200 ? &t : nullptr);
+  // WHEN
+  const auto gone = feed.points_from(0, 30);
+  const auto page = feed.points_from(190, 30);
+  const auto tail = feed.points_from(240, 30);
+  // THEN from the oldest held when the index is gone, from the index otherwise, at most 30
+  ASSERT_EQ(gone.size(), 30u);
+  EXPECT_EQ(gone.front().index, 150u);
+  EXPECT_EQ(gone.back().index, 179u);
+  ASSERT_EQ(page.size(), 30u);
+  EXPECT_EQ(page.front().index, 190u);
+  EXPECT_EQ(page.back().index, 219u);
+  ASSERT_EQ(tail.size(), 10u);
+  EXPECT_EQ(tail.back().index, 249u);
+  EXPECT_TRUE(feed.points_from(250, 30).empty());
+  // and the truth where it was published, in degrees
+  EXPECT_FALSE(page[9].has_truth);  // 199
+  ASSERT_TRUE(page[10].has_truth);  // 200
+  EXPECT_EQ(page[10].q_WU_true[0], 0.0f);
+  EXPECT_EQ(page[10].q_WU_true[2], 1.0f);
+  EXPECT_EQ(page[10].q_WF_true[0], 1.0f);
+  EXPECT_NEAR(page[10].elbow_flexion_true_deg, 28.64788975654116, 1e-4);
+}
+
 TEST(LiveFeed, GivenTheFrameRateDrops_WhenMeasured_ThenTheRateIsThatOfTheLastSecond) {
   // GIVEN 3 s at 500 Hz, then 2 s at 100 Hz (every 5th frame arriving)
   LiveFeed feed(20000);

@@ -1,142 +1,107 @@
-// The live page in a real browser: headless Chromium against a WebView fed at 500 Hz by a thread,
-// checked through the DOM it dumps (the page keeps its state in data-* attributes and ids) and a
-// screenshot. Chromium missing is a failure, not a skip: .ci/install installs it.
+// The live page in a real browser: headless Chromium, driven over the DevTools protocol
+// (cdp_browser.hpp), against a WebView fed a known sequence of frames. Checked through the
+// page's own state (window.armtwinState: what it received, and the pose it gave the three.js
+// objects), its console, and a screenshot kept in the build tree (ARMTWIN_TEST_ARTEFACTS_DIR).
+// Chromium missing is a failure, not a skip: .ci/install installs it. No timing is asserted:
+// every wait is for a state, with a generous time-out.
+#include "cdp_browser.hpp"
 #include "experiments/twin/web/web_view.hpp"
 #include "firmware/node/health.hpp"
 #include "sim/render/image.hpp"
 #include "web_test_util.hpp"
 
-#include <sys/wait.h>
-
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
+#include <Eigen/Geometry>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <memory>
 #include <regex>
+#include <set>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace armtwin::experiments::twin {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
+using webtest::CdpBrowser;
 
-constexpr double kElbowDeg = 37.5, kPronationDeg = 12.25, kCarryingDeg = 4.0;
-constexpr int kImageWidth = 160, kImageHeight = 120;
+constexpr int kWidth = 1280, kHeight = 900;
+constexpr double kRadToDeg = 57.29577951308232;
 
-// One directory per test and process: ctest runs the tests in parallel, and two build trees may
-// run theirs at once.
-fs::path test_dir() {
+// One directory per test and process under the build tree's artefacts: the screenshot, the
+// page's state and Chromium's log stay there to look at.
+fs::path artefacts_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path d = fs::temp_directory_path() / "armtwin_web_browser_test" /
-                     (std::string(info->name()) + "_" + std::to_string(::getpid()));
+  const fs::path d = fs::path(ARMTWIN_TEST_ARTEFACTS_DIR) / info->name();
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
 }
 
-std::string chromium_binary() {
-  const char* env = std::getenv("ARMTWIN_CHROMIUM");
-  return env && *env ? env : "/usr/bin/chromium";
+// The known sequence: frame i's node attitudes, turning about fixed, distinct axes.
+Eigen::Quaterniond upper_q_WS(uint64_t i) {
+  return Eigen::Quaterniond(
+      Eigen::AngleAxisd(0.3 + 0.002 * static_cast<double>(i), Eigen::Vector3d(1, 2, 3).normalized()));
+}
+Eigen::Quaterniond fore_q_WS(uint64_t i) {
+  return upper_q_WS(i) *
+         Eigen::Quaterniond(Eigen::AngleAxisd(0.6 + 0.001 * static_cast<double>(i), -Eigen::Vector3d::UnitY()));
+}
+// The truth: the estimate off by 2 deg about the upper arm's x, 3 deg about the forearm's z.
+constexpr double kUpperErrorDeg = 2.0, kForeErrorDeg = 3.0;
+Eigen::Quaterniond upper_true(uint64_t i) {
+  return upper_q_WS(i) * Eigen::Quaterniond(Eigen::AngleAxisd(kUpperErrorDeg / kRadToDeg, Eigen::Vector3d::UnitX()));
+}
+Eigen::Quaterniond fore_true(uint64_t i) {
+  return fore_q_WS(i) * Eigen::Quaterniond(Eigen::AngleAxisd(kForeErrorDeg / kRadToDeg, Eigen::Vector3d::UnitZ()));
 }
 
-// A small PNG of the kind the mirror publishes: a gradient with a dark bar across it.
-std::shared_ptr<const std::vector<uint8_t>> test_png() {
-  sim::render::Image im;
-  im.width = kImageWidth;
-  im.height = kImageHeight;
-  im.rgb.resize(static_cast<size_t>(im.width) * im.height * 3);
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x) {
-      uint8_t* px = &im.rgb[3 * (static_cast<size_t>(y) * im.width + x)];
-      const bool bar = y > 50 && y < 70 && x > 20 && x < 140;
-      px[0] = bar ? 40 : static_cast<uint8_t>(100 + x / 2);
-      px[1] = bar ? 40 : static_cast<uint8_t>(120 + y);
-      px[2] = bar ? 60 : 220;
-    }
-  return std::make_shared<const std::vector<uint8_t>>(sim::render::encode_png(im));
+void put(const Eigen::Quaterniond& q, float* out) {
+  out[0] = static_cast<float>(q.w());
+  out[1] = static_cast<float>(q.x());
+  out[2] = static_cast<float>(q.y());
+  out[3] = static_cast<float>(q.z());
+}
+void put(const Eigen::Quaterniond& q, double* out) {
+  out[0] = q.w();
+  out[1] = q.x();
+  out[2] = q.y();
+  out[3] = q.z();
 }
 
-// The receiver and the mirror, as threads: 500 frames/s of device and wall time holding the
-// known joint angles, and the image republished 10 times a second.
-class SyntheticTwin {
- public:
-  SyntheticTwin(LiveFeed& feed, std::shared_ptr<const std::vector<uint8_t>> png)
-      : feed_(feed), png_(std::move(png)), thread_([this] { run(); }) {}
-  ~SyntheticTwin() {
-    stop_ = true;
-    thread_.join();
+void publish_frames(LiveFeed& feed, uint64_t from, uint64_t to, bool with_truth) {
+  for (uint64_t i = from; i < to; ++i) {
+    TwinSample s = synthetic_sample(i, 30.0 + 0.01 * static_cast<double>(i), 10.0, 4.0);
+    put(upper_q_WS(i), s.frame.q_WU);
+    put(fore_q_WS(i), s.frame.q_WF);
+    FrameTruth t;
+    put(upper_true(i), t.q_WU);
+    put(fore_true(i), t.q_WF);
+    t.elbow_flexion_rad = (31.0 + 0.01 * static_cast<double>(i)) / kRadToDeg;
+    feed.publish(s, with_truth ? &t : nullptr);
   }
-  uint64_t published() const { return published_; }
+}
 
- private:
-  void run() {
-    feed_.set_source("synthetic://web_browser_test");
-    const auto t0 = std::chrono::steady_clock::now();
-    for (uint64_t i = 0; !stop_; ++i) {
-      feed_.publish(synthetic_sample(i, kElbowDeg, kPronationDeg, kCarryingDeg));
-      published_ = i + 1;
-      if (i % 50 == 0) {
-        IngestCounters c;
-        c.link.frames = static_cast<uint32_t>(i + 1);
-        c.accepted = i + 1;
-        c.bytes = 92 * (i + 1);
-        feed_.set_counters(c);
-        feed_.publish_image(png_, i);
-      }
-      std::this_thread::sleep_until(t0 + std::chrono::microseconds(2000 * (i + 1)));
-    }
-  }
+Eigen::Quaterniond rpy_q(const Eigen::Vector3d& rpy) {
+  return Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+         Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+         Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
+}
 
-  LiveFeed& feed_;
-  std::shared_ptr<const std::vector<uint8_t>> png_;
-  std::atomic<bool> stop_{false};
-  std::atomic<uint64_t> published_{0};
-  std::thread thread_;
-};
+Eigen::Quaterniond from_json(const json& wxyz) {
+  return Eigen::Quaterniond(wxyz.at(0).get<double>(), wxyz.at(1).get<double>(),
+                            wxyz.at(2).get<double>(), wxyz.at(3).get<double>());
+}
 
-struct BrowserRun {
-  int exit_code = -1;
-  std::string out;
-};
-
-// Chromium headless on `url` with `mode` (--dump-dom or --screenshot=...); its stderr (mostly
-// D-Bus complaints in a container) goes to dir/chromium.log. `timeout` bounds a hung browser.
-// Headless Chromium now and then hangs at start-up with no output (seen once in ~20 runs here,
-// the zygote stops answering); a run killed by the timeout is tried once more with a fresh
-// profile. Every check on what it produced stays as it is.
-BrowserRun chromium(const fs::path& dir, const std::string& url, const std::string& mode) {
-  constexpr int kTimedOut = 124;  // timeout(1)'s exit status
-  BrowserRun r;
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    fs::remove_all(dir / "profile");
-    if (attempt > 0)
-      std::ofstream(dir / "chromium.log", std::ios::app) << "\n[retry after a hang]\n";
-    const std::string cmd = "timeout -k 5 90 " + chromium_binary() +
-                            " --headless=new --no-sandbox --disable-gpu --disable-dev-shm-usage"
-                            " --no-first-run --no-default-browser-check --disable-extensions"
-                            " --hide-scrollbars --window-size=1280,900"
-                            " --user-data-dir=" +
-                            (dir / "profile").string() + " --virtual-time-budget=4000 " + mode +
-                            " '" + url + "' 2>>" + (dir / "chromium.log").string();
-    r = BrowserRun{};
-    std::FILE* p = popen(cmd.c_str(), "r");
-    if (!p) return r;
-    char buf[4096];
-    std::size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-    const int status = pclose(p);
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    if (r.exit_code != kTimedOut) break;
-  }
-  return r;
+// Rotation between an attitude from the page and one worked out here [deg].
+double angle_deg(const json& page_wxyz, const Eigen::Quaterniond& q) {
+  const double d = std::fabs(from_json(page_wxyz).normalized().dot(q.normalized()));
+  return 2.0 * std::acos(std::min(1.0, d)) * kRadToDeg;
 }
 
 std::string log_tail(const fs::path& dir) {
@@ -145,137 +110,188 @@ std::string log_tail(const fs::path& dir) {
   return s.size() > 3000 ? s.substr(s.size() - 3000) : s;
 }
 
-// The value of attribute `name` on <body>, or "<missing>".
-std::string body_attr(const std::string& dom, const std::string& name) {
-  std::smatch m;
-  const std::regex body_tag("<body[^>]*>");
-  if (!std::regex_search(dom, m, body_tag)) return "<missing>";
-  const std::string tag = m.str();
-  const std::regex attr(" " + name + "=\"([^\"]*)\"");
-  return std::regex_search(tag, m, attr) ? m[1].str() : "<missing>";
+std::string describe(const std::vector<CdpBrowser::Message>& ms) {
+  std::string out;
+  for (const auto& m : ms) out += "  [" + m.level + "] " + m.text + "\n";
+  return out;
 }
 
-// The text of the element with id `id`, or "<missing>".
-std::string text_of(const std::string& dom, const std::string& id) {
-  std::smatch m;
-  const std::regex r("id=\"" + id + "\"[^>]*>([^<]*)<");
-  return std::regex_search(dom, m, r) ? m[1].str() : "<missing>";
-}
+// The mounts of the test: both tilted, so q_BS matters.
+const Eigen::Vector3d kUpperMountRpy(0.1, -0.2, 0.3), kForeMountRpy(0.0, 0.15, -0.1);
 
-long long to_int(const std::string& s) {
-  try {
-    return std::stoll(s);
-  } catch (...) {
-    return -1;
+WebViewParams view_params(bool with_arm) {
+  WebViewParams p;
+  p.port = 0;
+  p.title = "armtwin live (browser test)";
+  if (with_arm) {
+    p.arm_urdf_path = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+    p.upper_arm_mount.misalignment_rpy_rad = kUpperMountRpy;
+    p.forearm_mount.misalignment_rpy_rad = kForeMountRpy;
   }
+  return p;
+}
+
+// THEN-checks of the pose the page shows against frame i, worked out here: each segment's
+// attitude q_WB = q_WS * q_BS^-1 from the mounts, and the elbow at the shoulder (the origin) plus
+// the upper arm's 0.3255 m along its x (models/arm.urdf).
+void expect_pose_of_frame(const json& pose, uint64_t i, bool with_truth) {
+  SCOPED_TRACE("pose " + pose.dump());
+  ASSERT_TRUE(pose.is_object());
+  EXPECT_EQ(pose["index"], i);
+  EXPECT_LT(angle_deg(pose["upper_q_WS"], upper_q_WS(i)), 1e-3);
+  EXPECT_LT(angle_deg(pose["fore_q_WS"], fore_q_WS(i)), 1e-3);
+  const Eigen::Quaterniond qU = upper_q_WS(i) * rpy_q(kUpperMountRpy).conjugate();
+  const Eigen::Quaterniond qF = fore_q_WS(i) * rpy_q(kForeMountRpy).conjugate();
+  EXPECT_LT(angle_deg(pose["upper_q_WB"], qU), 1e-3);
+  EXPECT_LT(angle_deg(pose["fore_q_WB"], qF), 1e-3);
+  const Eigen::Vector3d elbow = qU * Eigen::Vector3d(0.3255, 0, 0);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(pose["elbow_W_m"][k].get<double>(), elbow[k], 1e-5);
+  if (!with_truth) {
+    EXPECT_TRUE(pose["truth"].is_null());
+    return;
+  }
+  ASSERT_TRUE(pose["truth"].is_object());
+  EXPECT_LT(angle_deg(pose["truth"]["upper_q_WB"], upper_true(i) * rpy_q(kUpperMountRpy).conjugate()), 1e-3);
+  EXPECT_LT(angle_deg(pose["truth"]["fore_q_WB"], fore_true(i) * rpy_q(kForeMountRpy).conjugate()), 1e-3);
 }
 
 class WebBrowser : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(fs::exists(chromium_binary()))
-        << chromium_binary() << " not found: this test needs Debian's chromium package "
+    ASSERT_TRUE(fs::exists(webtest::chromium_binary()))
+        << webtest::chromium_binary() << " not found: this test needs Debian's chromium package "
         << "(apt-get install chromium; .ci/install installs it), or ARMTWIN_CHROMIUM naming a "
         << "Chromium binary.";
-    dir_ = test_dir();
-    twin_ = std::make_unique<SyntheticTwin>(feed_, test_png());
-    WebViewParams p;
-    p.port = 0;
-    p.title = "armtwin live (browser test)";
-    view_ = std::make_unique<WebView>(feed_, p);
-    view_->start();
-    // A second of data before the browser comes.
-    while (twin_->published() < 500) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    dir_ = artefacts_dir();
   }
   void TearDown() override {
-    view_.reset();  // the view before the feed it reads
-    twin_.reset();
-    // Kept when a test failed: the DOM, the screenshot and Chromium's log are what to look at.
-    if (!HasFailure() && !dir_.empty()) fs::remove_all(dir_);
+    if (browser_) {
+      std::ofstream(dir_ / "messages.txt") << describe(browser_->messages());
+      try {
+        std::ofstream(dir_ / "state.json") << browser_->evaluate("window.armtwinState").dump(2);
+      } catch (...) {
+      }
+    }
+    browser_.reset();  // the browser before the server it talks to
+    view_.reset();
   }
+  void open(const WebViewParams& p) {
+    view_ = std::make_unique<WebView>(feed_, p);
+    view_->start();
+    browser_ = std::make_unique<CdpBrowser>(dir_, kWidth, kHeight);
+    browser_->navigate(view_->url());
+  }
+  json state() { return browser_->evaluate("window.armtwinState"); }
 
-  LiveFeed feed_{20000};
+  LiveFeed feed_{20000};  // outlives the view that reads it
   fs::path dir_;
-  std::unique_ptr<SyntheticTwin> twin_;
   std::unique_ptr<WebView> view_;
+  std::unique_ptr<CdpBrowser> browser_;
 };
 
-TEST_F(WebBrowser, GivenALiveFeed_WhenThePageRuns_ThenItShowsTheNewPointsTheAnglesAndTheArm) {
-  // GIVEN a twin publishing at 500 Hz (SetUp)
-  const uint64_t before = twin_->published();
-  // WHEN Chromium loads the page and lets it run for 4 s of its (virtual) time
-  const BrowserRun r = chromium(dir_, view_->url(), "--dump-dom");
-  const uint64_t after = twin_->published();
-  // THEN it exited cleanly with a DOM
-  ASSERT_EQ(r.exit_code, 0) << "chromium failed; its log:\n" << log_tail(dir_);
-  const std::string& dom = r.out;
-  ASSERT_NE(dom.find("<body"), std::string::npos) << "no DOM dumped; log:\n" << log_tail(dir_);
-  std::ofstream(dir_ / "dom.html") << dom;
-  SCOPED_TRACE("DOM in " + (dir_ / "dom.html").string());
+TEST_F(WebBrowser, GivenKnownFrames_WhenThePageRuns_ThenTheArmFollowsThemPausesScrubsAndIsDrawn) {
+  // GIVEN a feed holding frames 0..499 with the truth, and a MuJoCo picture
+  LiveFeed& feed = feed_;
+  feed.set_source("synthetic://web_browser_test");
+  publish_frames(feed, 0, 500, true);
+  sim::render::Image im;
+  im.width = 64;
+  im.height = 48;
+  im.rgb.assign(static_cast<size_t>(im.width) * im.height * 3, 120);
+  feed.publish_image(std::make_shared<const std::vector<uint8_t>>(sim::render::encode_png(im)), 499);
 
-  // and every request of the page succeeded, and it polled more than once
-  EXPECT_EQ(body_attr(dom, "data-errors"), "0") << "page error: " << text_of(dom, "error");
-  EXPECT_GT(to_int(body_attr(dom, "data-polls")), 1);
-  EXPECT_EQ(body_attr(dom, "data-status-loaded"), "1");
-  // and it holds points up to one published while it ran, more than its first request brought
-  const long long points = to_int(body_attr(dom, "data-points"));
-  const long long first = to_int(body_attr(dom, "data-first-index"));
-  const long long initial_last = to_int(body_attr(dom, "data-initial-last-index"));
-  const long long last = to_int(body_attr(dom, "data-last-index"));
-  EXPECT_GT(points, 0);
-  EXPECT_GE(initial_last, static_cast<long long>(before) - 1);
-  EXPECT_GT(last, initial_last) << "the page never fetched points after its first request";
-  EXPECT_LT(last, static_cast<long long>(after));
-  EXPECT_GE(first, 0);
-  // with the published angles on show
-  EXPECT_EQ(text_of(dom, "elbow-value"), "37.5");
-  EXPECT_EQ(text_of(dom, "pronation-value"), "12.3");  // 12.25 to one decimal, rounded up
-  EXPECT_EQ(text_of(dom, "carrying-value"), "4.0");
-  EXPECT_NEAR(std::stod(body_attr(dom, "data-elbow-deg")), kElbowDeg, 1e-3);
-  // and the link counters and the state
-  EXPECT_GT(to_int(text_of(dom, "frames")), 0);
-  EXPECT_EQ(text_of(dom, "source"), "synthetic://web_browser_test");
-  EXPECT_EQ(text_of(dom, "state"), "live");
-  // and the arm image, decoded at its size
-  EXPECT_EQ(body_attr(dom, "data-image-loaded"), "1");
-  EXPECT_GE(to_int(body_attr(dom, "data-image-id")), 1);
-  EXPECT_EQ(body_attr(dom, "data-image-width"), std::to_string(kImageWidth));
-}
+  // WHEN Chromium opens the page
+  open(view_params(true));
+  ASSERT_TRUE(browser_->wait_for("window.armtwinState && armtwinState.arm.loaded && "
+                                 "armtwinState.last_index === 499 && armtwinState.status_loaded"))
+      << "the page never got the frames: " << describe(browser_->messages()) << log_tail(dir_);
+  // THEN it built the arm from the URDF's three visuals (upper arm, forearm, hand) and holds
+  // every frame, the newest shown with the truth beside it
+  json s = state();
+  EXPECT_EQ(s["arm"]["meshes"], 3);
+  EXPECT_EQ(s["frames_received"], 500);
+  EXPECT_EQ(s["first_index"], 0);
+  EXPECT_EQ(s["has_truth"], true);
+  EXPECT_NEAR(s["last_time_s"].get<double>(), 499 * 2e-3, 1e-9);
+  EXPECT_LT(angle_deg(s["upper_q"], upper_q_WS(499)), 1e-3);
+  EXPECT_LT(angle_deg(s["fore_q"], fore_q_WS(499)), 1e-3);
+  expect_pose_of_frame(s["pose"], 499, true);
 
-TEST_F(WebBrowser, GivenALiveFeed_WhenThePageIsScreenshot_ThenThePlotsAndTheArmAreDrawn) {
-  // GIVEN a twin publishing at 500 Hz (SetUp)
-  const fs::path shot = dir_ / "page.png";
-  // WHEN
-  const BrowserRun r = chromium(dir_, view_->url(), "--screenshot=" + shot.string());
-  // THEN a full-window PNG
-  ASSERT_EQ(r.exit_code, 0) << "chromium failed; its log:\n" << log_tail(dir_);
-  ASSERT_TRUE(fs::exists(shot)) << "no screenshot; log:\n" << log_tail(dir_);
-  EXPECT_GT(fs::file_size(shot), 10000u);
-  const sim::render::Image im = sim::render::read_png(shot.string());
-  EXPECT_EQ(im.width, 1280);
-  EXPECT_EQ(im.height, 900);
-  // with the plot lines drawn: in the plots' column (x < 900), strongly blue pixels are the
-  // elbow flexion line (#2563eb) and the upper-arm roll (#7c3aed), antialiased against white;
-  // and the arm image's dark bar (40, 40, 60) shown
-  long line = 0, bar = 0;
-  for (int y = 0; y < im.height; ++y)
-    for (int x = 0; x < im.width; ++x) {
-      const int r = im.at(x, y)[0], g = im.at(x, y)[1], b = im.at(x, y)[2];
-      if (x < 900 && b > 180 && b - r > 90 && b - g > 60) ++line;
-      if (std::abs(r - 40) < 25 && std::abs(g - 40) < 25 && std::abs(b - 60) < 25) ++bar;
+  // WHEN 500 more frames are published while the page is open
+  publish_frames(feed, 500, 1000, true);
+  ASSERT_TRUE(browser_->wait_for("armtwinState.last_index === 999 && armtwinState.pose.index === 999"))
+      << state().dump();
+  // THEN they were pushed to it, and the arm follows the newest
+  s = state();
+  EXPECT_EQ(s["frames_received"], 1000);
+  EXPECT_GE(s["events"]["points"].get<int>(), 2);
+  expect_pose_of_frame(s["pose"], 999, true);
+
+  // WHEN paused and scrubbed back to the 21st frame kept in the history
+  browser_->evaluate("document.getElementById('pause').click(); const r = "
+                     "document.getElementById('scrub'); r.value = 20; "
+                     "r.dispatchEvent(new Event('input')); true");
+  s = state();
+  EXPECT_EQ(s["paused"], true);
+  const uint64_t k = s["pose"]["index"].get<uint64_t>();
+  // THEN an earlier frame is shown, exactly as sent
+  EXPECT_GT(k, 0u);
+  EXPECT_LT(k, 999u);
+  expect_pose_of_frame(s["pose"], k, true);
+  // and it stays while more frames come
+  publish_frames(feed, 1000, 1200, true);
+  ASSERT_TRUE(browser_->wait_for("armtwinState.last_index === 1199")) << state().dump();
+  expect_pose_of_frame(state()["pose"], k, true);
+  // WHEN live again THEN the newest
+  browser_->evaluate("document.getElementById('pause').click(); true");
+  s = state();
+  EXPECT_EQ(s["paused"], false);
+  expect_pose_of_frame(s["pose"], 1199, true);
+
+  // THEN the plots hold points, the MuJoCo picture came, and nothing went wrong in the page
+  ASSERT_TRUE(browser_->wait_for("armtwinState.charts.updates > 0 && armtwinState.image_id >= 1 && "
+                                 "armtwinState.charts.error_points > 0"))
+      << state().dump();
+  s = state();
+  EXPECT_GT(s["charts"]["joint_points"].get<int>(), 0);
+  EXPECT_GT(s["charts"]["health_points"].get<int>(), 0);
+  EXPECT_TRUE(s["errors"].empty()) << s["errors"].dump();
+  EXPECT_TRUE(browser_->errors().empty()) << describe(browser_->errors());
+
+  // WHEN a screenshot is taken
+  const std::vector<uint8_t> png = browser_->screenshot();
+  const fs::path shot = dir_ / "live_view.png";
+  std::ofstream(shot, std::ios::binary).write(reinterpret_cast<const char*>(png.data()),
+                                              static_cast<std::streamsize>(png.size()));
+  // THEN it is the window, and the 3D view in it is not blank: many colours, the estimate's
+  // blue ghost and the truth's skin tone among them
+  const sim::render::Image page = sim::render::read_png(shot.string());
+  EXPECT_EQ(page.width, kWidth);
+  EXPECT_EQ(page.height, kHeight);
+  const json r = browser_->evaluate(
+      "(() => { const b = document.getElementById('view').getBoundingClientRect(); "
+      "return [Math.round(b.left), Math.round(b.top), Math.round(b.right), Math.round(b.bottom)]; })()");
+  SCOPED_TRACE("view at " + r.dump() + ", screenshot " + shot.string());
+  std::set<uint32_t> colours;
+  long blue = 0, skin = 0;
+  for (int y = std::max(0, r[1].get<int>()); y < std::min(page.height, r[3].get<int>()); ++y)
+    for (int x = std::max(0, r[0].get<int>()); x < std::min(page.width, r[2].get<int>()); ++x) {
+      const uint8_t* px = page.at(x, y);
+      colours.insert(uint32_t{px[0]} << 16 | uint32_t{px[1]} << 8 | px[2]);
+      if (px[2] > px[0] + 40 && px[2] > px[1] + 15) ++blue;
+      if (px[0] > px[2] + 25 && px[1] > px[2] + 10 && px[0] > 120) ++skin;
     }
-  EXPECT_GT(line, 1000) << "no plot line drawn; see " << shot;
-  EXPECT_GT(bar, 500) << "arm image not shown; see " << shot;
+  EXPECT_GT(colours.size(), 200u);
+  EXPECT_GT(blue, 500);
+  EXPECT_GT(skin, 500);
 }
 
-TEST(WebBrowserStale, GivenAStreamThatStopped_WhenThePageRuns_ThenItSaysForHowLongAndShowsTheCountersAndNodeStatus) {
-  ASSERT_TRUE(fs::exists(chromium_binary())) << chromium_binary() << " not found";
-  const fs::path dir = test_dir();
-  // GIVEN a feed whose stream stopped: 500 frames, the final counters, the master reporting its
-  // magnetometer absent (running 6-axis), and then nothing for 2.5 s
-  LiveFeed feed(1000);
+TEST_F(WebBrowser, GivenAStreamThatStoppedWithoutTruthOrArm_WhenThePageRuns_ThenItSaysSoAndShowsTheNodeStatus) {
+  // GIVEN 500 frames without truth, the master reporting its magnetometer absent (running
+  // 6-axis), no arm model, and then nothing for 2.5 s
+  LiveFeed& feed = feed_;
   feed.set_source("synthetic://stopped");
-  for (uint64_t i = 0; i < 500; ++i) feed.publish(synthetic_sample(i, kElbowDeg));
+  publish_frames(feed, 0, 500, false);
   IngestCounters c;
   c.link.frames = 500;
   c.accepted = 500;
@@ -284,31 +300,36 @@ TEST(WebBrowserStale, GivenAStreamThatStopped_WhenThePageRuns_ThenItSaysForHowLo
   c.node[0].status = node::health_mask(node::HealthBit::kMagAbsent) |
                      node::health_mask(node::HealthBit::kFallback6Axis);
   feed.set_counters(c);
-  WebViewParams p;
-  p.port = 0;
-  WebView view(feed, p);
-  view.start();
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));
-  // WHEN Chromium loads the page
-  const BrowserRun r = chromium(dir, view.url(), "--dump-dom");
-  ASSERT_EQ(r.exit_code, 0) << "chromium failed; its log:\n" << log_tail(dir);
-  const std::string& dom = r.out;
-  std::ofstream(dir / "dom.html") << dom;
-  SCOPED_TRACE("DOM in " + (dir / "dom.html").string());
-  // THEN it says for how long no data came (at least the 2.5 s waited), counting on its own
+  // WHEN
+  open(view_params(false));
+  ASSERT_TRUE(browser_->wait_for("window.armtwinState && armtwinState.last_index === 499 && "
+                                 "armtwinState.events.status >= 2 && armtwinState.arm.available === false"))
+      << describe(browser_->messages()) << log_tail(dir_);
+  ASSERT_TRUE(browser_->wait_for("/no data for/.test(armtwinState.state_text || '')")) << state().dump();
+  // THEN it says for how long no data came (at least the 2.5 s waited)
+  json s = state();
   std::smatch m;
-  const std::string state = text_of(dom, "state");
-  ASSERT_TRUE(std::regex_match(state, m, std::regex("no data for ([0-9]+) s"))) << state;
+  const std::string text = s["state_text"];
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("no data for ([0-9]+) s"))) << text;
   EXPECT_GE(std::stoi(m[1].str()), 2);
-  EXPECT_GE(to_int(body_attr(dom, "data-status-polls")), 2);
-  // and the final counters, and each node's status word with its bits by name
-  EXPECT_EQ(text_of(dom, "frames"), "500");
-  EXPECT_EQ(text_of(dom, "delivery"), "500 / 500");
-  EXPECT_NE(body_attr(dom, "data-nodes").find("forearm"), std::string::npos);
-  EXPECT_NE(dom.find("mag_absent, fallback_6axis"), std::string::npos);
-  EXPECT_EQ(body_attr(dom, "data-errors"), "0") << "page error: " << text_of(dom, "error");
-  view.stop();
-  if (!::testing::Test::HasFailure()) fs::remove_all(dir);
+  // and that this source gives no truth, with the frames' pose and no ghost
+  EXPECT_EQ(s["has_truth"], false);
+  EXPECT_TRUE(s["pose"]["truth"].is_null());
+  EXPECT_NE(browser_->evaluate("document.getElementById('error-title').textContent")
+                .get<std::string>()
+                .find("no truth from this source"),
+            std::string::npos);
+  // and the counters, and each node's status word with its bits by name
+  EXPECT_EQ(browser_->evaluate("document.getElementById('frames').textContent"), "500");
+  EXPECT_EQ(browser_->evaluate("document.getElementById('delivery').textContent"), "500 / 500");
+  EXPECT_NE(s["nodes"].dump().find("forearm"), std::string::npos);
+  EXPECT_NE(browser_->evaluate("document.getElementById('nodes').textContent")
+                .get<std::string>()
+                .find("mag_absent, fallback_6axis"),
+            std::string::npos);
+  EXPECT_TRUE(s["errors"].empty()) << s["errors"].dump();
+  EXPECT_TRUE(browser_->errors().empty()) << describe(browser_->errors());
 }
 
 }  // namespace

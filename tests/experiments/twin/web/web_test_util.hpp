@@ -1,9 +1,17 @@
-// Shared by the web view's tests: synthetic frames for a LiveFeed.
+// Shared by the web view's tests: synthetic frames for a LiveFeed, a view on a free port, and a
+// JSON GET checked for its status and type.
 #pragma once
 
 #include "experiments/twin/live_feed.hpp"
+#include "experiments/twin/web/web_view.hpp"
+
+#include <httplib.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 namespace armtwin::experiments::twin {
 
@@ -21,6 +29,21 @@ inline TwinSample synthetic_sample(uint64_t index, double elbow_deg, double pron
   s.frame.joint_relative[2] = static_cast<float>(carrying_deg * kDegToRad);
   s.frame.joint_paper[1] = s.frame.joint_relative[1];
   return s;
+}
+
+inline WebViewParams any_port() {
+  WebViewParams p;
+  p.port = 0;
+  return p;
+}
+
+inline nlohmann::json get_json(httplib::Client& cli, const std::string& path,
+                               int expect_status = 200) {
+  const auto res = cli.Get(path);
+  if (!res) throw std::runtime_error(path + ": " + httplib::to_string(res.error()));
+  EXPECT_EQ(res->status, expect_status) << path << ": " << res->body;
+  EXPECT_EQ(res->get_header_value("Content-Type"), "application/json") << path;
+  return nlohmann::json::parse(res->body);
 }
 
 }  // namespace armtwin::experiments::twin

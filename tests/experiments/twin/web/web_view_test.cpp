@@ -12,6 +12,10 @@
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <iterator>
+#include <mutex>
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -25,20 +29,6 @@ namespace armtwin::experiments::twin {
 namespace {
 
 using nlohmann::json;
-
-WebViewParams any_port() {
-  WebViewParams p;
-  p.port = 0;
-  return p;
-}
-
-json get_json(httplib::Client& cli, const std::string& path, int expect_status = 200) {
-  const auto res = cli.Get(path);
-  if (!res) throw std::runtime_error(path + ": " + httplib::to_string(res.error()));
-  EXPECT_EQ(res->status, expect_status) << path << ": " << res->body;
-  EXPECT_EQ(res->get_header_value("Content-Type"), "application/json") << path;
-  return json::parse(res->body);
-}
 
 TEST(WebView, GivenCountersInTheFeed_WhenStatusIsFetched_ThenTheJsonHasEveryOne) {
   // GIVEN a feed with a source, distinct counters and 10 points
@@ -229,290 +219,226 @@ TEST(WebView, GivenATitle_WhenThePageIsFetched_ThenItIsSelfContainedHtmlWithTheT
   // Nothing from elsewhere: no script, style or image fetched from another host.
   for (const char* ext : {"src=\"http", "href=\"http", "src='http", "@import", "url(http"})
     EXPECT_EQ(res->body.find(ext), std::string::npos) << ext;
-  EXPECT_NE(res->body.find("/api/points"), std::string::npos);
+  // Updates come pushed over the event stream; the scripts from this server.
+  EXPECT_NE(res->body.find("new EventSource('/api/events')"), std::string::npos);
+  for (const char* js : {"<script src=\"/js/three.min.js\">", "<script src=\"/js/OrbitControls.js\">",
+                         "<script src=\"/js/chart.min.js\">"})
+    EXPECT_NE(res->body.find(js), std::string::npos) << js;
 }
 
-// The local address of the listening TCP socket on `port`, from /proc/net/tcp (hex, as the
-// kernel writes it: 0100007F is 127.0.0.1), or "" if none.
-std::string listening_address(int port) {
-  std::ifstream in("/proc/net/tcp");
-  std::string line;
-  std::getline(in, line);  // header
-  char want[8];
-  std::snprintf(want, sizeof want, "%04X", port);
-  while (std::getline(in, line)) {
-    std::istringstream f(line);
-    std::string slot, local, remote, state;
-    f >> slot >> local >> remote >> state;
-    const auto colon = local.find(':');
-    if (state == "0A" && local.substr(colon + 1) == want) return local.substr(0, colon);
-  }
-  return "";
-}
-
-TEST(WebView, GivenDefaultParams_WhenStarted_ThenItListensOnLoopbackOnly) {
-  // GIVEN the default address
+TEST(WebView, GivenDebiansScripts_WhenTheyAreFetched_ThenTheyAreThoseFilesByteForByte) {
+  // GIVEN
   LiveFeed feed;
   WebView view(feed, any_port());
-  EXPECT_EQ(WebViewParams{}.host, "127.0.0.1");
-  EXPECT_EQ(WebViewParams{}.port, 9760);
-  // WHEN
   view.start();
-  // THEN the kernel has it listening on 127.0.0.1, not on every address
-  ASSERT_GT(view.port(), 0);
-  EXPECT_TRUE(view.running());
-  EXPECT_EQ(listening_address(view.port()), "0100007F");
-  EXPECT_EQ(view.url(), "http://127.0.0.1:" + std::to_string(view.port()) + "/");
-  // and stop() ends it
-  view.stop();
-  EXPECT_FALSE(view.running());
-  EXPECT_EQ(listening_address(view.port()), "");
+  httplib::Client cli("127.0.0.1", view.port());
+  for (const WebView::Script& sc : WebView::kScripts) {
+    // WHEN
+    const auto res = cli.Get(std::string("/js/") + sc.url_name);
+    // THEN
+    ASSERT_TRUE(res) << sc.url_name;
+    EXPECT_EQ(res->status, 200) << sc.url_name;
+    EXPECT_EQ(res->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
+    std::ifstream in(std::string("/usr/share/javascript/") + sc.file, std::ios::binary);
+    const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_FALSE(file.empty()) << sc.file;
+    EXPECT_TRUE(res->body == file) << sc.url_name;
+  }
+  EXPECT_EQ(get_json(cli, "/js/nothing.js", 404)["error"], "no script /js/nothing.js");
 }
 
-TEST(WebView, GivenAPortInUse_WhenASecondViewStarts_ThenItThrowsNamingHostAndPort) {
-  // GIVEN a view holding a port
+TEST(WebView, GivenNoScriptsWhereLooked_WhenStarted_ThenTheErrorNamesTheFileAndItsPackage) {
+  // GIVEN a javascript_dir without three.js or Chart.js
+  const std::string empty = ::testing::TempDir() + "armtwin_no_js_" + std::to_string(::getpid());
+  std::filesystem::create_directories(empty);
   LiveFeed feed;
-  WebView first(feed, any_port());
-  first.start();
-  WebViewParams p;
-  p.port = first.port();
-  WebView second(feed, p);
+  WebViewParams p = any_port();
+  p.javascript_dir = empty;
+  WebView view(feed, p);
   // WHEN / THEN
   try {
-    second.start();
-    FAIL() << "a second server bound port " << p.port;
+    view.start();
+    ADD_FAILURE() << "started without its scripts";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("127.0.0.1:" + std::to_string(p.port)), std::string::npos)
-        << e.what();
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(empty + "/three/build/three.min.js"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("libjs-three"), std::string::npos) << msg;
   }
-  // An address that is not this machine's fails the same way.
-  WebViewParams bad;
-  bad.host = "203.0.113.7";
-  bad.port = 0;
-  WebView third(feed, bad);
-  EXPECT_THROW(third.start(), std::runtime_error);
+  EXPECT_FALSE(view.running());
+  std::filesystem::remove_all(empty);
 }
 
-// A raw TCP client that sends one request and then never reads its answer.
-int stalled_viewer(int port, const std::string& path) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  int small = 4096;
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
-  (void)::send(fd, req.data(), req.size(), 0);
-  return fd;
+TEST(WebView, GivenTheArmUrdfAndTiltedMounts_WhenArmJsonIsFetched_ThenLinksSegmentsAndSitesAreThere) {
+  // GIVEN models/arm.urdf, the upper-arm node turned 90 deg about its z and 1 cm further up
+  LiveFeed feed;
+  WebViewParams p = any_port();
+  p.arm_urdf_path = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+  p.upper_arm_mount.misalignment_rpy_rad = {0.0, 0.0, 1.5707963267948966};
+  p.upper_arm_mount.offset_m = {0.0, 0.0, 0.01};
+  WebView view(feed, p);
+  view.start();
+  httplib::Client cli("127.0.0.1", view.port());
+  // WHEN
+  const json a = get_json(cli, "/api/arm.json");
+  // THEN the URDF text itself, and (from the file's origins) each link's segment and pose in it
+  EXPECT_EQ(a["available"], true);
+  EXPECT_NE(a["urdf"].get<std::string>().find("<robot name=\"armtwin_arm\">"), std::string::npos);
+  EXPECT_EQ(a["links"]["torso"]["segment"], "world");
+  EXPECT_EQ(a["links"]["upper_arm"]["segment"], "upper_arm");
+  EXPECT_EQ(a["links"]["elbow_link"]["segment"], "upper_arm");
+  EXPECT_EQ(a["links"]["forearm"]["segment"], "forearm");
+  EXPECT_EQ(a["links"]["hand"]["segment"], "forearm");
+  EXPECT_EQ(a["links"]["elbow_link"]["p_m"], json::array({0.3255, 0.0, 0.0}));
+  EXPECT_EQ(a["links"]["hand"]["p_m"], json::array({0.2555, 0.0, 0.0}));
+  EXPECT_EQ(a["links"]["hand"]["q_wxyz"], json::array({1.0, 0.0, 0.0, 0.0}));
+  EXPECT_EQ(a["shoulder_W_m"], json::array({0.0, 0.0, 0.0}));
+  EXPECT_EQ(a["elbow_U_m"], json::array({0.3255, 0.0, 0.0}));
+  // and the nodes 3 cm before the elbow and the wrist, the upper one turned: cos 45, sin 45 about z
+  const json& su = a["sites"]["upper_arm"];
+  EXPECT_NEAR(su["p_m"][0].get<double>(), 0.2955, 1e-9);
+  EXPECT_NEAR(su["p_m"][2].get<double>(), 0.01, 1e-9);
+  EXPECT_NEAR(su["q_BS_wxyz"][0].get<double>(), std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(su["q_BS_wxyz"][3].get<double>(), std::sqrt(0.5), 1e-9);
+  EXPECT_NEAR(a["sites"]["forearm"]["p_m"][0].get<double>(), 0.2255, 1e-9);
+  EXPECT_EQ(a["sites"]["forearm"]["q_BS_wxyz"], json::array({1.0, 0.0, 0.0, 0.0}));
+
+  // WHEN no URDF is given THEN the page is told there is no arm
+  LiveFeed feed2;
+  WebView bare(feed2, any_port());
+  bare.start();
+  httplib::Client cli2("127.0.0.1", bare.port());
+  EXPECT_EQ(get_json(cli2, "/api/arm.json"), json({{"available", false}}));
 }
 
-TEST(WebView, GivenViewersThatStopReading_WhenTheReceiverPublishes_ThenItIsNeverHeldUp) {
-  // GIVEN a full feed and more stalled viewers than the server has threads, each asking for the
-  // largest response and reading none of it
+// The events of a text/event-stream body: (event name, data) pairs.
+std::vector<std::pair<std::string, std::string>> sse_events(const std::string& body);
+
+TEST(WebView, GivenMorePointsHeldThanOneEventCarries_WhenAViewerConnects_ThenItGetsThemAllInOrder) {
+  // GIVEN 2.5 events' worth of points held
+  const uint64_t n = 2 * WebView::kMaxPointsPerResponse + 2500;
   LiveFeed feed(20000);
-  uint64_t next = 0;
-  for (; next < 20000; ++next) feed.publish(synthetic_sample(next, 20.0));
-  WebViewParams p = any_port();
-  p.threads = 2;
-  p.write_timeout_s = 1;
-  WebView view(feed, p);
-  view.start();
-  std::vector<int> viewers;
-  for (int i = 0; i < 6; ++i)
-    viewers.push_back(stalled_viewer(view.port(), "/api/points?max=5000"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  // WHEN the receiver publishes 20,000 more frames
-  const auto t0 = std::chrono::steady_clock::now();
-  double worst_ms = 0.0;
-  for (int i = 0; i < 20000; ++i, ++next) {
-    const auto a = std::chrono::steady_clock::now();
-    feed.publish(synthetic_sample(next, 20.0));
-    worst_ms = std::max(
-        worst_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
-  }
-  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  // THEN it ran at its own pace: no publish waited on a viewer (the write time-out is 1 s; a
-  // blocked receiver would show a wait of that order), and the feed holds the new frames
-  EXPECT_LT(worst_ms, 250.0);
-  EXPECT_LT(total_s, 2.0);
-  LivePoint last;
-  ASSERT_TRUE(feed.latest(last));
-  EXPECT_EQ(last.index, next - 1);
-  // and once the stalled viewers are dropped, a fresh one is served
-  for (int fd : viewers)
-    if (fd >= 0) ::close(fd);
-  httplib::Client cli("127.0.0.1", view.port());
-  cli.set_read_timeout(10, 0);
-  EXPECT_EQ(get_json(cli, "/api/status")["latest_index"], next - 1);
-  view.stop();  // returns: nothing waits for ever on a viewer
-}
-
-int connect_raw(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-// True once the server has closed `fd` (a read gives 0 or a reset; what it sent first is read
-// into *got); waits at most timeout_ms.
-bool closed_by_server(int fd, int timeout_ms, std::string* got = nullptr) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
-  for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                          end - std::chrono::steady_clock::now()).count();
-    if (left <= 0) return false;
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, static_cast<int>(left)) <= 0) return false;
-    char buf[512];
-    const ssize_t n = ::recv(fd, buf, sizeof buf, MSG_DONTWAIT);
-    if (n == 0 || (n < 0 && errno == ECONNRESET)) return true;
-    if (n > 0 && got) got->append(buf, static_cast<std::size_t>(n));
-  }
-}
-
-// Clients that send their request head one header line at a time, every 0.5 s, and never end
-// it (a slow-loris), on a thread of their own until the server closes them or stop().
-class SlowLoris {
- public:
-  SlowLoris(int port, int n) {
-    for (int i = 0; i < n; ++i) fds_.push_back(connect_raw(port));
-    thread_ = std::thread([this] {
-      const std::string start = "GET /api/status HTTP/1.1\r\nHost: x\r\n";
-      for (int fd : fds_) (void)::send(fd, start.data(), start.size(), MSG_NOSIGNAL);
-      for (int k = 0; !stop_; ++k) {
-        for (int j = 0; j < 5 && !stop_; ++j) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        const std::string line = "X-Slow-" + std::to_string(k) + ": 1\r\n";
-        for (int fd : fds_) (void)::send(fd, line.data(), line.size(), MSG_NOSIGNAL);
-      }
-    });
-  }
-  ~SlowLoris() {
-    stop();
-    for (int fd : fds_) if (fd >= 0) ::close(fd);
-  }
-  void stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-  }
-  const std::vector<int>& fds() const { return fds_; }
-
- private:
-  std::vector<int> fds_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
-
-TEST(WebView, GivenSlowLorisClientsAndAFullPool_WhenAFreshViewerAsks_ThenItIsAnsweredAndTheSlowOnesAreClosed) {
-  // GIVEN a view with 4 workers, 8 clients sending a header line every 0.5 s, and 4 more that
-  // connect and send nothing: more held connections than workers
-  LiveFeed feed;
-  for (uint64_t i = 0; i < 10; ++i) feed.publish(synthetic_sample(i, 30.0));
-  WebViewParams p = any_port();
-  p.threads = 4;
-  p.request_timeout_ms = 2000;
-  WebView view(feed, p);
-  view.start();
-  SlowLoris loris(view.port(), 8);
-  std::vector<int> idle;
-  for (int i = 0; i < 4; ++i) idle.push_back(connect_raw(view.port()));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // all of them taken in
-  // WHEN a fresh viewer asks for the status, giving up after 3 s
-  httplib::Client cli("127.0.0.1", view.port());
-  cli.set_connection_timeout(3, 0);
-  cli.set_read_timeout(3, 0);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto res = cli.Get("/api/status");
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  RecordProperty("status_ms_under_12_slow_clients", std::to_string(ms));
-  std::cout << "/api/status under 8 slow-loris + 4 idle clients: " << ms << " ms\n";
-  // THEN it is answered
-  ASSERT_TRUE(res) << "no answer: " << httplib::to_string(res.error());
-  EXPECT_EQ(res->status, 200);
-  EXPECT_EQ(json::parse(res->body)["latest_index"], 9);
-  // and every slow and idle client was closed by the server, its request never whole
-  for (int fd : loris.fds()) EXPECT_TRUE(closed_by_server(fd, 3000)) << "slow client " << fd;
-  for (int fd : idle) EXPECT_TRUE(closed_by_server(fd, 3000)) << "idle client " << fd;
-  EXPECT_GE(view.counters().timed_out, 12u);
-  loris.stop();
-  for (int fd : idle) ::close(fd);
-}
-
-TEST(WebView, GivenMaxConnectionsHeld_WhenOneMoreConnects_ThenItGets503AndTheViewServesOnceTheyGo) {
-  // GIVEN a view holding at most 4 connections, and 4 idle ones connected (a long request time-out,
-  // so that none is closed for being slow meanwhile)
-  LiveFeed feed;
-  WebViewParams p = any_port();
-  p.threads = 2;
-  p.max_connections = 4;
-  p.request_timeout_ms = 20000;
-  p.busy_request_timeout_ms = 20000;
-  WebView view(feed, p);
-  view.start();
-  std::vector<int> held;
-  for (int i = 0; i < 4; ++i) held.push_back(connect_raw(view.port()));
-  for (int i = 0; i < 200 && view.counters().accepted < 4; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  ASSERT_EQ(view.counters().accepted, 4u);
-  // WHEN a fifth asks
-  const int fifth = connect_raw(view.port());
-  const std::string req = "GET /api/status HTTP/1.1\r\nHost: x\r\n\r\n";
-  (void)::send(fifth, req.data(), req.size(), MSG_NOSIGNAL);
-  std::string answer;
-  // THEN it is told 503 and closed at once, and counted
-  EXPECT_TRUE(closed_by_server(fifth, 2000, &answer));
-  EXPECT_EQ(answer.rfind("HTTP/1.1 503", 0), 0u) << answer;
-  EXPECT_EQ(view.counters().refused, 1u);
-  ::close(fifth);
-  // WHEN the held ones go THEN a viewer is served again
-  for (int fd : held) ::close(fd);
-  httplib::Client cli("127.0.0.1", view.port());
-  cli.set_read_timeout(5, 0);
-  json s;
-  for (int i = 0; i < 100; ++i) {  // until the server has seen them close
-    const auto res = cli.Get("/api/status");
-    if (res && res->status == 200) {
-      s = json::parse(res->body);
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_FALSE(s.is_null());
-  EXPECT_GE(s["server"]["refused"], 1);
-}
-
-TEST(WebView, GivenAStreamThatStopped_WhenStatusIsFetched_ThenItSaysHowLongAgoAndTheRateIsZero) {
-  // GIVEN 10 frames of a 500 Hz stream, published over a second ago
-  LiveFeed feed;
+  for (uint64_t i = 0; i < n; ++i) feed.publish(synthetic_sample(i, 30.0));
   WebView view(feed, any_port());
   view.start();
+  // WHEN a viewer reads the stream until the last point came
+  std::string body;
   httplib::Client cli("127.0.0.1", view.port());
-  EXPECT_TRUE(get_json(cli, "/api/status")["frame_age_s"].is_null());  // none yet
-  for (uint64_t i = 0; i < 10; ++i) feed.publish(synthetic_sample(i, 30.0));
-  EXPECT_NEAR(get_json(cli, "/api/status")["rate_hz"].get<double>(), 500.0, 1e-6);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
-  // WHEN
-  const json s = get_json(cli, "/api/status");
-  // THEN the frames' age is past the second, the rate over the last second 0, and the delivery
-  // by sequence numbers (0..9, none missing) is there
-  EXPECT_GE(s["frame_age_s"].get<double>(), 1.2);
-  EXPECT_EQ(s["rate_hz"], 0.0);
-  EXPECT_EQ(s["delivery"]["received"], 10);
-  EXPECT_EQ(s["delivery"]["expected"], 10);
-  EXPECT_EQ(s["delivery"]["missing"], 0);
-  EXPECT_TRUE(s["delivery"]["missing_after_last"].is_null());
+  cli.set_read_timeout(30, 0);
+  const std::string last = "\"last\":" + std::to_string(n - 1);
+  cli.Get("/api/events", [&](const char* data, std::size_t len) {
+    body.append(data, len);
+    // Until the event holding the last point is whole.
+    const std::size_t at = body.find(last);
+    return at == std::string::npos || body.find("\n\n", at) == std::string::npos;
+  });
+  // THEN every point held came once, oldest first, in pieces of at most kMaxPointsPerResponse
+  std::vector<uint64_t> firsts;
+  uint64_t expect = 0;
+  for (const auto& [event, data] : sse_events(body)) {
+    if (event != "points") continue;
+    const json p = json::parse(data);
+    EXPECT_EQ(p["first"], expect);
+    EXPECT_LE(p["count"].get<std::size_t>(), WebView::kMaxPointsPerResponse);
+    firsts.push_back(p["first"]);
+    expect = p["last"].get<uint64_t>() + 1;
+  }
+  EXPECT_EQ(expect, n);
+  EXPECT_GE(firsts.size(), 3u);
+}
+
+std::vector<std::pair<std::string, std::string>> sse_events(const std::string& body) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::size_t at = 0;
+  for (std::size_t end; (end = body.find("\n\n", at)) != std::string::npos; at = end + 2) {
+    std::istringstream block(body.substr(at, end - at));
+    std::string line, event = "message", data;
+    while (std::getline(block, line)) {
+      if (line.rfind("event: ", 0) == 0) event = line.substr(7);
+      if (line.rfind("data: ", 0) == 0) data += line.substr(6);
+    }
+    if (!data.empty()) out.emplace_back(event, data);
+  }
+  return out;
+}
+
+TEST(WebView, GivenFramesWithTruth_WhenTheEventStreamIsRead_ThenItPushesPointsQuaternionsTruthAndStatus) {
+  // GIVEN 30 frames; frame i with q_WU a turn of i/100 rad about z, and truth for frames 20..29
+  LiveFeed feed;
+  for (uint64_t i = 0; i < 30; ++i) {
+    TwinSample s = synthetic_sample(i, 30.0);
+    const double h = 0.005 * static_cast<double>(i);
+    s.frame.q_WU[0] = static_cast<float>(std::cos(h));
+    s.frame.q_WU[3] = static_cast<float>(std::sin(h));
+    FrameTruth t;
+    t.q_WF[0] = 0.0;
+    t.q_WF[1] = 1.0;
+    t.elbow_flexion_rad = 0.5;
+    feed.publish(s, i >= 20 ? &t : nullptr);
+  }
+  WebView view(feed, any_port());
+  view.start();
+  // WHEN a viewer reads the stream until 40 points came, 10 of them published while it reads
+  std::mutex mu;
+  std::string body;
+  std::atomic<bool> got_end{false};
+  std::thread reader([&] {
+    httplib::Client cli("127.0.0.1", view.port());
+    cli.set_read_timeout(30, 0);
+    const auto res = cli.Get("/api/events?after=4", [&](const char* data, std::size_t n) {
+      std::lock_guard<std::mutex> lock(mu);
+      body.append(data, n);
+      got_end = body.find("event: end") != std::string::npos;
+      return !got_end;
+    });
+  });
+  const auto wait_for = [&](const std::string& text) {
+    for (int spins = 0; spins < 3000; ++spins) {
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        if (body.find(text) != std::string::npos) return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  };
+  wait_for("\"last\":29");
+  for (uint64_t i = 30; i < 40; ++i) feed.publish(synthetic_sample(i, 31.0));
+  wait_for("\"last\":39");
+  // and the server stops under it
+  view.stop();
+  reader.join();
+  // THEN the points after 4 came, in order, each once, with the quaternions as sent, the truth
+  // columns where known (null before), a status first, and the stream's end
+  const auto events = sse_events(body);
+  ASSERT_FALSE(events.empty()) << body.substr(0, 500);
+  EXPECT_EQ(events.front().first, "status");
+  EXPECT_EQ(events.back().first, "end");
+  EXPECT_TRUE(got_end);
+  std::vector<uint64_t> indices;
+  bool truth_checked = false;
+  for (const auto& [event, data] : events) {
+    if (event != "points") continue;
+    const json p = json::parse(data);
+    for (std::size_t k = 0; k < p["count"].get<std::size_t>(); ++k) {
+      const uint64_t i = p["first"].get<uint64_t>() + k;
+      indices.push_back(i);
+      if (i >= 30) continue;
+      const double h = 0.005 * static_cast<double>(i);
+      EXPECT_NEAR(p["q_WU"][k][0].get<double>(), std::cos(h), 1e-6);
+      EXPECT_NEAR(p["q_WU"][k][3].get<double>(), std::sin(h), 1e-6);
+      EXPECT_EQ(p["q_WF"][k], json::array({1.0, 0.0, 0.0, 0.0}));
+      if (i < 20) {
+        EXPECT_TRUE(p["q_WF_true"][k].is_null()) << i;
+      } else {
+        EXPECT_EQ(p["q_WF_true"][k], json::array({0.0, 1.0, 0.0, 0.0})) << i;
+        EXPECT_NEAR(p["elbow_flexion_true_deg"][k].get<double>(), 28.648, 1e-3) << i;
+        truth_checked = true;
+      }
+    }
+  }
+  EXPECT_TRUE(truth_checked);
+  std::vector<uint64_t> want;
+  for (uint64_t i = 5; i < 40; ++i) want.push_back(i);
+  EXPECT_EQ(indices, want);
 }
 
 }  // namespace

@@ -15,8 +15,8 @@ target_link_libraries(armtwin_experiments PUBLIC armtwin::sim_io armtwin::experi
 target_link_libraries(armtwin_experiments PUBLIC nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO)
 
 # The runner: truth -> virtual chips -> firmware (host build) -> scores.
-add_library(armtwin_experiments_runner runner/run_config.cpp runner/faults_config.cpp runner/faults_report.cpp runner/parallel.cpp
-                                        runner/runner.cpp runner/truth_run.cpp)
+add_library(armtwin_experiments_runner runner/run_config.cpp runner/faults_config.cpp runner/faults_summary.cpp runner/parallel.cpp
+                                        runner/runner.cpp runner/truth_run.cpp runner/progress.cpp)
 add_library(armtwin::experiments_runner ALIAS armtwin_experiments_runner)
 target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments armtwin::firmware_fusion_file armtwin::firmware_host armtwin::sim_io
                                                         armtwin::sim_sensors nlohmann_json::nlohmann_json)
@@ -29,7 +29,14 @@ add_executable(armtwin cli/armtwin.cpp cli/commands.cpp cli/truth_command.cpp cl
                        cli/render_command.cpp cli/suite_command.cpp cli/tune_command.cpp cli/gates_command.cpp cli/twin_command.cpp
                        cli/realism_command.cpp)
 target_link_libraries(armtwin PRIVATE armtwin::experiments armtwin::experiments_runner armtwin::experiments_suite armtwin::experiments_gates armtwin::experiments_twin armtwin::experiments_twin_web armtwin::experiments_realism armtwin::sim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(armtwin PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_compile_definitions(armtwin PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}" ARMTWIN_VERSION="${PROJECT_VERSION}")
+# `armtwin --version`'s git revision, taken at every build (cmake/git_revision.cmake).
+add_custom_target(armtwin_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/armtwin/revision.hpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/armtwin/revision.hpp VERBATIM)
+add_dependencies(armtwin armtwin_git_revision)
+target_include_directories(armtwin PRIVATE ${CMAKE_BINARY_DIR}/generated)
 
 # The BROAD trials ship compressed (experiments/data/README.md); unpack them into the build tree.
 set(ARMTWIN_BROAD_ARCHIVE ${CMAKE_CURRENT_SOURCE_DIR}/data/broad.tar.xz)
@@ -46,8 +53,11 @@ if(ARMTWIN_BUILD_BENCHMARKS)
   target_compile_definitions(run_memory_bench PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(run_memory_bench armtwin)
 endif()
+add_subdirectory(report)
 add_subdirectory(tuning)
 add_subdirectory(gates)
 add_subdirectory(suite)
 add_subdirectory(twin)
 add_subdirectory(realism)
+# The Python module `armtwin` (docs/python.md); not in the sanitizer build.
+add_subdirectory(python)

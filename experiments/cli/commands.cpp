@@ -1,5 +1,6 @@
 #include "experiments/cli/commands.hpp"
 
+#include "experiments/cli/common_options.hpp"
 #include "experiments/cli/gates_command.hpp"
 #include "experiments/cli/log_command.hpp"
 #include "experiments/cli/realism_command.hpp"
@@ -12,7 +13,10 @@
 #include "experiments/runner/run_config.hpp"
 #include "experiments/scenario/scenario.hpp"
 #include "models/scene.hpp"
+#include "sim/io/data_dir.hpp"
 #include "sim/io/text_io.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -52,34 +56,46 @@ void register_commands(CLI::App& app) {
     sub->add_option("scenario", opts->scenario, "Scenario file (TOML)")
         ->required()
         ->check(CLI::ExistingFile);
-    sub->add_option("-o,--output", opts->output,
-                    "Output CSV (default: out/<scenario name>/truth.csv); written to a temporary "
-                    "file and renamed, so an earlier output is never half-overwritten");
-    sub->add_flag("-q,--quiet", opts->quiet, "Print no summary");
+    add_out_option(sub, opts->output,
+                   "Output CSV (default: out/<scenario name>/truth.csv); written to a temporary "
+                   "file and renamed, so an earlier output is never half-overwritten",
+                   /*also_output=*/true);
+    add_quiet_flag(sub, opts->quiet, "Print no summary");
+    add_json_option(sub, opts->json, "Also write the summary (samples, rates, ranges) here");
     add(sub, [opts] { return run_truth(*opts); });
   }
   {
-    auto files = std::make_shared<std::vector<std::string>>();
+    struct CheckOpts {
+      std::vector<std::string> files;
+      std::string json;
+      bool quiet = false;
+    };
+    auto o = std::make_shared<CheckOpts>();
     auto* sub = app.add_subcommand(
         "check",
         "Validate scenario files (keys, units, ranges; every table `run` reads) without running "
         "them. Exit 2 if any is invalid.");
-    sub->add_option("scenarios", *files, "Scenario files (TOML), or directories of them (*.toml)")
+    sub->add_option("scenarios", o->files, "Scenario files (TOML), or directories of them (*.toml)")
         ->required();
-    add(sub, [files] {
+    add_quiet_flag(sub, o->quiet, "Print only the invalid files (on stderr)");
+    add_json_option(sub, o->json, "Also write each file's result ({file, ok, error}) here");
+    add(sub, [o] {
       int bad = 0;
+      nlohmann::json results = nlohmann::json::array();
       auto check_one = [&](const std::string& f) {
         try {
           const Scenario sc = load_scenario(f);
           (void)load_run_config(
               sc);  // [sensors], [fusion], [clocks], [scoring], as `run` reads them
-          std::printf("ok      %s (%s)\n", f.c_str(), sc.name.c_str());
+          if (!o->quiet) std::printf("ok      %s (%s)\n", f.c_str(), sc.name.c_str());
+          results.push_back({{"file", f}, {"ok", true}, {"scenario", sc.name}});
         } catch (const std::exception& e) {
           std::fprintf(stderr, "invalid %s\n", e.what());
+          results.push_back({{"file", f}, {"ok", false}, {"error", e.what()}});
           ++bad;
         }
       };
-      for (const auto& f : *files) {
+      for (const auto& f : o->files) {
         std::error_code ec;
         if (!std::filesystem::is_directory(f, ec)) {
           check_one(f);
@@ -93,16 +109,19 @@ void register_commands(CLI::App& app) {
         if (ec || inside.empty()) {
           std::fprintf(stderr, "invalid %s: a directory with no scenario files (*.toml)%s\n",
                        f.c_str(), ec ? (": " + ec.message()).c_str() : "");
+          results.push_back({{"file", f}, {"ok", false}, {"error", "no scenario files"}});
           ++bad;
         }
         for (const auto& p : inside) check_one(p);
       }
+      write_json_file(o->json, results.dump(2));
       return bad == 0 ? 0 : 2;
     });
   }
   {
     struct SceneOpts {
-      std::string urdf = "models/arm.urdf", output, kind = "arm", axis = "z";
+      std::string urdf = sim::io::data_path("models/arm.urdf"), output, kind = "arm", axis = "z";
+      bool quiet = false;
     };
     auto o = std::make_shared<SceneOpts>();
     auto* sub = app.add_subcommand(
@@ -114,7 +133,9 @@ void register_commands(CLI::App& app) {
     sub->add_option("--axis", o->axis, "Rig axis of W: x, y or z")
         ->check(CLI::IsMember({"x", "y", "z"}))
         ->capture_default_str();
-    sub->add_option("-o,--output", o->output, "Output MJCF file (default: standard output)");
+    add_out_option(sub, o->output, "Output MJCF file (default: standard output)",
+                   /*also_output=*/true);
+    add_quiet_flag(sub, o->quiet, "No \"wrote\" line");
     add(sub, [o] {
       models::SceneOptions so;
       std::string xml;
@@ -132,28 +153,30 @@ void register_commands(CLI::App& app) {
         std::fwrite(xml.data(), 1, xml.size(), stdout);
       } else {
         sim::io::write_file_atomically(o->output, xml);
-        std::printf("wrote %s\n", o->output.c_str());
+        if (!o->quiet) std::printf("wrote %s\n", o->output.c_str());
       }
       return 0;
     });
   }
   {
     struct MainOpts {
-      std::string out = "out";
-      bool quick = false;
+      std::string out = "out", json;
+      bool quick = false, quiet = false;
     };
     auto o = std::make_shared<MainOpts>();
     auto* sub = app.add_subcommand(
         "main",
         "The main job: the paper's experiment suite in its default configuration (as `armtwin "
         "suite`), report in <out>/suite/index.html.");
-    sub->add_option("--out", o->out, "Output directory")->capture_default_str();
+    add_out_option(sub, o->out, "Output directory")->capture_default_str();
     sub->add_flag("--short", o->quick, "The suite's short configuration (about 20 s)");
+    add_quiet_flag(sub, o->quiet, "No progress; print only the report's path");
+    add_json_option(sub, o->json, "Also write the suite's summary (summary.json's content) here");
     add(sub, [o] {
       suite::SuiteOptions so;
       so.out_dir = o->out + "/suite";
       so.short_run = o->quick;
-      return run_suite_and_print(so);
+      return run_suite_and_print(so, {o->quiet, o->json});
     });
   }
 }

@@ -1,7 +1,10 @@
 #include "experiments/cli/log_command.hpp"
 
+#include "experiments/cli/common_options.hpp"
 #include "experiments/recordings/log_table.hpp"
+#include "experiments/runner/progress.hpp"
 #include "firmware/tools/fusion_file.hpp"
+#include "sim/io/data_dir.hpp"
 #include "sim/io/text_io.hpp"
 
 #include <nlohmann/json.hpp>
@@ -48,8 +51,7 @@ std::string fmt(const RmsSplit& r) {
 }
 
 std::string default_broad_dir() {
-  const std::string built = std::string(ARMTWIN_BINARY_DIR) + "/data/broad";
-  return built;
+  return sim::io::broad_dir();
 }
 
 }  // namespace
@@ -81,10 +83,10 @@ void register_log_commands(CLI::App& app,
     sub->add_option("--ki", o->ki, "Mahony integral gain [rad/s^2 per unit error]")
         ->capture_default_str();
     sub->add_flag("--no-mag", o->no_mag, "6-axis: ignore the magnetometer");
-    sub->add_option("--json", o->json, "Write the scores as JSON here");
+    add_json_option(sub, o->json, "Write the scores here");
     sub->add_option("--series", o->series,
                     "Write per-sample reference and estimates (CSV) here (one log only)");
-    sub->add_flag("-q,--quiet", o->quiet, "Print only the mean");
+    add_quiet_flag(sub, o->quiet, "Print only the mean");
     add(sub, [o, sub] {
       const LogFilter filter = filter_from(*o, *sub);
       const ImuLogFormat f = o->format == "broad" ? broad_format() : load_imu_log_format(o->format);
@@ -96,29 +98,40 @@ void register_log_commands(CLI::App& app,
       if (!o->quiet)
         std::printf("%-44s %8s %8s  RMS error [deg] total / heading / inclination (%s)\n", "log",
                     "rows", "scored", algorithm_name(filter.algorithm));
+      std::fflush(stdout);
+      // Over several logs: a bar on a terminal (the table's rows printed through it).
+      experiments::Progress progress(
+          logs.size() > 1 ? experiments::progress_mode(o->quiet) : experiments::ProgressMode::kOff,
+          "log");
+      progress.stage("logs", logs.size(), "logs");
       for (const auto& path : logs) {
+        const std::string name = std::filesystem::path(path).filename().string();
         rows.push_back(score_log_row(path, f, filter, o->series));
         const LogRow& r = rows.back();
         if (r.estimate) estimates.push_back(*r.estimate);
-        if (!o->quiet)
-          std::printf("%-44s %8lld %8lld  %s\n",
-                      std::filesystem::path(path).filename().string().c_str(),
-                      static_cast<long long>(r.score.samples),
-                      static_cast<long long>(r.score.scored),
-                      r.estimate ? fmt(*r.estimate).c_str() : "(no reference columns)");
+        if (!o->quiet) {
+          char line[256];
+          std::snprintf(line, sizeof line, "%-44s %8lld %8lld  %s", name.c_str(),
+                        static_cast<long long>(r.score.samples),
+                        static_cast<long long>(r.score.scored),
+                        r.estimate ? fmt(*r.estimate).c_str() : "(no reference columns)");
+          progress.print(stdout, line);
+        }
+        progress.step(name);
       }
+      progress.end_stage();
       // The mean over the logs that were scored; none (a format without a reference): no mean.
       std::printf("%-44s %8s %8s  %s\n", "mean", "", "",
                   estimates.empty() ? "(nothing scored: no reference)"
                                     : fmt(mean_of(estimates)).c_str());
-      const nlohmann::json out = log_table_json(rows, filter.algorithm);
-      if (!o->json.empty()) sim::io::write_file_atomically(o->json, out.dump(2) + "\n");
+      write_json_file(o->json, log_table_json(rows, filter.algorithm).dump(2));
       return 0;
     });
   }
   {
     auto dir = std::make_shared<std::string>(default_broad_dir());
     auto json = std::make_shared<std::string>();
+    auto quiet = std::make_shared<bool>(false);
     auto* sub = app.add_subcommand(
         "broad",
         "Score the firmware's fusion (robust default and the paper's algorithm), Madgwick and our "
@@ -126,30 +139,33 @@ void register_log_commands(CLI::App& app,
         "with optical truth, CC BY 4.0, Laidig et al. 2021) beside the benchmark's reference "
         "figures.");
     sub->add_option("--data", *dir, "Directory with the trials' CSV files")->capture_default_str();
-    sub->add_option("--json", *json, "Write all scores as JSON here");
-    add(sub, [dir, json] {
+    add_json_option(sub, *json, "Write all scores here");
+    add_quiet_flag(sub, *quiet, "Print only the mean row");
+    add(sub, [dir, json, quiet] {
       nlohmann::json all;
-      std::printf("BROAD trials, RMS error in degrees: total / heading / inclination\n");
-      std::printf("%-6s", "trial");
-      for (const char* h : kBroadColumnHeads) std::printf(" %-24s", h);
-      std::printf("\n");
+      if (!*quiet) {
+        std::printf("BROAD trials, RMS error in degrees: total / heading / inclination\n");
+        std::printf("%-6s", "trial");
+        for (const char* h : kBroadColumnHeads) std::printf(" %-24s", h);
+        std::printf("\n");
+      }
       std::vector<RmsSplit> columns[kBroadColumns];
       for (const auto& ref : kBroadReferences) {
         const BroadRow row = score_broad_trial(*dir, ref);
         const std::string trial = std::string(ref.file).substr(0, 2);
-        std::printf("%-6s", trial.c_str());
+        if (!*quiet) std::printf("%-6s", trial.c_str());
         for (int c = 0; c < kBroadColumns; ++c) {
-          std::printf(" %-24s", fmt(row.columns[c]).c_str());
+          if (!*quiet) std::printf(" %-24s", fmt(row.columns[c]).c_str());
           columns[c].push_back(row.columns[c]);
         }
-        std::printf("\n");
+        if (!*quiet) std::printf("\n");
         all[ref.file] = row.json;
       }
       std::printf("%-6s", "mean");
       for (int c = 0; c < kBroadColumns; ++c)
         std::printf(" %-24s", fmt(mean_of(columns[c])).c_str());
       std::printf("\n");
-      if (!json->empty()) sim::io::write_file_atomically(*json, all.dump(2) + "\n");
+      write_json_file(*json, all.dump(2));
       return 0;
     });
   }

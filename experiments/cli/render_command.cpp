@@ -1,7 +1,10 @@
 #include "experiments/cli/render_command.hpp"
 
+#include "experiments/cli/common_options.hpp"
 #include "experiments/twin/render_input.hpp"
 #include "sim/render/render_job.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <memory>
@@ -11,9 +14,9 @@ namespace armtwin::experiments::cli {
 void register_render_command(CLI::App& app,
                              std::function<void(CLI::App*, std::function<int()>)> add) {
   struct Opts {
-    std::string input, out, method = "after";
+    std::string input, out, method = "after", json;
     int every = 4;
-    bool no_mp4 = false, no_frames = false;
+    bool no_mp4 = false, no_frames = false, quiet = false;
     double still_s = -1.0;
   };
   auto o = std::make_shared<Opts>();
@@ -28,7 +31,9 @@ void register_render_command(CLI::App& app,
                   "frames.csv) or a truth CSV")
       ->required()
       ->check(CLI::ExistingPath);
-  sub->add_option("-o,--out", o->out, "Output directory (default: <run>/render or beside the CSV)");
+  add_out_option(sub, o->out, "Output directory (default: <run>/render or beside the CSV)");
+  add_quiet_flag(sub, o->quiet, "Print nothing but errors");
+  add_json_option(sub, o->json, "Also write what was rendered (frames, seconds, paths) here");
   sub->add_option("--method", o->method,
                   "Estimate drawn as the ghost: after (Mahony-EKF) or before (Mahony)")
       ->check(CLI::IsMember({"after", "before"}))
@@ -50,10 +55,18 @@ void register_render_command(CLI::App& app,
       const std::string png = job.out_dir + "/still.png";
       fs::create_directories(job.out_dir);
       sim::render::render_still(job, o->still_s, png);
-      std::printf("wrote %s\n", png.c_str());
+      write_json_file(o->json, nlohmann::json{{"still", png}, {"t_s", o->still_s}}.dump(2));
+      if (!o->quiet) std::printf("wrote %s\n", png.c_str());
       return 0;
     }
     const auto r = sim::render::run_render_job(job);
+    write_json_file(o->json, nlohmann::json{{"frames", r.frames},
+                                            {"render_s", r.render_seconds},
+                                            {"frames_dir", r.frames_dir},
+                                            {"mp4", r.mp4_path},
+                                            {"video_fps", r.video_fps}}
+                                 .dump(2));
+    if (o->quiet) return 0;
     std::printf("rendered %lld frames in %.2f s (%.1f fps)\n", static_cast<long long>(r.frames),
                 r.render_seconds, r.render_seconds > 0 ? r.frames / r.render_seconds : 0.0);
     if (!r.frames_dir.empty()) std::printf("wrote %s/\n", r.frames_dir.c_str());

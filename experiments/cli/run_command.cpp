@@ -1,8 +1,8 @@
 #include "experiments/cli/run_command.hpp"
 
+#include "experiments/cli/common_options.hpp"
+#include "experiments/runner/progress.hpp"
 #include "experiments/runner/run_config.hpp"
-
-#include <unistd.h>
 
 #include <cstdio>
 #include <memory>
@@ -50,8 +50,9 @@ void print_run_table(const RunResult& r) {
 
 void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::function<int()>)> add) {
   struct Opts {
-    std::string scenario, out, fusion;
+    std::string scenario, out, fusion, json;
     int every = 10;
+    bool quiet = false;
   };
   auto o = std::make_shared<Opts>();
   auto* sub = app.add_subcommand(
@@ -62,7 +63,9 @@ void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::func
   sub->add_option("scenario", o->scenario, "Scenario file (TOML)")
       ->required()
       ->check(CLI::ExistingFile);
-  sub->add_option("-o,--out", o->out, "Output directory (default: out/<scenario name>)");
+  add_out_option(sub, o->out, "Output directory (default: out/<scenario name>)");
+  add_quiet_flag(sub, o->quiet, "No progress bar and no table (errors still go to stderr)");
+  add_json_option(sub, o->json, "Also write the run's metrics (metrics.json's content) here");
   sub->add_option("--series-every", o->every, "Keep every n-th 1 kHz tick in series.csv")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -77,17 +80,25 @@ void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::func
     RunOutputs out;
     out.dir = o->out.empty() ? "out/" + sc.name : o->out;
     out.series_every = o->every;
-    out.progress = isatty(STDERR_FILENO);
+    // On a terminal the runner draws its bar; otherwise one line for the run's one stage.
+    const ProgressMode mode = progress_mode(o->quiet);
+    out.progress = mode == ProgressMode::kBar;
+    Progress lines(mode == ProgressMode::kLines ? mode : ProgressMode::kOff, "run");
+    lines.stage(sc.name + ": physics, chips, firmware, scores");
     const RunResult r = run_scenario(sc, rc, out);
+    lines.end_stage();
+    write_json_file(o->json, r.to_json().dump(2));
     if (r.faults.failed()) {
       // No table of errors for a node that gave none: the reasons, and exit 1.
       for (const auto& why : r.faults.failures)
         std::fprintf(stderr, "run failed: %s\n", why.c_str());
       for (const auto& line : r.faults.summary()) std::fprintf(stderr, "  %s\n", line.c_str());
-      std::printf("wrote %s/metrics.json (\"failures\" says why), series.csv, scenario.toml\n",
-                  out.dir.c_str());
+      if (!o->quiet)
+        std::printf("wrote %s/metrics.json (\"failures\" says why), series.csv, scenario.toml\n",
+                    out.dir.c_str());
       return 1;
     }
+    if (o->quiet) return 0;
     print_run_table(r);
     std::printf("wrote %s/metrics.json, series.csv, scenario.toml\n", out.dir.c_str());
     return 0;

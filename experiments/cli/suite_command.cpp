@@ -1,5 +1,6 @@
 #include "experiments/cli/suite_command.hpp"
 
+#include "experiments/cli/common_options.hpp"
 #include "experiments/scenario/scenario.hpp"
 
 #include <cstdio>
@@ -7,9 +8,16 @@
 
 namespace armtwin::experiments::cli {
 
-int run_suite_and_print(const suite::SuiteOptions& options) {
+int run_suite_and_print(const suite::SuiteOptions& options, const SuitePrintOptions& print) {
   try {
-    const suite::SuiteResult r = suite::run_suite(options);
+    suite::SuiteOptions o = options;
+    if (print.quiet) o.progress = 0;
+    const suite::SuiteResult r = suite::run_suite(o);
+    write_json_file(print.json, r.summary.dump(2));
+    if (print.quiet) {
+      std::printf("%s\n", r.report_html.c_str());
+      return 0;
+    }
     std::printf(
         "suite: %zu runs on %zu truths, %.1f s (runs %.1f s, plots %.1f s, stills %.1f s)\n",
         r.runs_executed, r.truths_generated, r.wall_s, r.runs_s, r.plots_s, r.stills_s);
@@ -29,6 +37,7 @@ int run_suite_and_print(const suite::SuiteOptions& options) {
 void register_suite_command(CLI::App& app,
                             std::function<void(CLI::App*, std::function<int()>)> add) {
   auto o = std::make_shared<suite::SuiteOptions>();
+  auto print = std::make_shared<SuitePrintOptions>();
   auto* sub = app.add_subcommand(
       "suite",
       "Run the paper's experiments (static test, stepper rig, elbow bending, goniometer trials, "
@@ -45,7 +54,9 @@ void register_suite_command(CLI::App& app,
   sub->add_option("--seeds", o->seeds, "Monte Carlo draws per run (default: the suite file's)")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--short", o->short_run, "The quick configuration (shorter runs, fewer seeds)");
-  sub->add_option("-o,--out", o->out_dir, "Output directory")->capture_default_str();
+  add_out_option(sub, o->out_dir, "Output directory")->capture_default_str();
+  add_quiet_flag(sub, print->quiet, "No progress; print only the report's path");
+  add_json_option(sub, print->json, "Also write the suite's summary (summary.json's content) here");
   sub->add_option("-j,--jobs", o->jobs, "Runs in parallel (default: min(2, cores))")
       ->check(CLI::PositiveNumber);
   sub->add_option("--suite", o->definition,
@@ -62,7 +73,7 @@ void register_suite_command(CLI::App& app,
       "--no-plots", [o](int64_t) { o->plots = false; }, "Skip the PNG plots (no python3)");
   sub->add_flag(
       "--no-stills", [o](int64_t) { o->stills = false; }, "Skip the renders");
-  add(sub, [o] { return run_suite_and_print(*o); });
+  add(sub, [o, print] { return run_suite_and_print(*o, *print); });
 }
 
 }  // namespace armtwin::experiments::cli

@@ -15,8 +15,14 @@ namespace armtwin::experiments::cli {
 void register_suite_command(CLI::App& app,
                             std::function<void(CLI::App*, std::function<int()>)> add);
 
+// What `armtwin suite` and `armtwin main` print besides the report.
+struct SuitePrintOptions {
+  bool quiet = false;  // no progress, and only the report's path
+  std::string json;    // also write summary.json's content here ("": no)
+};
+
 // Runs the suite and prints where the report is: the body of `armtwin suite` (and of
 // `armtwin main`). Returns the exit code; errors are printed to stderr.
-int run_suite_and_print(const suite::SuiteOptions& options);
+int run_suite_and_print(const suite::SuiteOptions& options, const SuitePrintOptions& print = {});
 
 }  // namespace armtwin::experiments::cli

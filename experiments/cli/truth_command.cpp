@@ -1,5 +1,9 @@
 #include "experiments/cli/truth_command.hpp"
 
+#include "experiments/cli/common_options.hpp"
+
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -33,6 +37,18 @@ int run_truth(const TruthOptions& o) {
   const Scenario sc = load_scenario(o.scenario);
   const std::string out = o.output.empty() ? "out/" + sc.name + "/truth.csv" : o.output;
   const TruthSummary s = write_truth(sc, out);
+  if (!o.json.empty()) {
+    nlohmann::json j = {{"scenario", s.name},
+                        {"output", out},
+                        {"samples", s.samples},
+                        {"duration_s", s.duration_s},
+                        {"max_rate_dps", {s.max_rate_dps[0], s.max_rate_dps[1]}},
+                        {"specific_force_min_m_s2", {s.f_min[0], s.f_min[1]}},
+                        {"specific_force_max_m_s2", {s.f_max[0], s.f_max[1]}}};
+    for (size_t i = 0; i < s.joints.size(); ++i)
+      j["joints_deg"][s.joints[i]] = {s.q_min_deg[i], s.q_max_deg[i]};
+    write_json_file(o.json, j.dump(2));
+  }
   if (!o.quiet) {
     print_summary_header();
     print_summary(s);

@@ -10,6 +10,7 @@ namespace armtwin::experiments::cli {
 struct TruthOptions {
   std::string scenario;
   std::string output;  // empty: out/<name>/truth.csv
+  std::string json;    // empty: no JSON summary
   bool quiet = false;
 };
 

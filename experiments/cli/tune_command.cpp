@@ -1,11 +1,14 @@
 #include "experiments/cli/tune_command.hpp"
 
+#include "experiments/cli/common_options.hpp"
 #include "experiments/recordings/imu_log.hpp"
 #include "experiments/tuning/log_streams.hpp"
 #include "experiments/tuning/stream_cache.hpp"
 #include "experiments/tuning/tune_bench.hpp"
 #include "experiments/tuning/tune_definition.hpp"
 #include "experiments/tuning/tune_job.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -20,6 +23,7 @@ void register_tune_commands(CLI::App& app,
     struct Opts {
       std::string scenario, out, fusion;
       int64_t seed = -1;
+      bool quiet = false;
     };
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand(
@@ -29,7 +33,9 @@ void register_tune_commands(CLI::App& app,
     sub->add_option("scenario", o->scenario, "Scenario file (TOML)")
         ->required()
         ->check(CLI::ExistingFile);
-    sub->add_option("-o,--output", o->out, "Stream file (default: out/streams/<name>.stream)");
+    add_out_option(sub, o->out, "Stream file (default: out/streams/<name>.stream)",
+                   /*also_output=*/true);
+    add_quiet_flag(sub, o->quiet, "No \"wrote\" line");
     sub->add_option("--seed", o->seed, "Replace the scenario's seed");
     sub->add_option("--fusion", o->fusion, "A [fusion] TOML file applied to the run")
         ->check(CLI::ExistingFile);
@@ -40,17 +46,18 @@ void register_tune_commands(CLI::App& app,
       const auto parent = std::filesystem::path(out).parent_path();
       if (!parent.empty()) std::filesystem::create_directories(parent);
       save_stream(s, out);
-      std::printf("wrote %s: %zu ticks, seed %llu\n", out.c_str(), s.ticks(),
+      if (!o->quiet)
+        std::printf("wrote %s: %zu ticks, seed %llu\n", out.c_str(), s.ticks(),
                   static_cast<unsigned long long>(s.seed));
       return 0;
     });
   }
   {
     struct Opts {
-      std::string def, out, streams, shard;
+      std::string def, out, streams, shard, json;
       std::vector<std::string> merge;
       int jobs = 0;
-      bool no_plot = false;
+      bool no_plot = false, quiet = false;
     };
     auto o = std::make_shared<Opts>();
     auto* sub = app.add_subcommand(
@@ -61,7 +68,10 @@ void register_tune_commands(CLI::App& app,
     sub->add_option("definition", o->def, "Tuning definition (TOML, docs/tuning.md)")
         ->required()
         ->check(CLI::ExistingFile);
-    sub->add_option("-o,--out", o->out, "Output directory (default: out/tune/<name>)");
+    add_out_option(sub, o->out, "Output directory (default: out/tune/<name>)");
+    add_quiet_flag(sub, o->quiet, "No progress and no summary (best.toml still has the warnings)");
+    add_json_option(sub, o->json,
+                    "Also write the result (best values, objectives, bound warnings) here");
     sub->add_option("--streams", o->streams,
                     "Directory of recorded streams (default: <out>/streams)");
     sub->add_option("-j,--jobs", o->jobs, "Threads (default: every core)");
@@ -90,7 +100,23 @@ void register_tune_commands(CLI::App& app,
       opt.jobs = o->jobs;
       opt.merge_dirs = o->merge;
       opt.plot = !o->no_plot;
-      tuning::run_tune(def, opt);
+      opt.quiet = o->quiet;
+      const tuning::TuneResult rep = tuning::run_tune(def, opt);
+      if (!o->json.empty()) {
+        nlohmann::json j;
+        j["complete"] = rep.result.complete;
+        j["points"] = rep.result.trace.size();
+        j["evaluated"] = rep.result.evaluated;
+        if (rep.result.complete) {
+          for (size_t i = 0; i < def.params.size(); ++i)
+            j["best"][def.params[i].key] = rep.best_values[i];
+          j["train"] = {{"default", rep.train_default}, {"best", rep.train_best}};
+          j["held_out"] = {{"default", rep.held_out_default}, {"best", rep.held_out_best}};
+          j["bound_warnings"] = rep.bound_warnings;
+          j["best_file"] = rep.best_file;
+        }
+        write_json_file(o->json, j.dump(2));
+      }
       return 0;
     });
   }

@@ -10,10 +10,15 @@
 #include "experiments/twin/recording.hpp"
 #include "experiments/twin/score.hpp"
 #include "experiments/twin/session.hpp"
+#include "experiments/cli/common_options.hpp"
+#include "experiments/twin/web/device_view.hpp"
 #include "experiments/twin/web/web_view.hpp"
 #include "firmware/link/budget.hpp"
+#include "sim/io/data_dir.hpp"
 
 #include <atomic>
+#include <chrono>
+#include <thread>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -48,7 +53,7 @@ void print_counters(const tw::IngestCounters& c) {
       c.link.garbage_bytes);
 }
 
-void print_delivery(const tw::DeliveryReport& d) {
+void print_delivery(const tw::DeliveryCounts& d) {
   const auto u = [](uint64_t v) { return static_cast<unsigned long long>(v); };
   if (d.received == 0) {
     std::printf("delivery: no frames received\n");
@@ -83,7 +88,8 @@ int run_twin(const TwinOpts& o) {
   sp.source = source->describe();
   sp.align_heading = o.align_heading;
   if (!sc.replay.empty() &&
-      fs::absolute(fs::path(sc.replay).parent_path()) == fs::absolute(sp.out_dir)) {
+      (fs::absolute(sc.replay).parent_path() / "").lexically_normal() ==
+          (fs::absolute(sp.out_dir) / "").lexically_normal()) {
     std::fprintf(stderr,
                  "armtwin twin: --replay %s would overwrite its own recording; give -o DIR\n",
                  sc.replay.c_str());
@@ -92,24 +98,21 @@ int run_twin(const TwinOpts& o) {
 
   tw::LiveFeed feed;
   if (o.expect_frames > 0) feed.set_expected_frames(o.expect_frames);
-  std::unique_ptr<tw::WebView> web;
-  if (!o.no_http) {
-    tw::WebViewParams wp;
-    const tw::Endpoint e = tw::parse_endpoint(o.http);
-    wp.host = e.host;
-    wp.port = e.port;
-    web = std::make_unique<tw::WebView>(feed, wp);
-    web->start();
-  }
   std::unique_ptr<tw::LiveMirror> mirror;
   bool arm = true;
   models::SceneOptions scene;
-  std::string urdf = std::string(ARMTWIN_SOURCE_DIR) + "/models/arm.urdf";
+  std::string urdf = sim::io::data_path("models/arm.urdf");
   if (!o.scenario.empty()) {
     const Scenario scen = load_scenario(o.scenario);
     arm = scen.truth.scene != sim::SceneKind::kRig;
     scene = scen.truth.scene_options;
     urdf = scen.truth.arm_urdf_path;
+  }
+  std::unique_ptr<tw::WebView> web;
+  if (!o.no_http) {
+    tw::WebViewParams wp = tw::web_view_params(o.http, arm ? urdf : "", scene);
+    web = std::make_unique<tw::WebView>(feed, wp);
+    web->start();
   }
   if (!arm && !o.no_render)
     std::fprintf(stderr, "armtwin twin: %s is a rig scenario: no arm to mirror, no picture\n",
@@ -158,10 +161,11 @@ int run_twin(const TwinOpts& o) {
 }
 
 struct DeviceOpts {
-  std::string scenario, udp, tcp, serial, file, out;
+  std::string scenario, udp, tcp, serial, file, out, http;
   double speed = 1.0;
   uint32_t drop_every = 0, corrupt_every = 0;
   int truth_every = 1;
+  bool quiet = false;
 };
 
 int run_device_command(const DeviceOpts& o) {
@@ -187,11 +191,28 @@ int run_device_command(const DeviceOpts& o) {
   opt.corrupt_every = o.corrupt_every;
   opt.out_dir = o.out;
   opt.truth_every = o.truth_every;
+  std::unique_ptr<tw::DeviceLiveView> live;
+  if (!o.http.empty()) {
+    const bool arm = sc.truth.scene != sim::SceneKind::kRig;
+    live = std::make_unique<tw::DeviceLiveView>(
+        tw::web_view_params(o.http, arm ? sc.truth.arm_urdf_path : "", sc.truth.scene_options),
+        "armtwin device: " + sc.name);
+    opt.on_frame = [&live](const auto& f, const auto& truth) { live->on_frame(f, truth); };
+    std::fprintf(stderr, "armtwin device: live view at %s\n", live->url().c_str());
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  std::fprintf(stderr, "armtwin device: %s to %s at %gx real time\n", sc.name.c_str(),
-               sink->describe().c_str(), o.speed);
+  if (!o.quiet)
+    std::fprintf(stderr, "armtwin device: %s to %s at %gx real time\n", sc.name.c_str(),
+                 sink->describe().c_str(), o.speed);
   const tw::DeviceResult r = tw::run_device(sc, rc, *sink, opt, &g_stop);
+  if (live) {
+    // The page keeps the session to scrub through; the server stays until asked to stop.
+    live->finish();
+    if (!g_stop) std::fprintf(stderr, "armtwin device: run ended; live view open until Ctrl-C\n");
+    while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (o.quiet) return 0;
   std::printf(
       "armtwin device: %.1f s simulated; %llu host frames, %llu sent, %llu dropped, %llu "
       "corrupted\n",
@@ -288,12 +309,17 @@ void register_twin_commands(CLI::App& app,
     sub->add_option("--truth-every", o->truth_every, "truth.csv keeps every N-th 1 kHz sample")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();
+    add_quiet_flag(sub, o->quiet, "No start line and no summary");
+    sub->add_option("--http", o->http,
+                    "Serve a live view of the device on [HOST:]PORT: the truth and the estimate's "
+                    "ghost; it stays after the run until Ctrl-C");
     add(sub, [o] { return run_device_command(*o); });
   }
   {
     struct ScoreOpts {
-      std::string dir, truth;
+      std::string dir, truth, json;
       std::vector<double> window;
+      bool quiet = false;
     };
     auto o = std::make_shared<ScoreOpts>();
     auto* sub = app.add_subcommand(
@@ -305,10 +331,14 @@ void register_twin_commands(CLI::App& app,
         ->check(CLI::ExistingDirectory);
     sub->add_option("--truth", o->truth, "Truth CSV")->required()->check(CLI::ExistingFile);
     sub->add_option("--window", o->window, "Score only device times [T0, T1) [s]")->expected(2);
+    add_quiet_flag(sub, o->quiet, "No table (metrics.json is written all the same)");
+    add_json_option(sub, o->json, "Also write the scores (metrics.json's content) here");
     add(sub, [o] {
       tw::TwinScoreOptions opt;
       if (o->window.size() == 2) opt.window = {o->window[0], o->window[1]};
       const auto j = tw::score_recording(o->dir, o->truth, opt);
+      write_json_file(o->json, j.dump(2));
+      if (o->quiet) return 0;
       std::printf("%s: %lld frames scored against %s\n", o->dir.c_str(),
                   static_cast<long long>(j["scored_frames"].get<int64_t>()), o->truth.c_str());
       std::printf("  %-10s %-7s %12s %12s %12s\n", "node", "method", "total rms", "heading rms",

@@ -3,6 +3,7 @@
 #include "experiments/runner/parallel.hpp"
 #include "experiments/runner/run_config.hpp"
 #include "experiments/scenario/scenario.hpp"
+#include "sim/io/data_dir.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -40,7 +41,7 @@ GatesFile load_gates(const std::string& path) {
     g.index = static_cast<int>(gf.gates.size());
     g.line = r.line();
     g.scenario_path = r.path("scenario");
-    if (!std::filesystem::exists(g.scenario_path))
+    if (!sim::io::path_exists(g.scenario_path))
       r.fail("scenario", "no such file: " + g.scenario_path);
     g.metric = r.string("metric");
     if (g.metric.empty() || g.metric[0] != '/')
@@ -60,7 +61,7 @@ GatesFile load_gates(const std::string& path) {
     g.abs = r.boolean("abs", false);
     g.why = r.string("why", "");
     g.fusion_file = r.path("fusion", default_fusion);
-    if (!g.fusion_file.empty() && !std::filesystem::exists(g.fusion_file))
+    if (!g.fusion_file.empty() && !sim::io::path_exists(g.fusion_file))
       r.fail("fusion", "no such file: " + g.fusion_file);
     if (r.has("seed")) {
       const int64_t s = r.integer("seed");
@@ -133,7 +134,19 @@ std::string check_metric_pointer(const nlohmann::json& schema, const std::string
   return "";
 }
 
-std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt) {
+namespace {
+
+std::string run_label(const std::string& scenario_path, int64_t seed, const std::string& fusion) {
+  std::string s = std::filesystem::path(scenario_path).stem().string();
+  if (seed >= 0) s += "#" + std::to_string(seed);
+  if (!fusion.empty()) s += "+" + std::filesystem::path(fusion).stem().string();
+  return s;
+}
+
+}  // namespace
+
+std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt,
+                                  std::vector<RunMetrics>* runs_out) {
   using Key = std::tuple<std::string, int64_t, std::string>;
   std::map<Key, size_t> run_of;
   std::vector<Key> runs;
@@ -171,11 +184,24 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
               " (checked before any run; docs/metrics.md lists the keys)");
   }
   std::vector<nlohmann::json> metrics(runs.size());
+  std::vector<double> wall_s(runs.size(), 0.0);
+  std::vector<int> gates_on(runs.size(), 0);
+  for (const auto& g : file.gates)
+    ++gates_on[run_of.at(
+        Key{g.scenario_path, g.seed ? static_cast<int64_t>(*g.seed) : -1, g.fusion_file})];
   parallel_for(runs.size(), opt.jobs, [&](size_t i) {
     const RunResult r = run_scenario(scs[i], rcs[i], RunOutputs{});
     metrics[i] = r.to_json();
+    wall_s[i] = r.wall_s;
     if (!opt.quiet) std::fprintf(stderr, "ran %s (%.1f s)\n", scs[i].name.c_str(), r.wall_s);
   });
+  if (runs_out) {
+    runs_out->clear();
+    for (size_t i = 0; i < runs.size(); ++i) {
+      const auto& [path, seed, fusion] = runs[i];
+      runs_out->push_back({run_label(path, seed, fusion), metrics[i], wall_s[i]});
+    }
+  }
   std::vector<GateResult> out;
   for (const auto& g : file.gates) {
     const Key k{g.scenario_path, g.seed ? static_cast<int64_t>(*g.seed) : -1, g.fusion_file};
@@ -188,6 +214,9 @@ std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt
                               scs[run_of.at(k)].name + " (docs/metrics.md lists the keys)");
     GateResult r;
     r.gate = g;
+    const size_t run = run_of.at(k);
+    r.run_label = run_label(std::get<0>(runs[run]), std::get<1>(runs[run]), std::get<2>(runs[run]));
+    r.time_s = wall_s[run] / gates_on[run];
     r.value = j.at(ptr).get<double>();
     if (g.abs) r.value = std::abs(r.value);
     if (const auto f = j.find("failures"); f != j.end() && f->is_array() && !f->empty())

@@ -48,6 +48,8 @@ std::string check_metric_pointer(const nlohmann::json& schema, const std::string
 
 struct GateResult {
   Gate gate;
+  std::string run_label;  // the run the gate reads (RunMetrics::label)
+  double time_s = 0.0;    // its run's wall time shared among the gates on that run
   double value = 0.0;
   bool passed = false;
   double margin = 0.0;  // how far inside the threshold (negative: by how much it failed)
@@ -62,11 +64,22 @@ struct GatesOptions {
   bool quiet = false;
 };
 
+// One distinct run of a gates file and the whole of its metrics.json.
+struct RunMetrics {
+  // The scenario file's stem, "#<seed>" with a gate's seed, "+<fusion file's stem>" with a
+  // gate's own fusion file: the scenario column of the gates table and of a baseline.
+  std::string label;
+  nlohmann::json metrics;
+  double wall_s = 0.0;
+};
+
 // Runs each distinct (scenario, seed, fusion) once, in parallel, and checks every gate. Before any
 // run, each metric is checked against metrics_schema of its scenario; a metric still missing from
 // the run's metrics.json (a move index beyond the run's moves) throws after the runs. Both throw
-// ScenarioError naming the gates file, line and key.
-std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt);
+// ScenarioError naming the gates file, line and key. `runs`, if given, receives every run's
+// metrics in the order of the runs' first gates.
+std::vector<GateResult> run_gates(const GatesFile& file, const GatesOptions& opt,
+                                  std::vector<RunMetrics>* runs = nullptr);
 
 std::string gates_table(const std::vector<GateResult>& results);
 bool all_passed(const std::vector<GateResult>& results);

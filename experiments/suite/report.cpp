@@ -1,8 +1,10 @@
 #include "experiments/suite/report.hpp"
 
+#include "experiments/report/python.hpp"
 #include "experiments/runner/parallel.hpp"
 #include "experiments/suite/text.hpp"
 
+#include "sim/io/data_dir.hpp"
 #include "sim/io/text_io.hpp"
 
 #include <algorithm>
@@ -16,18 +18,9 @@
 
 namespace armtwin::experiments::suite {
 namespace fs = std::filesystem;
+using sim::io::shell_quote;
 namespace {
 
-std::string shell_quote(const std::string& s) {
-  std::string o = "'";
-  for (char c : s) {
-    if (c == '\'')
-      o += "'\\''";
-    else
-      o += c;
-  }
-  return o + "'";
-}
 
 std::string read_tail(const std::string& path, size_t max_chars) {
   std::ifstream in(path);
@@ -47,30 +40,16 @@ const char* kCss =
 }  // namespace
 
 std::string check_python(const std::string& python) {
-  const auto can_plot = [](const std::string& py) {
-    const std::string imp = shell_quote(py) +
-                            " -c 'import matplotlib; matplotlib.use(\"Agg\"); "
-                            "import matplotlib.pyplot' >/dev/null 2>&1";
-    return std::system(imp.c_str()) == 0;
-  };
-  const std::string probe = "command -v " + shell_quote(python) + " >/dev/null 2>&1";
-  if (std::system(probe.c_str()) != 0)
-    throw SuiteError("'" + python +
-                     "' not found on PATH: the suite's plots need python3 with matplotlib "
-                     "(Debian: apt install python3-matplotlib), or run with --no-plots");
-  if (can_plot(python)) return python;
-  // A python3 earlier on PATH (pyenv, a venv) may lack the system's matplotlib: Debian's
-  // python3-matplotlib belongs to /usr/bin/python3.
-  const std::string debian = "/usr/bin/python3";
-  if (python == "python3" && fs::exists(debian) && can_plot(debian)) return debian;
-  throw SuiteError("'" + python +
-                   "' cannot import matplotlib (Debian: apt install python3-matplotlib, which "
-                   "serves /usr/bin/python3), or run with --no-plots");
+  try {
+    return report::plotting_python(python);
+  } catch (const report::PythonError& e) {
+    throw SuiteError(e.what());
+  }
 }
 
 std::string plots_script_path() {
   if (fs::exists("experiments/report/plots.py")) return "experiments/report/plots.py";
-  return std::string(ARMTWIN_SOURCE_DIR) + "/experiments/report/plots.py";
+  return sim::io::data_path("experiments/report/plots.py");
 }
 
 nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& notes) {
@@ -175,6 +154,11 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
   // Stills (seed 0 of the last point of each experiment) render on their own thread while
   // matplotlib draws; their notes follow the plots' as before.
   std::vector<std::string> stills(tabs.size()), still_notes;
+  const int plot_procs =
+      in.plots ? std::max(1, std::min<int>(in.plot_processes, static_cast<int>(jobs.size()))) : 0;
+  if (in.progress && (in.plots || in.stills))
+    in.progress->stage(in.plots && in.stills ? "plots and stills" : in.plots ? "plots" : "stills",
+                       static_cast<size_t>(plot_procs) + (in.stills ? tabs.size() : 0), "parts");
   BackgroundThreads stills_thread;
   stills_thread.start([&] {
     const auto t_stills = std::chrono::steady_clock::now();
@@ -185,7 +169,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       sim::io::remove_stale_temporaries(out + "/stills");
       for (size_t k = 0; k < tabs.size(); ++k) {
         const Experiment& e = def.experiments[tabs[k].experiment];
-        const RunRecord* pick = nullptr;
+        const SuiteRun* pick = nullptr;
         for (const auto& r : runs)
           if (r.experiment == tabs[k].experiment && r.seed_index == 0) pick = &r;
         if (!pick) continue;
@@ -195,6 +179,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
           stills[k] = png;
         else
           still_notes.push_back("no still for '" + e.id + "': " + why);
+        if (in.progress) in.progress->step("still " + e.id);
       }
     } else {
       still_notes.push_back("stills were switched off (--no-stills)");
@@ -212,7 +197,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     // matplotlib is the slow part: split the jobs over a few processes, the costliest first,
     // each to the one with the least work so far. A series job draws two figures of six axes
     // (about three lines jobs) and reads its run's series.csv (about one more per MB).
-    const int procs = std::max(1, std::min<int>(in.plot_processes, static_cast<int>(jobs.size())));
+    const int procs = plot_procs;
     std::vector<std::string> cmds(procs), logs(procs);
     std::vector<int> rc(procs, 0);
     std::vector<std::pair<double, size_t>> cost;  // (work, job index)
@@ -241,8 +226,10 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
       cmds[p] = shell_quote(in.python) + " " + shell_quote(plots_script_path()) + " " +
                 shell_quote(file) + " " + shell_quote(out) + " >" + shell_quote(logs[p]) + " 2>&1";
     }
-    parallel_for(static_cast<size_t>(procs), procs,
-                 [&](size_t p) { rc[p] = std::system(cmds[p].c_str()); });
+    parallel_for(static_cast<size_t>(procs), procs, [&](size_t p) {
+      rc[p] = std::system(cmds[p].c_str());
+      if (in.progress) in.progress->step("plots " + std::to_string(p + 1) + "/" + std::to_string(procs));
+    });
     for (int p = 0; p < procs && plot_error.empty(); ++p)
       if (rc[p] != 0)
         plot_error = "plotting failed (" + cmds[p] + "):\n" + read_tail(logs[p], 2000);
@@ -253,6 +240,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     *in.plots_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_plots).count();
   stills_thread.join();
+  if (in.progress) in.progress->end_stage();
   if (!plot_error.empty()) throw SuiteError(plot_error);
   notes.insert(notes.end(), still_notes.begin(), still_notes.end());
 

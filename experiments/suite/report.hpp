@@ -3,6 +3,7 @@
 // index.html tying them together.
 #pragma once
 
+#include "experiments/runner/progress.hpp"
 #include "experiments/suite/suite.hpp"
 #include "experiments/suite/tables.hpp"
 
@@ -23,17 +24,18 @@ std::string plots_script_path();
 struct ReportInputs {
   const SuiteDefinition* def = nullptr;
   std::vector<size_t> chosen;  // experiment indices, in order
-  const std::vector<RunRecord>* runs = nullptr;
+  const std::vector<SuiteRun>* runs = nullptr;
   const std::vector<ExperimentTables>* tables = nullptr;  // one per chosen experiment
   const Table* algorithms = nullptr;  // the side-by-side table (algorithm_table), if any
   const Table* recordings = nullptr;  // the same algorithms on recordings (recordings_table)
-  const std::vector<RunRecord>* algorithm_runs = nullptr;  // its runs
+  const std::vector<SuiteRun>* algorithm_runs = nullptr;  // its runs
   const EkfSweepResult* ekf_sweep = nullptr;  // [suite.ekf_sweep], if it ran
   std::string out_dir, revision, python;
   int seeds = 1;
   int plot_processes = 2;      // python processes drawing in parallel
   double* plots_s = nullptr;   // out: wall time of the plots [s] (if set)
   double* stills_s = nullptr;  // out: wall time of the stills [s] (if set)
+  Progress* progress = nullptr;  // the "plots and stills" stage: one step per still and plotter
   bool short_run = false, plots = true, stills = true;
 };
 

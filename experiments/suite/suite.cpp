@@ -3,6 +3,7 @@
 // tables' means.
 #include "experiments/suite/suite.hpp"
 
+#include "sim/io/data_dir.hpp"
 #include "sim/io/text_io.hpp"
 
 #include "experiments/suite/report.hpp"
@@ -93,6 +94,12 @@ SuiteResult run_suite(const SuiteOptions& opt) {
   }
   const std::string revision = opt.revision.empty() ? project_revision() : opt.revision;
 
+  // Runs draw their own bar on a terminal; every other stage reports here.
+  Progress progress(opt.progress < 0   ? progress_mode(false)
+                    : opt.progress > 0 ? ProgressMode::kBar
+                                       : ProgressMode::kOff,
+                    "suite");
+  if (progress.mode() == ProgressMode::kLines) progress.stage("runs");
   detail::RunPlan plan;
   plan.def = &def;
   plan.chosen = chosen;
@@ -112,9 +119,7 @@ SuiteResult run_suite(const SuiteOptions& opt) {
   std::optional<Table> on_recordings;
   if (!algorithms.empty()) {
     side_by_side = algorithm_table(def, chosen, algorithms, res.algorithm_runs);
-    const std::string dir = opt.recordings_dir.empty()
-                                ? std::string(ARMTWIN_BINARY_DIR) + "/data/broad"
-                                : opt.recordings_dir;
+    const std::string dir = opt.recordings_dir.empty() ? sim::io::broad_dir() : opt.recordings_dir;
     if (fs::is_directory(dir)) {
       on_recordings = recordings_table(algorithms, dir, def.fusion_sets);
     } else {
@@ -143,6 +148,7 @@ SuiteResult run_suite(const SuiteOptions& opt) {
   ri.plot_processes = n_threads_for_plots;
   ri.plots_s = &res.plots_s;
   ri.stills_s = &res.stills_s;
+  ri.progress = &progress;
   res.summary = write_report(ri, res.notes);
   res.report_html = opt.out_dir + "/index.html";
   res.summary_json = opt.out_dir + "/summary.json";

@@ -5,8 +5,6 @@ add_library(armtwin_experiments_tuning sensor_stream.cpp params.cpp objective.cp
   tune_job.cpp tune_bench.cpp batch_eval.cpp log_streams.cpp lanes/lane_replay.cpp)
 add_library(armtwin::experiments_tuning ALIAS armtwin_experiments_tuning)
 target_link_libraries(armtwin_experiments_tuning PUBLIC armtwin::experiments_runner)
-# A definition's `trial = "02"` names a shipped BROAD trial, extracted into <build>/data/broad.
-target_compile_definitions(armtwin_experiments_tuning PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}")
 find_package(Threads REQUIRED)
 target_link_libraries(armtwin_experiments_tuning PUBLIC Threads::Threads)
 # The SIMD lanes (lanes/lane_replay.cpp) select AVX2 for their own functions by pragma; D8 values

@@ -1,5 +1,9 @@
 #include "experiments/tuning/params.hpp"
 
+#include "fusion/madgwick_fields.hpp"
+#include "fusion/mahony_ekf_fields.hpp"
+#include "fusion/vqf_fields.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -133,6 +137,38 @@ double to_unit(const ParamSpec& s, double value) {
   double u = s.log ? (std::log(value) - std::log(s.min)) / (std::log(s.max) - std::log(s.min))
                    : (value - s.min) / (s.max - s.min);
   return std::clamp(u, 0.0, 1.0);
+}
+
+namespace {
+
+template <typename Table>
+const char* unit_in(const std::string& key) {
+  for (const auto& e : Table::kFields)
+    if (e.key && key == e.key) return e.unit;
+  return nullptr;
+}
+
+}  // namespace
+
+std::string param_unit(const std::string& key) {
+  // A vector key's angle ("ekf_q.pitch") has the vector's unit.
+  const std::string base = key.substr(0, key.find('.'));
+  for (const char* u : {unit_in<fusion::MahonyEkfFields<float>>(base),
+                        unit_in<fusion::MadgwickFields<float>>(base),
+                        unit_in<fusion::VqfFields<float>>(base)})
+    if (u) return u;
+  return "";
+}
+
+std::string param_column(const std::string& key) {
+  const std::string unit = param_unit(key);
+  if (unit.empty()) return key;
+  std::string s = key + "_";
+  for (char c : unit) {
+    if (c == '/') s += '_';
+    else if (c != '^') s += c;
+  }
+  return s;
 }
 
 }  // namespace armtwin::experiments::tuning

@@ -45,6 +45,13 @@ bool tunes_only_ekf(const std::vector<ParamSpec>& params);
 std::string fusion_table_lines(const std::vector<ParamSpec>& params,
                                const fusion::FilterSettings<float>& s);
 
+// The SI unit a tuned key's values are in, as the filters' field tables give it ("rad/s",
+// "rad^2", "" for a ratio or gain without one); "" for an unknown key.
+std::string param_unit(const std::string& key);
+// The key with its unit as an output column's name: "kp_rad_s", "ekf_r0.pitch_rad2",
+// "r_accel_gain" (no unit). '/' becomes '_', '^' is dropped: "rad^2/s" -> "rad2_s".
+std::string param_column(const std::string& key);
+
 // Unit cube [0,1]^d <-> parameter values (linear or logarithmic per dimension).
 double to_value(const ParamSpec& s, double u);
 double to_unit(const ParamSpec& s, double value);

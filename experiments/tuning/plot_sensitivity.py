@@ -32,7 +32,8 @@ def main(src, dst):
                 ax.plot([x], [y], "r*", ms=12, label="optimum")
         if min(xs) > 0 and max(xs) / min(xs) > 20:
             ax.set_xscale("log")
-        ax.set_xlabel(p)
+        unit = next((r.get("unit", "") for r in rows if r["param"] == p), "")
+        ax.set_xlabel(f"{p} [{unit}]" if unit else p)
         ax.set_ylabel("objective")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize=8)

@@ -42,20 +42,28 @@ std::string stream_file_name(const StreamRef& r) {
 }
 
 std::vector<SensorStream> load_or_record_streams(const std::vector<StreamRef>& refs,
-                                                 const std::string& dir, int jobs, bool quiet) {
+                                                 const std::string& dir, int jobs, bool quiet,
+                                                 Progress* progress) {
   std::vector<SensorStream> out(refs.size());
   sim::io::prepare_output_dir(dir);
   parallel_for(refs.size(), jobs, [&](size_t i) {
     const std::string file = dir + "/" + stream_file_name(refs[i]);
     if (std::filesystem::exists(file)) {
       out[i] = load_stream(file);
+      if (progress) progress->step(stream_file_name(refs[i]));
       return;
     }
-    if (!quiet) std::fprintf(stderr, "recording %s\n", file.c_str());
+    if (!quiet) {
+      if (progress)
+        progress->print(stderr, "recording " + file);
+      else
+        std::fprintf(stderr, "recording %s\n", file.c_str());
+    }
     out[i] = record_scenario_stream(
         refs[i].scenario_path,
         refs[i].seed_given ? std::optional<uint64_t>(refs[i].seed) : std::nullopt);
     save_stream(out[i], file);
+    if (progress) progress->step(stream_file_name(refs[i]));
   });
   return out;
 }

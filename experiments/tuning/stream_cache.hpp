@@ -3,6 +3,7 @@
 // caches that let an EKF-only tune replay only the EKF.
 #pragma once
 
+#include "experiments/runner/progress.hpp"
 #include "experiments/runner/run_config.hpp"
 #include "experiments/tuning/sensor_stream.hpp"
 #include "experiments/tuning/tune_definition.hpp"
@@ -24,9 +25,11 @@ SensorStream record_scenario_stream(const std::string& scenario_path, std::optio
 std::string stream_file_name(const StreamRef& r);
 
 // The stream of each ref: loaded from `dir` when its file is there, else recorded and saved
-// there; in parallel on `jobs` threads. `quiet`: no "recording" lines.
+// there; in parallel on `jobs` threads. `quiet`: no "recording" lines. `progress`, if given,
+// takes one step per stream and prints the "recording" lines through itself.
 std::vector<SensorStream> load_or_record_streams(const std::vector<StreamRef>& refs,
-                                                 const std::string& dir, int jobs, bool quiet);
+                                                 const std::string& dir, int jobs, bool quiet,
+                                                 Progress* progress = nullptr);
 
 // Mahony caches of the streams with their own parameters (all null when the definition tunes a
 // Mahony parameter or `on` is false), built in parallel.

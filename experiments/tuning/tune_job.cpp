@@ -1,10 +1,13 @@
 #include "experiments/tuning/tune_job.hpp"
 
 #include "experiments/runner/parallel.hpp"
+#include "experiments/runner/progress.hpp"
 #include "experiments/tuning/evaluation.hpp"
 #include "experiments/tuning/tune_outputs.hpp"
+#include "sim/io/data_dir.hpp"
 #include "sim/io/text_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -24,13 +27,18 @@ struct StreamSet {
 // The train and held-out sets, in the order of their work: the streams (recording what is
 // missing), then the Mahony caches, then the logs.
 void load_sets(const TuneDefinition& def, const std::string& stream_dir, const TuneOptions& opt,
-               StreamSet& train, StreamSet& held) {
-  train.streams = load_or_record_streams(def.train, stream_dir, opt.jobs, opt.quiet);
-  held.streams = load_or_record_streams(def.held_out, stream_dir, opt.jobs, opt.quiet);
+               StreamSet& train, StreamSet& held, Progress& progress) {
+  if (!def.train.empty() || !def.held_out.empty())
+    progress.stage("streams", def.train.size() + def.held_out.size(), "streams");
+  train.streams = load_or_record_streams(def.train, stream_dir, opt.jobs, opt.quiet, &progress);
+  held.streams = load_or_record_streams(def.held_out, stream_dir, opt.jobs, opt.quiet, &progress);
   train.caches = mahony_caches(def, train.streams, opt.cache_mahony, opt.jobs);
   held.caches = mahony_caches(def, held.streams, opt.cache_mahony, opt.jobs);
+  if (!def.train_logs.empty() || !def.held_out_logs.empty())
+    progress.stage("logs", def.train_logs.size() + def.held_out_logs.size(), "logs");
   train.logs = load_log_streams(def.train_logs, opt.jobs);
   held.logs = load_log_streams(def.held_out_logs, opt.jobs);
+  progress.end_stage();
 }
 
 // The journal of `out` with the shard journals of `merge_dirs` merged in, saved.
@@ -54,9 +62,9 @@ void plot_sensitivity(const std::string& out, bool quiet) {
   // The system interpreter carries python3-matplotlib; a PATH one (pyenv) may not.
   const std::string py =
       std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = py + " '" + ARMTWIN_SOURCE_DIR +
-                          "/experiments/tuning/plot_sensitivity.py' '" + out +
-                          "/sensitivity.csv' '" + out + "/sensitivity.png' >/dev/null 2>&1";
+  const std::string cmd = py + " '" + sim::io::data_path("experiments/tuning/plot_sensitivity.py") +
+                          "' '" + out + "/sensitivity.csv' '" + out +
+                          "/sensitivity.png' >/dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0 && !quiet)
     std::fprintf(stderr, "warning: no sensitivity.png (python3-matplotlib missing?)\n");
 }
@@ -89,12 +97,13 @@ void add_entries(const TuneDefinition& def, const char* set, const StreamSet& ss
 
 }  // namespace
 
-TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
+TuneResult run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   const std::string out = opt.out_dir.empty() ? "out/tune/" + def.name : opt.out_dir;
   const std::string stream_dir = opt.stream_dir.empty() ? out + "/streams" : opt.stream_dir;
   sim::io::prepare_output_dir(out);
+  Progress progress(progress_mode(opt.quiet), "tune");
   StreamSet train, held;
-  load_sets(def, stream_dir, opt, train, held);
+  load_sets(def, stream_dir, opt, train, held, progress);
   Journal journal = load_journal(def, out, opt.merge_dirs);
 
   const BatchObjective f = [&](const std::vector<std::vector<double>>& pts) {
@@ -104,10 +113,20 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   };
   const auto write_trace = [&](const SearchResult& r) {
     sim::io::write_file_atomically(out + "/trace.csv", trace_csv(def, r.trace));
+    progress.set(r.trace.size(), "best " + format_number(r.best.objective));
   };
-  TuneReport rep;
+  // At most the grid (this shard of it) and max_evals Nelder-Mead points.
+  const size_t grid_size =
+      def.search.grid > 1
+          ? grid_points(static_cast<int>(def.params.size()), def.search.grid).size() /
+                static_cast<size_t>(std::max(1, def.search.shard_count))
+          : 0;
+  progress.stage("search", grid_size + static_cast<size_t>(std::max(0, def.search.max_evals)),
+                 "points at most");
+  TuneResult rep;
   rep.result = search(static_cast<int>(def.params.size()), f, def.search, &journal, write_trace);
   write_trace(rep.result);
+  progress.end_stage();
   if (!rep.result.complete) {
     if (!opt.quiet)
       std::printf("shard %d/%d: %zu grid points in %s/journal.tsv (%d evaluated now)\n",
@@ -118,6 +137,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   const auto& best = rep.result.best;
   for (size_t i = 0; i < def.params.size(); ++i)
     rep.best_values.push_back(to_value(def.params[i], best.u[i]));
+  rep.bound_warnings = bound_warnings(def, best.u);
 
   // Sensitivity: one parameter at a time through the optimum, the others held; journaled too.
   const std::vector<SensitivityProbe> probes = sensitivity_probes(def, best.u);
@@ -125,14 +145,17 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   for (const auto& p : probes)
     if (!journal.find(p.u)) todo.push_back(p.u);
   if (!todo.empty()) {
+    progress.stage("sensitivity", todo.size(), "points");
     for (auto& e : f(todo)) journal.add(e);
     journal.save();
+    progress.end_stage();
   }
   sim::io::write_file_atomically(out + "/sensitivity.csv",
                                  sensitivity_csv(def, probes, journal, best.u));
   if (opt.plot) plot_sensitivity(out, opt.quiet);
 
   // Train and held-out scores, with the streams' own parameters and with the best.
+  progress.stage("scores");
   auto score = [&](const StreamSet& ss, const std::vector<double>* u) {
     if (ss.streams.empty() && ss.logs.empty()) return std::nan("");
     return evaluate_points(def, ss.streams, ss.caches, ss.logs, {u}, opt.jobs)[0].objective;
@@ -153,6 +176,7 @@ TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt) {
   add_entries(def, "train", train, best.u, opt.jobs, rep.entries);
   add_entries(def, "held_out", held, best.u, opt.jobs, rep.entries);
   sim::io::write_file_atomically(out + "/scores.csv", scores_csv(rep.entries));
+  progress.end_stage();
   if (!opt.quiet) print_summary(def, rep, !held.streams.empty() || !held.logs.empty(), out);
   return rep;
 }

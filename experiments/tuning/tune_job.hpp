@@ -31,16 +31,19 @@ struct EntryScore {
   double objective_default = 0, objective_best = 0;
 };
 
-struct TuneReport {
+struct TuneResult {
   SearchResult result;
   std::vector<EntryScore> entries;  // train, then held-out; scenarios, then logs
   std::vector<double> best_values;  // parameter values of the best point
+  // The parameters whose best value sits on a limit of its range (tune_outputs' bound_warnings):
+  // printed with the summary and written as comments into best.toml.
+  std::vector<std::string> bound_warnings;
   // Objective with the streams' own parameters (a log's: fusion::MahonyEkfParams' defaults) and
   // with the best.
   double train_default = 0, train_best = 0;
   double held_out_default = 0, held_out_best = 0;  // NaN without held-out streams
   std::string best_file;                           // written TOML
 };
-TuneReport run_tune(const TuneDefinition& def, const TuneOptions& opt);
+TuneResult run_tune(const TuneDefinition& def, const TuneOptions& opt);
 
 }  // namespace armtwin::experiments::tuning

@@ -17,7 +17,7 @@ std::string trace_csv(const TuneDefinition& def, const std::vector<TraceRow>& ro
   std::string s = "index,phase";
   for (const auto& p : def.params) {
     s += ",";
-    s += p.key;
+    s += param_column(p.key);
   }
   s += ",objective,total_rms_deg,heading_rms_deg,inclination_rms_deg,worst_deg\n";
   for (const auto& r : rows) {
@@ -63,12 +63,13 @@ std::vector<SensitivityProbe> sensitivity_probes(const TuneDefinition& def,
 std::string sensitivity_csv(const TuneDefinition& def, const std::vector<SensitivityProbe>& probes,
                             const Journal& journal, const std::vector<double>& best_u) {
   std::string csv =
-      "param,value,objective,total_rms_deg,heading_rms_deg,inclination_rms_deg,"
+      "param,unit,value,objective,total_rms_deg,heading_rms_deg,inclination_rms_deg,"
       "worst_deg,is_optimum\n";
   for (const SensitivityProbe& probe : probes) {
     const Evaluation& e = *journal.find(probe.u);
     const size_t d = probe.dim;
-    csv += def.params[d].key + "," + format_number(to_value(def.params[d], probe.u[d])) + "," +
+    csv += def.params[d].key + "," + param_unit(def.params[d].key) + "," +
+           format_number(to_value(def.params[d], probe.u[d])) + "," +
            format_number(e.objective);
     for (double x : e.extra) {
       csv += ",";
@@ -79,7 +80,23 @@ std::string sensitivity_csv(const TuneDefinition& def, const std::vector<Sensiti
   return csv;
 }
 
-std::string best_toml(const TuneDefinition& def, const TuneReport& rep,
+std::vector<std::string> bound_warnings(const TuneDefinition& def,
+                                        const std::vector<double>& best_u) {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < def.params.size() && i < best_u.size(); ++i) {
+    const ParamSpec& p = def.params[i];
+    const bool low = best_u[i] <= kBoundTolerance;
+    const bool high = best_u[i] >= 1.0 - kBoundTolerance;
+    if (!low && !high) continue;
+    out.push_back(p.key + " = " + format_number(to_value(p, best_u[i])) + " sits on the " +
+                  (low ? "lower" : "upper") + " limit of its range [" + format_number(p.min) +
+                  ", " + format_number(p.max) + "]: the best value may lie " +
+                  (low ? "below" : "above") + " it; widen the range if the parameter allows");
+  }
+  return out;
+}
+
+std::string best_toml(const TuneDefinition& def, const TuneResult& rep,
                       const fusion::FilterSettings<float>& best) {
   std::string toml = "# armtwin tune " + def.path + ": best of " +
                      std::to_string(rep.result.trace.size()) + " evaluated points\n";
@@ -90,6 +107,7 @@ std::string best_toml(const TuneDefinition& def, const TuneReport& rep,
   toml += "# objective (" + output + "): train " + format_number(rep.train_best) + " (defaults " +
           format_number(rep.train_default) + "), held-out " + format_number(rep.held_out_best) +
           " (defaults " + format_number(rep.held_out_default) + ")\n";
+  for (const auto& w : rep.bound_warnings) toml += "# warning: " + w + "\n";
   toml += "# paste into a scenario's [fusion] table, or pass with --fusion\n[fusion]\n";
   if (def.algorithm != fusion::Algorithm::kMahonyEkf)
     toml += std::string("algorithm = \"") + fusion::algorithmName(def.algorithm) + "\"\n";
@@ -105,12 +123,13 @@ std::string scores_csv(const std::vector<EntryScore>& entries) {
   return csv;
 }
 
-void print_summary(const TuneDefinition& def, const TuneReport& rep, bool has_held_out,
+void print_summary(const TuneDefinition& def, const TuneResult& rep, bool has_held_out,
                    const std::string& out_dir) {
   std::printf("tune %s: %zu points (%d evaluated now), best objective %.6g\n", def.name.c_str(),
               rep.result.trace.size(), rep.result.evaluated, rep.train_best);
   for (size_t i = 0; i < def.params.size(); ++i)
     std::printf("  %-18s %.6g\n", def.params[i].key.c_str(), rep.best_values[i]);
+  for (const auto& w : rep.bound_warnings) std::printf("  warning: %s\n", w.c_str());
   std::printf("  train:    %.6g (defaults %.6g)\n", rep.train_best, rep.train_default);
   if (has_held_out)
     std::printf("  held-out: %.6g (defaults %.6g)%s\n", rep.held_out_best, rep.held_out_default,

@@ -45,16 +45,18 @@ void set_node(NodeTruth& n, const double* v) {
 
 std::vector<std::string> truth_csv_columns(const std::vector<std::string>& joint_names) {
   std::vector<std::string> c{"k", "t_ns"};
+  // Each group with its unit in the name; the quaternion's components have none.
   const char* groups[6] = {"p", "v", "w", "a", "f", "m"};
+  const char* units[6] = {"_m", "_m_s", "_rad_s", "_rad_s2", "_m_s2", "_uT"};
   for (const char* p : kNodePrefix) {
     const std::string P(p);
     for (const char* q : {"qw", "qx", "qy", "qz"}) c.push_back(P + "_" + q);
-    for (const char* g : groups)
-      for (const char* a : {"x", "y", "z"}) c.push_back(P + "_" + g + a);
-    for (const char* e : {"roll", "pitch", "yaw"}) c.push_back(P + "_" + e);
+    for (int g = 0; g < 6; ++g)
+      for (const char* a : {"x", "y", "z"}) c.push_back(P + "_" + groups[g] + a + units[g]);
+    for (const char* e : {"roll", "pitch", "yaw"}) c.push_back(P + "_" + e + "_rad");
   }
-  for (const auto& j : joint_names) c.push_back("q_" + j);
-  for (const auto& j : joint_names) c.push_back("qd_" + j);
+  for (const auto& j : joint_names) c.push_back("q_" + j + "_rad");
+  for (const auto& j : joint_names) c.push_back("qd_" + j + "_rad_s");
   return c;
 }
 
@@ -107,8 +109,10 @@ TruthCsvReader::TruthCsvReader(const std::string& path) : path_(path) {
                              " columns)");
   for (int i = 0; i < extra / 2; ++i) {
     const std::string& c = cols[kFixedCols + i];
-    if (c.rfind("q_", 0) != 0) throw std::runtime_error(path + ":1: column '" + c + "': not q_*");
-    joint_names_.push_back(c.substr(2));
+    const bool joint = c.size() > 6 && c.rfind("q_", 0) == 0 && c.substr(c.size() - 4) == "_rad";
+    if (!joint)
+      throw std::runtime_error(path + ":1: column '" + c + "': not q_<joint>_rad");
+    joint_names_.push_back(c.substr(2, c.size() - 6));
   }
   const auto expect = truth_csv_columns(joint_names_);
   for (size_t i = 0; i < cols.size(); ++i)

@@ -1,11 +1,11 @@
 // The truth stream as CSV: one header row, one row per sample, numbers in shortest round-trip form
 // (std::to_chars), so the same scenario gives byte-identical files. Columns and units:
 // docs/truth.md.
+// Every name carries its unit:
 //   k, t_ns, then for node prefix P in {ua, fa} (upper arm, forearm):
-//   P_qw P_qx P_qy P_qz (q_WS), P_px P_py P_pz (p_WS_W, m), P_vx P_vy P_vz (v_WS_W, m/s),
-//   P_wx P_wy P_wz (omega_S, rad/s), P_ax P_ay P_az (alpha_S, rad/s^2), P_fx P_fy P_fz (f_S,
-//   m/s^2), P_mx P_my P_mz (m_S, uT), P_roll P_pitch P_yaw (rad); then q_<joint> (rad) and
-//   qd_<joint> (rad/s).
+//   P_qw P_qx P_qy P_qz (q_WS), P_px_m.. (p_WS_W), P_vx_m_s.. (v_WS_W), P_wx_rad_s.. (omega_S),
+//   P_ax_rad_s2.. (alpha_S), P_fx_m_s2.. (f_S), P_mx_uT.. (m_S), P_roll_rad P_pitch_rad
+//   P_yaw_rad; then q_<joint>_rad and qd_<joint>_rad_s.
 #pragma once
 
 #include "sim/truth/truth_sample.hpp"

@@ -46,6 +46,15 @@ using Files = std::vector<std::pair<std::string, std::string>>;
 Files bad(const std::string& text) {
   return {{"bad.toml", text}};
 }
+// An arm scenario whose [sensors] file is imu.yaml beside it: three of Kalibr's four figures on
+// lines 1-3, then `rest` from line 4, then rostopic and update_rate.
+Files kalibr(const std::string& rest) {
+  return {{"bad.toml", arm("", "[sensors]\nfile = \"{dir}/imu.yaml\"\n")},
+          {"imu.yaml",
+           "gyroscope_noise_density: 1.87e-04\ngyroscope_random_walk: 2.66e-05\n"
+           "accelerometer_noise_density: 1.86e-03\n" +
+               rest + "rostopic: /imu0\nupdate_rate: 500.0\n"}};
+}
 const std::vector<std::string> kCheck = {"check", "{dir}/bad.toml"};
 const std::vector<std::string> kRun = {"run", "{dir}/bad.toml", "-o", "{dir}/out"};
 
@@ -292,6 +301,42 @@ const BadInputCase kCases[] = {
      .files = bad(arm("", "[sensors.ak8975]\nhard_iron = [\"1e307 G\", \"0 uT\", \"0 uT\"]\n")),
      .args = kCheck,
      .words = {"bad.toml:10:", "key 'sensors.ak8975.hard_iron'", "out of range"}},
+    // [sensors] file as Kalibr's imu.yaml (sim/sensors/kalibr_yaml.hpp): read, run, errors in it.
+    {.name = "SensorsKalibrYamlChecks",
+     .files = kalibr("accelerometer_random_walk: 4.33e-04\n"),
+     .args = kCheck,
+     .exit_code = 0,
+     .words = {"ok      {dir}/bad.toml (t)"}},
+    {.name = "SensorsKalibrYamlRuns",
+     .files = kalibr("accelerometer_random_walk: 4.33e-04\n"),
+     .args = kRun,
+     .exit_code = 0,
+     .words = {"roll"}},
+    {.name = "SensorsKalibrYamlUnknownKey",
+     .files = kalibr("accelerometer_random_walk: 4.33e-04\naccelerometer_bias: 0.1\n"),
+     .args = kCheck,
+     .words = {"imu.yaml:5:1:", "key 'accelerometer_bias'", "unknown key"}},
+    {.name = "SensorsKalibrYamlUnknownKeyIsNotRun",
+     .files = kalibr("accelerometer_random_walk: 4.33e-04\naccelerometer_bias: 0.1\n"),
+     .args = kRun,
+     .words = {"imu.yaml:5:1:", "key 'accelerometer_bias'", "unknown key"},
+     .absent = {"out"}},
+    {.name = "SensorsKalibrYamlNegative",
+     .files = kalibr("accelerometer_random_walk: -4.33e-04\n"),
+     .args = kCheck,
+     .words = {"imu.yaml:4:28:", "key 'accelerometer_random_walk'", "must be >= 0"}},
+    {.name = "SensorsKalibrYamlQuoted",
+     .files = kalibr("accelerometer_random_walk: \"4.33e-04\"\n"),
+     .args = kCheck,
+     .words = {"imu.yaml:4:28:", "key 'accelerometer_random_walk'", "expected a plain number"}},
+    {.name = "SensorsKalibrYamlMissing",
+     .files = kalibr(""),
+     .args = kCheck,
+     .words = {"imu.yaml:1:1:", "key 'accelerometer_random_walk'", "missing"}},
+    {.name = "SensorsKalibrYamlMalformed",
+     .files = kalibr("accelerometer_random_walk: [4.33e-04\n"),
+     .args = kCheck,
+     .words = {"imu.yaml:5:", "YAML: "}},
     {.name = "ScoringWindowReversed",
      .files = bad(arm("", "[scoring]\nwindow = [\"3 s\", \"1 s\"]\n")),
      .args = kCheck,

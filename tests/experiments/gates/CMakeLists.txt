@@ -9,3 +9,8 @@ armtwin_add_test(NAME project_gates_test
   SOURCES project_gates_test.cpp
   LIBS armtwin::experiments_gates
   LABELS gates)
+# gate_reports_test: what `armtwin gates` writes besides its table: --junit, --json, --baseline.
+armtwin_add_test(NAME gate_reports_test
+  SOURCES gate_reports_test.cpp ${PROJECT_SOURCE_DIR}/experiments/cli/gates_command.cpp
+  LIBS armtwin::experiments_gates CLI11::CLI11
+  LABELS experiments)

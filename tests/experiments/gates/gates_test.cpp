@@ -2,7 +2,7 @@
 #include "experiments/gates/gates.hpp"
 #include "tests/support/test_files.hpp"
 
-#include "experiments/cli/gates_command.hpp"
+#include "tests/experiments/gates/gates_cli.hpp"
 #include "experiments/scenario/scenario.hpp"
 
 #include <gmock/gmock.h>
@@ -43,22 +43,7 @@ window = ["1.3 s", "10 s"]
 
 // Runs `armtwin <args>` through the same registration the executable uses.
 int run_cli(const std::vector<std::string>& args, std::string* out, std::string* err) {
-  CLI::App app("armtwin");
-  std::map<const CLI::App*, std::function<int()>> actions;
-  cli::register_gates_command(
-      app, [&](CLI::App* sub, std::function<int()> f) { actions[sub] = std::move(f); });
-  std::vector<std::string> argv_s = {"armtwin"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<const char*> argv;
-  for (const auto& a : argv_s) argv.push_back(a.c_str());
-  app.parse(static_cast<int>(argv.size()), argv.data());
-  ::testing::internal::CaptureStdout();
-  ::testing::internal::CaptureStderr();
-  int rc = -1;
-  for (auto* sub : app.get_subcommands()) rc = actions.at(sub)();
-  *out = ::testing::internal::GetCapturedStdout();
-  *err = ::testing::internal::GetCapturedStderr();
-  return rc;
+  return ::armtwin::test::run_gates_cli(args, out, err);
 }
 
 TEST(GatesFile, GivenAnUnknownKeyWhenLoadedThenTheErrorNamesFileLineAndKey) {

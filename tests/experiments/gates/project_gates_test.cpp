@@ -1,5 +1,6 @@
 // The project's own accuracy gates (experiments/gates/paper.toml) as a regression net for the
 // paper's claims, and proof that they can fail: degraded parameter sets must fail their gates.
+#include "experiments/gates/gate_reports.hpp"
 #include "experiments/gates/gates.hpp"
 
 #include <gtest/gtest.h>
@@ -27,14 +28,31 @@ bool failed(const std::vector<GateResult>& rs, const std::string& metric) {
   return false;
 }
 
-TEST(ProjectGates, GivenTheCurrentFirmwareWhenThePaperGatesRunThenAllPass) {
+// GIVEN the current firmware WHEN paper.toml's gates run THEN all pass, and every metric of their
+// runs equals the committed baseline (experiments/gates/baseline.csv): a change to the fusion,
+// the sensors or the scoring shows here and, after `armtwin gates experiments/gates/paper.toml
+// --baseline experiments/gates/baseline.csv --update-baseline`, in the diff of that file. One
+// test for both, so the suite runs the gates' scenarios once.
+TEST(ProjectGates, GivenTheCurrentFirmwareWhenThePaperGatesRunThenAllPassAndNoMetricChanged) {
   const GatesFile gf = load_gates("experiments/gates/paper.toml");
   ASSERT_GE(gf.gates.size(), 15u);
-  const auto results = run_gates(gf, GatesOptions{0, "", true});
+  std::vector<RunMetrics> runs;
+  const auto results = run_gates(gf, GatesOptions{0, "", true}, &runs);
   std::fputs(gates_table(results).c_str(), stdout);
   for (const auto& r : results)
     EXPECT_TRUE(r.passed) << r.gate.scenario_path << " " << r.gate.metric << " = " << r.value
                           << " (" << r.gate.comparison << " " << r.gate.threshold << ")";
+  const auto baseline = load_baseline("experiments/gates/baseline.csv");
+  const auto now = baseline_rows(runs);
+  ASSERT_GT(now.size(), 500u);
+  // 1e-6 relative: far below any change of the fusion's parameters or code (those move these
+  // figures by 1e-4 and more), above a last-bit difference of another machine's libm in the
+  // physics, which reaches the float32 filters only as a rare flipped rounding.
+  const auto changes = compare_baseline(baseline, now, 1e-6);
+  EXPECT_TRUE(changes.empty())
+      << baseline_changes_text(changes)
+      << "if the change is meant: armtwin gates experiments/gates/paper.toml --baseline "
+         "experiments/gates/baseline.csv --update-baseline";
 }
 
 TEST(ProjectGates, GivenThePapersExactAlgorithmWhenThePaperGatesRunThenAllPass) {

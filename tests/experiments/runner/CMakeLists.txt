@@ -37,3 +37,8 @@ endforeach()
 armtwin_add_test(NAME experiments_parallel_test
   SOURCES parallel_test.cpp
   LIBS armtwin::experiments_runner)
+# The progress reporter of every long job (experiments/runner/progress.hpp).
+armtwin_add_test(NAME experiments_progress_test
+  SOURCES progress_test.cpp
+  LIBS armtwin::experiments_runner
+  LABELS experiments)

@@ -1,5 +1,6 @@
 armtwin_add_test(NAME tuning_test
   SOURCES tuner_test.cpp sensor_stream_test.cpp tune_job_test.cpp batch_eval_test.cpp
+          tune_outputs_test.cpp
   LIBS armtwin::experiments_tuning
   LABELS experiments)
 armtwin_add_test(NAME tuning_lane_math_test

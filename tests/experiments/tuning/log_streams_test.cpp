@@ -207,7 +207,7 @@ log = "train_cut.csv"
 [[held_out]]
 log = "held_cut.csv"
 )");
-  const TuneReport rep = run_tune(load_tune_definition(def), quiet_options());
+  const TuneResult rep = run_tune(load_tune_definition(def), quiet_options());
   EXPECT_LE(rep.train_best, rep.train_default);
 
   LogFusionParams from_file{};
@@ -263,7 +263,7 @@ log = "train_cut.csv"
 [[held_out]]
 log = "held_cut.csv"
 )");
-  const TuneReport rep = run_tune(load_tune_definition(def), quiet_options());
+  const TuneResult rep = run_tune(load_tune_definition(def), quiet_options());
   EXPECT_LE(rep.train_best, rep.train_default);
   LogFilter from_file{};
   read_filter_file(rep.best_file, from_file);
@@ -338,7 +338,7 @@ log = "b.csv"
 weight = 3
 )");
   const TuneDefinition d = load_tune_definition(def);
-  const TuneReport rep = run_tune(d, quiet_options());
+  const TuneResult rep = run_tune(d, quiet_options());
   const ImuLog la = read_trial(a), lb = read_trial(b);
   const auto mean = [&](const LogFusionParams& p) {
     return (objective_of(la, p, d.objective) + 3.0 * objective_of(lb, p, d.objective)) / 4.0;
@@ -377,9 +377,9 @@ scenario = "short_elbow.toml"
   TuneOptions o = quiet_options();
   o.stream_dir = dir() + "/streams";
   o.out_dir = dir() + "/mixed";
-  const TuneReport rm = run_tune(load_tune_definition(mixed), o);
+  const TuneResult rm = run_tune(load_tune_definition(mixed), o);
   o.out_dir = dir() + "/alone";
-  const TuneReport ra = run_tune(load_tune_definition(alone), o);
+  const TuneResult ra = run_tune(load_tune_definition(alone), o);
   const double c_log = score_log(read_trial(log), LogFusionParams{}).after.total_deg;
   EXPECT_NEAR(rm.train_default, (ra.train_default + 2.0 * c_log) / 3.0, 1e-12 * rm.train_default);
   ASSERT_EQ(rm.entries.size(), 2u);

@@ -121,14 +121,17 @@ TEST(TruthIo, GivenHeaderRowWhenWrittenThenColumnsAreTheDocumentedOnes) {
   EXPECT_EQ(cols[1], "t_ns");
   EXPECT_EQ(cols[2], "ua_qw");
   EXPECT_EQ(cols[5], "ua_qz");
-  EXPECT_EQ(cols[6], "ua_px");
-  EXPECT_EQ(cols[12], "ua_wx");
-  EXPECT_EQ(cols[18], "ua_fx");
-  EXPECT_EQ(cols[21], "ua_mx");
-  EXPECT_EQ(cols[24], "ua_roll");
+  EXPECT_EQ(cols[6], "ua_px_m");
+  EXPECT_EQ(cols[9], "ua_vx_m_s");
+  EXPECT_EQ(cols[12], "ua_wx_rad_s");
+  EXPECT_EQ(cols[15], "ua_ax_rad_s2");
+  EXPECT_EQ(cols[18], "ua_fx_m_s2");
+  EXPECT_EQ(cols[21], "ua_mx_uT");
+  EXPECT_EQ(cols[24], "ua_roll_rad");
+  EXPECT_EQ(cols[26], "ua_yaw_rad");
   EXPECT_EQ(cols[27], "fa_qw");
-  EXPECT_EQ(cols[52], "q_rig_axis");
-  EXPECT_EQ(cols[53], "qd_rig_axis");
+  EXPECT_EQ(cols[52], "q_rig_axis_rad");
+  EXPECT_EQ(cols[53], "qd_rig_axis_rad_s");
 }
 
 TEST(TruthIo, GivenCorruptRowWhenReadThenErrorNamesFileAndLine) {

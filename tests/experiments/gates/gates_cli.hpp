@@ -1,0 +1,35 @@
+// `armtwin gates` in-process: the same registration the executable uses, stdout and stderr
+// captured.
+#pragma once
+
+#include "experiments/cli/gates_command.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace armtwin::test {
+
+inline int run_gates_cli(const std::vector<std::string>& args, std::string* out, std::string* err) {
+  CLI::App app("armtwin");
+  std::map<const CLI::App*, std::function<int()>> actions;
+  experiments::cli::register_gates_command(
+      app, [&](CLI::App* sub, std::function<int()> f) { actions[sub] = std::move(f); });
+  std::vector<std::string> argv_s = {"armtwin"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<const char*> argv;
+  for (const auto& a : argv_s) argv.push_back(a.c_str());
+  app.parse(static_cast<int>(argv.size()), argv.data());
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  int rc = -1;
+  for (auto* sub : app.get_subcommands()) rc = actions.at(sub)();
+  *out = ::testing::internal::GetCapturedStdout();
+  *err = ::testing::internal::GetCapturedStderr();
+  return rc;
+}
+
+}  // namespace armtwin::test

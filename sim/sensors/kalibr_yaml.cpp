@@ -192,17 +192,36 @@ bool is_kalibr_yaml_path(const std::string& path) {
 
 Icm20602Params parse_kalibr_imu_yaml(const std::string& text, const std::string& file,
                                      const Icm20602Params& base) {
-  std::vector<YAML::Node> docs;
+  // YAML::Load reads the first document. yaml-cpp 0.7's LoadAll never returns on some text (a
+  // lone ","), so a second document is found by its "---" marker, which YAML puts at the start
+  // of a line, after some content.
+  YAML::Node first;
   try {
-    docs = YAML::LoadAll(text);
+    first = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ParamError(file, line_of(e.mark), column_of(e.mark), "", "YAML: " + e.msg);
   }
-  if (docs.empty() || docs[0].IsNull())
-    throw ParamError(file, 1, 1, "", "empty: expected Kalibr's imu.yaml keys");
-  if (docs.size() > 1)
-    throw ParamError(file, line_of(docs[1].Mark()), column_of(docs[1].Mark()), "",
-                     "holds more than one YAML document; a Kalibr imu.yaml is one");
+  if (first.IsNull()) throw ParamError(file, 1, 1, "", "empty: expected Kalibr's imu.yaml keys");
+  {
+    // Named where the second document's content begins (its marker's line if it has none).
+    const char* const why = "holds more than one YAML document; a Kalibr imu.yaml is one";
+    std::istringstream lines(text);
+    std::string line;
+    bool content = false;
+    int second_at = 0;
+    for (int n = 1; std::getline(lines, line); ++n) {
+      const bool marker = line.rfind("---", 0) == 0 &&
+                          (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+      const auto c = line.find_first_not_of(" \t\r");
+      const bool has_content = c != std::string::npos && line[c] != '#' && line[c] != '%';
+      if (marker && content && second_at == 0) second_at = n;
+      if (second_at != 0 && has_content && !marker)
+        throw ParamError(file, n, static_cast<int>(c) + 1, "", why);
+      if (has_content && !marker) content = true;
+    }
+    if (second_at != 0) throw ParamError(file, second_at, 1, "", why);
+  }
+  const std::vector<YAML::Node> docs{first};
   const YAML::Node& root = docs[0];
   if (!root.IsMap())
     throw ParamError(file, line_of(root.Mark()), column_of(root.Mark()), "",

@@ -9,3 +9,4 @@ armtwin_add_test(NAME sim_sensors_identify_test
   SOURCES identify_test.cpp
   LIBS armtwin::sim_sensors
   LABELS sim)
+add_subdirectory(fuzz)

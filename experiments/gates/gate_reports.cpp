@@ -13,22 +13,6 @@
 namespace armtwin::experiments::gates {
 namespace {
 
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&apos;"; break;
-      case '\n': o += "&#10;"; break;
-      default: o += c;
-    }
-  }
-  return o;
-}
-
 std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
@@ -89,12 +73,12 @@ std::string junit_xml(const std::string& suite_name, const std::vector<GateResul
     time_s += r.time_s;
   }
   std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x += "<testsuite name=\"" + xml_escape(suite_name) + "\" tests=\"" +
+  x += "<testsuite name=\"" + sim::io::markup_escaped(suite_name) + "\" tests=\"" +
        std::to_string(results.size()) + "\" failures=\"" + std::to_string(failures) +
        "\" errors=\"0\" skipped=\"0\" time=\"" + fmt("%.3f", time_s) + "\">\n";
   for (const auto& r : results) {
     const std::string name = r.gate.metric + " " + test_of(r.gate);
-    x += "  <testcase classname=\"" + xml_escape(r.run_label) + "\" name=\"" + xml_escape(name) +
+    x += "  <testcase classname=\"" + sim::io::markup_escaped(r.run_label) + "\" name=\"" + sim::io::markup_escaped(name) +
          "\" time=\"" + fmt("%.3f", r.time_s) + "\"";
     if (r.passed) {
       x += "/>\n";
@@ -104,8 +88,8 @@ std::string junit_xml(const std::string& suite_name, const std::vector<GateResul
                           ", margin " + fmt("%+.6g", r.margin);
     if (!r.run_failure.empty()) message += "; the run failed: " + r.run_failure;
     if (!r.gate.why.empty()) message += "; " + r.gate.why;
-    x += ">\n    <failure type=\"gate\" message=\"" + xml_escape(message) + "\">" +
-         xml_escape(message) + "</failure>\n  </testcase>\n";
+    x += ">\n    <failure type=\"gate\" message=\"" + sim::io::markup_escaped(message) + "\">" +
+         sim::io::markup_escaped(message) + "</failure>\n  </testcase>\n";
   }
   x += "</testsuite>\n";
   return x;

@@ -94,15 +94,26 @@ struct MethodRows {
   std::vector<std::array<double, 3>> rpy_rad, err_rpy_rad;
   std::vector<double> err_total_rad, err_heading_rad, err_inclination_rad;
 };
+std::array<double, 3> row3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+std::array<double, 4> row4(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+
 struct NodeRows {
   std::vector<std::array<double, 4>> q_WS;
   std::vector<std::array<double, 3>> rpy_rad, omega_S, alpha_S, f_S, m_S, p_WS_W, v_WS_W;
   std::vector<bool> valid, scored;
   std::array<MethodRows, 2> method;
-};
 
-std::array<double, 3> row3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-std::array<double, 4> row4(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+  void add_truth(const sim::NodeTruth& tr) {
+    q_WS.push_back(row4(tr.q_WS));
+    rpy_rad.push_back(row3(tr.rpy));
+    omega_S.push_back(row3(tr.omega_S));
+    alpha_S.push_back(row3(tr.alpha_S));
+    f_S.push_back(row3(tr.f_S));
+    m_S.push_back(row3(tr.m_S));
+    p_WS_W.push_back(row3(tr.p_WS_W));
+    v_WS_W.push_back(row3(tr.v_WS_W));
+  }
+};
 
 // The ticks a run keeps: every `every`-th from the first, as series.csv keeps them.
 struct Recorder {
@@ -132,14 +143,7 @@ struct Recorder {
     for (int n = 0; n < 2; ++n) {
       const sim::NodeTruth& tr = s.node[n];
       NodeRows& r = node[n];
-      r.q_WS.push_back(row4(tr.q_WS));
-      r.rpy_rad.push_back(row3(tr.rpy));
-      r.omega_S.push_back(row3(tr.omega_S));
-      r.alpha_S.push_back(row3(tr.alpha_S));
-      r.f_S.push_back(row3(tr.f_S));
-      r.m_S.push_back(row3(tr.m_S));
-      r.p_WS_W.push_back(row3(tr.p_WS_W));
-      r.v_WS_W.push_back(row3(tr.v_WS_W));
+      r.add_truth(tr);
       const auto& core = v.system.core(static_cast<sim::Node>(n));
       const auto& o = core.output();
       const bool valid = core.phase() == firmware::node::NodePhase::kRunning && o.valid;
@@ -315,16 +319,7 @@ py::dict truth(const std::string& scenario, const py::dict& overrides, int every
       t_s.push_back(static_cast<double>(s.t_ns) * 1e-9);
       k_index.push_back(static_cast<double>(s.k));
       for (int n = 0; n < 2; ++n) {
-        const sim::NodeTruth& tr = s.node[n];
-        NodeRows& r = node[n];
-        r.q_WS.push_back(row4(tr.q_WS));
-        r.rpy_rad.push_back(row3(tr.rpy));
-        r.omega_S.push_back(row3(tr.omega_S));
-        r.alpha_S.push_back(row3(tr.alpha_S));
-        r.f_S.push_back(row3(tr.f_S));
-        r.m_S.push_back(row3(tr.m_S));
-        r.p_WS_W.push_back(row3(tr.p_WS_W));
-        r.v_WS_W.push_back(row3(tr.v_WS_W));
+        node[n].add_truth(s.node[n]);
       }
       for (size_t j = 0; j < names.size(); ++j) {
         q[j].push_back(s.q_joint[j]);

@@ -267,10 +267,10 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
        "suite</title><style>"
     << kCss << "</style></head><body>\n";
   h << "<h1>armtwin: the paper's experiments on the simulated system</h1>\n";
-  h << "<p>Revision <code>" << html_escape(in.revision) << "</code>; " << in.seeds
+  h << "<p>Revision <code>" << sim::io::markup_escaped(in.revision) << "</code>; " << in.seeds
     << " Monte Carlo seed(s) per run" << (in.short_run ? "; <b>short configuration</b>" : "")
     << "; " << runs.size() << " runs. Suite definition <code>"
-    << html_escape(fs::path(def.path).filename().string())
+    << sim::io::markup_escaped(fs::path(def.path).filename().string())
     << "</code>. Ours are mean &plusmn; standard deviation over the seeds"
     << (in.seeds > 1 ? "; the 95 % confidence interval of a mean is &plusmn; " +
                            fixed(ci95_half_width(1.0, in.seeds), 2) +
@@ -283,8 +283,8 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
        "summary.json</a> (keys: docs/suite.md, run metrics: docs/metrics.md).</p>\n<ul>\n";
   for (size_t k = 0; k < tabs.size(); ++k) {
     const Experiment& e = def.experiments[tabs[k].experiment];
-    h << "<li><a href=\"#" << html_escape(e.id) << "\">" << html_escape(e.title)
-      << "</a>: " << html_escape(tabs[k].headline) << "</li>\n";
+    h << "<li><a href=\"#" << sim::io::markup_escaped(e.id) << "\">" << sim::io::markup_escaped(e.title)
+      << "</a>: " << sim::io::markup_escaped(tabs[k].headline) << "</li>\n";
   }
   if (in.algorithms) h << "<li><a href=\"#algorithms\">Algorithms side by side</a></li>\n";
   if (in.recordings)
@@ -296,19 +296,19 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
   for (size_t k = 0; k < tabs.size(); ++k) {
     const auto& et = tabs[k];
     const Experiment& e = def.experiments[et.experiment];
-    h << "<h2 id=\"" << html_escape(e.id) << "\">" << html_escape(e.title) << "</h2>\n<p>"
-      << html_escape(et.description) << "</p>\n";
+    h << "<h2 id=\"" << sim::io::markup_escaped(e.id) << "\">" << sim::io::markup_escaped(e.title) << "</h2>\n<p>"
+      << sim::io::markup_escaped(et.description) << "</p>\n";
     for (const auto& t : et.tables) h << t.html();
     if (in.plots) {
       h << "<div class=\"grid\">\n";
       for (const auto& p : exp_plots[k])
-        h << "<img src=\"" << html_escape(p) << "\" alt=\"" << html_escape(p) << "\">\n";
+        h << "<img src=\"" << sim::io::markup_escaped(p) << "\" alt=\"" << sim::io::markup_escaped(p) << "\">\n";
       h << "</div>\n";
     }
     if (!stills[k].empty())
       h << "<p><b>Still</b> (true pose opaque, estimate after correction as the translucent "
            "ghost):<br><img src=\""
-        << html_escape(stills[k]) << "\" alt=\"still of " << html_escape(e.id) << "\"></p>\n";
+        << sim::io::markup_escaped(stills[k]) << "\" alt=\"still of " << sim::io::markup_escaped(e.id) << "\"></p>\n";
     else
       h << "<p class=\"gap\">No still for this experiment (see the notes).</p>\n";
     if (in.plots) {
@@ -316,16 +316,16 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
            "point only): truth, before, after, "
            "and their errors</summary><div class=\"grid\">\n";
       for (const auto& p : exp_series_plots[k])
-        h << "<img src=\"" << html_escape(p) << "\" alt=\"" << html_escape(p) << "\">\n";
+        h << "<img src=\"" << sim::io::markup_escaped(p) << "\" alt=\"" << sim::io::markup_escaped(p) << "\">\n";
       h << "</div></details>\n";
     }
     h << "<details><summary>Runs</summary><ul>\n";
     for (const auto& r : runs) {
       if (r.experiment != et.experiment) continue;
-      h << "<li><code>" << html_escape(r.dir) << "</code> (seed " << r.seed << "): <a href=\""
-        << html_escape(r.dir) << "/scenario.toml\">scenario.toml</a>, <a href=\""
-        << html_escape(r.dir) << "/metrics.json\">metrics.json</a>, <a href=\""
-        << html_escape(r.dir) << "/series.csv\">series.csv</a></li>\n";
+      h << "<li><code>" << sim::io::markup_escaped(r.dir) << "</code> (seed " << r.seed << "): <a href=\""
+        << sim::io::markup_escaped(r.dir) << "/scenario.toml\">scenario.toml</a>, <a href=\""
+        << sim::io::markup_escaped(r.dir) << "/metrics.json\">metrics.json</a>, <a href=\""
+        << sim::io::markup_escaped(r.dir) << "/series.csv\">series.csv</a></li>\n";
     }
     h << "</ul></details>\n";
 
@@ -358,9 +358,9 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     if (in.algorithm_runs)
       for (const auto& r : *in.algorithm_runs) {
         const Experiment& e = def.experiments[r.experiment];
-        h << "<li><code>" << html_escape(r.dir) << "</code> (seed " << r.seed << "): <a href=\""
-          << html_escape(r.dir) << "/scenario.toml\">scenario.toml</a>, <a href=\""
-          << html_escape(r.dir) << "/metrics.json\">metrics.json</a></li>\n";
+        h << "<li><code>" << sim::io::markup_escaped(r.dir) << "</code> (seed " << r.seed << "): <a href=\""
+          << sim::io::markup_escaped(r.dir) << "/scenario.toml\">scenario.toml</a>, <a href=\""
+          << sim::io::markup_escaped(r.dir) << "/metrics.json\">metrics.json</a></li>\n";
         aj["runs"].push_back({{"dir", r.dir},
                               {"algorithm", r.algorithm},
                               {"experiment", e.id},
@@ -385,7 +385,7 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
          "<i>Beyond the seed spread</i>: the mean paired change exceeds twice its standard "
          "error. Table: <a href=\"tables/ekf_sweep.md\">tables/ekf_sweep.md</a>, "
          "<a href=\"tables/ekf_sweep.csv\">.csv</a>.</p>\n<p><b>"
-      << html_escape(sweep["statement"].get<std::string>()) << "</b></p>\n";
+      << sim::io::markup_escaped(sweep["statement"].get<std::string>()) << "</b></p>\n";
     if (in.plots)
       h << "<img src=\"plots/ekf_sweep.png\" alt=\"EKF sweep\" style=\"max-width:100%\">\n";
     h << "<table><tr><th>R [rad²]</th><th>Q [rad²/s]</th><th>overshoot after [°]</th><th>change "
@@ -413,25 +413,25 @@ nlohmann::json write_report(const ReportInputs& in, std::vector<std::string>& no
     sj.erase("markdown");
     summary["ekf_sweep"] = sj;
   }
-  h << "<h2 id=\"notes\">Notes and gaps</h2>\n<p>" << html_escape(gap_rule) << "</p>\n";
+  h << "<h2 id=\"notes\">Notes and gaps</h2>\n<p>" << sim::io::markup_escaped(gap_rule) << "</p>\n";
   {
     std::string last_table;
     bool open = false;
     for (const auto& g : gaps) {
       if (g.cell.table_title != last_table) {
         if (open) h << "</ul>\n";
-        h << "<h3>" << html_escape(g.cell.table_title) << "</h3>\n<ul>\n";
+        h << "<h3>" << sim::io::markup_escaped(g.cell.table_title) << "</h3>\n<ul>\n";
         last_table = g.cell.table_title;
         open = true;
       }
-      h << "<li>" << html_escape(g.line.substr(g.cell.table_title.size() + 3)) << "</li>\n";
+      h << "<li>" << sim::io::markup_escaped(g.line.substr(g.cell.table_title.size() + 3)) << "</li>\n";
     }
     if (open) h << "</ul>\n";
     if (gaps.empty()) h << "<p>No cell departs from the paper beyond its spread.</p>\n";
   }
   if (!notes.empty()) {
     h << "<h3>Warnings</h3>\n<ul>\n";
-    for (const auto& n : notes) h << "<li>" << html_escape(n) << "</li>\n";
+    for (const auto& n : notes) h << "<li>" << sim::io::markup_escaped(n) << "</li>\n";
     h << "</ul>\n";
   }
   h << "</body></html>\n";

@@ -1,6 +1,7 @@
 #include "experiments/suite/tables.hpp"
 
 #include "experiments/suite/tables_common.hpp"
+#include "sim/io/text_io.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -121,41 +122,18 @@ std::string Table::csv() const {
   return o.str();
 }
 
-std::string html_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '&':
-        o += "&amp;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
-
 std::string Table::html() const {
   std::ostringstream o;
-  o << "<table id=\"table-" << html_escape(id) << "\">\n<caption><b>" << html_escape(title)
+  o << "<table id=\"table-" << sim::io::markup_escaped(id) << "\">\n<caption><b>" << sim::io::markup_escaped(title)
     << "</b>";
-  if (!caption.empty()) o << "<br><small>" << html_escape(caption) << "</small>";
+  if (!caption.empty()) o << "<br><small>" << sim::io::markup_escaped(caption) << "</small>";
   o << "</caption>\n<tr>";
-  for (const auto& c : columns) o << "<th>" << html_escape(c) << "</th>";
+  for (const auto& c : columns) o << "<th>" << sim::io::markup_escaped(c) << "</th>";
   o << "</tr>\n";
   for (const auto& r : rows) {
     o << "<tr>";
     for (const auto& c : r)
-      o << (c.numeric ? "<td class=\"num\">" : "<td>") << html_escape(c.str()) << "</td>";
+      o << (c.numeric ? "<td class=\"num\">" : "<td>") << sim::io::markup_escaped(c.str()) << "</td>";
     o << "</tr>\n";
   }
   o << "</table>\n";

@@ -89,6 +89,4 @@ Table algorithm_table(const SuiteDefinition& def, const std::vector<size_t>& cho
                       const std::vector<std::string>& algorithms,
                       const std::vector<SuiteRun>& runs);
 
-std::string html_escape(const std::string& s);
-
 }  // namespace armtwin::experiments::suite

@@ -63,4 +63,7 @@ void copy_file_atomically(const std::string& from, const std::string& to);
 // `s` quoted for a POSIX shell (popen, std::system): '...' with each ' written '\''.
 std::string shell_quote(const std::string& s);
 
+// `s` for HTML or XML text and attribute values: & < > " ' and the newline as entities.
+std::string markup_escaped(std::string_view s);
+
 }  // namespace armtwin::sim::io

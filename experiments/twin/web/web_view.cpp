@@ -3,6 +3,7 @@
 #include "experiments/twin/session.hpp"
 #include "experiments/twin/web/web_json.hpp"
 #include "models/arm_model.hpp"
+#include "sim/io/text_io.hpp"
 
 #include <dirent.h>
 #include <fcntl.h>
@@ -54,24 +55,9 @@ bool parse_u64(const std::string& s, uint64_t& out) {
   return ec == std::errc() && end == s.data() + s.size();
 }
 
-std::string html_escaped(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::string page_with_title(const std::string& title) {
   std::string page = web_detail::kIndexHtml;
-  const std::string key = "{{title}}", value = html_escaped(title);
+  const std::string key = "{{title}}", value = sim::io::markup_escaped(title);
   for (std::size_t at = page.find(key); at != std::string::npos; at = page.find(key, at + value.size()))
     page.replace(at, key.size(), value);
   return page;

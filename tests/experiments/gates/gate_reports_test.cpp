@@ -28,20 +28,8 @@ std::string path_of(const std::string& name) {
   return (::armtwin::test::test_dir("gate_reports_test") / name).string();
 }
 
-// 2.6 s at rest, scored after the level start.
 std::string short_scenario() {
-  return write("rest.toml", R"(
-[scenario]
-name = "rest_short"
-seed = 3
-[truth]
-scene = "arm"
-[motion]
-kind = "rest"
-duration = "2.6 s"
-[scoring]
-window = ["1.3 s", "10 s"]
-)");
+  return write("rest.toml", ::armtwin::test::kRestShortScenario);
 }
 
 // --- A small XML reader: elements with attributes and text, entities decoded; it throws on a
@@ -54,7 +42,7 @@ struct Element {
 
 std::string decode(const std::string& s) {
   static const std::pair<const char*, char> kEntities[] = {
-      {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}, {"&#10;", '\n'},
+      {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&apos;", '\''}, {"&#39;", '\''}, {"&#10;", '\n'},
       {"&amp;", '&'}};
   std::string o;
   for (size_t i = 0; i < s.size();) {

@@ -13,6 +13,20 @@
 
 namespace armtwin::test {
 
+// A gated scenario for the gates' tests: 2.6 s at rest, scored after the level start.
+inline constexpr const char* kRestShortScenario = R"(
+[scenario]
+name = "rest_short"
+seed = 3
+[truth]
+scene = "arm"
+[motion]
+kind = "rest"
+duration = "2.6 s"
+[scoring]
+window = ["1.3 s", "10 s"]
+)";
+
 inline int run_gates_cli(const std::vector<std::string>& args, std::string* out, std::string* err) {
   CLI::App app("armtwin");
   std::map<const CLI::App*, std::function<int()>> actions;

@@ -25,20 +25,9 @@ std::string write(const std::string& name, const std::string& text) {
   return ::armtwin::test::write_test_file("gates_test", name, text);
 }
 
-// 2.6 s at rest; scored after the level start. `extra` is appended (e.g. [[faults]]).
+// kRestShortScenario with `extra` appended (e.g. [[faults]]).
 std::string short_scenario(const std::string& file = "rest.toml", const std::string& extra = "") {
-  return write(file, R"(
-[scenario]
-name = "rest_short"
-seed = 3
-[truth]
-scene = "arm"
-[motion]
-kind = "rest"
-duration = "2.6 s"
-[scoring]
-window = ["1.3 s", "10 s"]
-)" + extra);
+  return write(file, std::string(::armtwin::test::kRestShortScenario) + extra);
 }
 
 // Runs `armtwin <args>` through the same registration the executable uses.

@@ -2,6 +2,7 @@
 // files, a rerun resumes from the journal, and best.toml is a [fusion] table the runner reads.
 #include "experiments/tuning/tuner.hpp"
 #include "tests/support/test_files.hpp"
+#include "tuning_test_util.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,22 +27,7 @@ std::string slurp(const std::string& p) {
 }
 
 TuneDefinition definition() {
-  const std::string sc = write("bend.toml", R"(
-[scenario]
-name = "bend"
-seed = 4
-[truth]
-scene = "arm"
-[motion]
-kind = "elbow_ramp"
-rate = "60 deg/s"
-from = "0 deg"
-to = "45 deg"
-hold_before = "1.4 s"
-hold_after = "0.5 s"
-[scoring]
-window = ["1.3 s", "10 s"]
-)");
+  const std::string sc = write("bend.toml", testing::kBendScenario);
   const std::string def = write("def.toml", R"(
 [tune]
 name = "bend"

@@ -3,6 +3,7 @@
 #include "experiments/tuning/tune_outputs.hpp"
 #include "experiments/tuning/tuner.hpp"
 #include "tests/support/test_files.hpp"
+#include "tuning_test_util.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -63,22 +64,8 @@ TEST(TuneOutputs, GivenTunedKeysWhenNamedAsColumnsThenTheirUnitsAreInTheName) {
 // Nelder-Mead points), into `out`; the recorded stream is shared through `streams`.
 TuneResult tune_kp(const std::string& name, double min, double max, const std::string& out,
                    const std::string& streams, std::string* printed) {
-  const std::string sc = ::armtwin::test::write_test_file("tune_outputs_test", "bend.toml", R"(
-[scenario]
-name = "bend"
-seed = 4
-[truth]
-scene = "arm"
-[motion]
-kind = "elbow_ramp"
-rate = "60 deg/s"
-from = "0 deg"
-to = "45 deg"
-hold_before = "1.4 s"
-hold_after = "0.5 s"
-[scoring]
-window = ["1.3 s", "10 s"]
-)");
+  const std::string sc =
+      ::armtwin::test::write_test_file("tune_outputs_test", "bend.toml", testing::kBendScenario);
   const std::string def_path =
       ::armtwin::test::write_test_file("tune_outputs_test", name + ".toml", R"(
 [tune]

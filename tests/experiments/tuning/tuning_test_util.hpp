@@ -1,4 +1,4 @@
-// What the tuning tests share: the short arm scenario their streams are recorded from.
+// What the tuning tests share: the short arm scenarios their streams are recorded from.
 #pragma once
 
 #include <string>
@@ -26,5 +26,24 @@ hold_after = "0.7 s"
 window = ["1.3 s", "10 s"]
 )";
 }
+
+// 2.4 s of the arm: a 45 deg elbow bend at 60 deg/s after 1.4 s still; scored from 1.3 s on.
+// Named "bend".
+inline constexpr const char* kBendScenario = R"(
+[scenario]
+name = "bend"
+seed = 4
+[truth]
+scene = "arm"
+[motion]
+kind = "elbow_ramp"
+rate = "60 deg/s"
+from = "0 deg"
+to = "45 deg"
+hold_before = "1.4 s"
+hold_after = "0.5 s"
+[scoring]
+window = ["1.3 s", "10 s"]
+)";
 
 }  // namespace armtwin::experiments::tuning::testing

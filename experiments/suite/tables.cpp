@@ -91,10 +91,19 @@ std::string Table::csv() const {
   for (const auto& r : rows)
     for (size_t i = 0; i < r.size() && i < columns.size(); ++i)
       if (r[i].numeric && r[i].n > 1) has_std[i] = true;
+  const auto unit_suffix = [&](size_t i) -> std::string {
+    if (columns[i].find('[') != std::string::npos) return "";
+    std::string u = unit;
+    if (const auto it = column_units.find(i); it != column_units.end()) u = it->second;
+    bool numeric = false;
+    for (const auto& r : rows) numeric = numeric || (i < r.size() && r[i].numeric);
+    return numeric && !u.empty() ? " [" + u + "]" : "";
+  };
   std::ostringstream o;
   for (size_t i = 0; i < columns.size(); ++i) {
-    o << (i ? "," : "") << csv_field(columns[i]);
-    if (has_std[i]) o << "," << csv_field(columns[i] + " std");
+    const std::string u = unit_suffix(i);
+    o << (i ? "," : "") << csv_field(columns[i] + u);
+    if (has_std[i]) o << "," << csv_field(columns[i] + " std" + u);
   }
   o << "\n";
   for (const auto& r : rows) {

@@ -35,6 +35,11 @@ struct Table {
   std::string caption;  // how ours is measured
   std::vector<std::string> columns;
   std::vector<std::vector<Cell>> rows;
+  // The unit of the numeric columns, written into the CSV's column names ("RMS after [deg]")
+  // where a name has none in brackets already; column_units overrides it per column index
+  // ("" for a count or an index).
+  std::string unit;
+  std::map<size_t, std::string> column_units;
   // The cells that have a paper value or claim, with the facts the notes' rules read
   // (experiments/suite/notes.hpp).
   std::vector<PaperComparison> comparisons;

@@ -25,6 +25,7 @@ Table algorithm_table(const SuiteDefinition& def, const std::vector<size_t>& cho
       "estimate after correction (the Mahony-EKF's EKF output; any other filter's own "
       "estimate): total rotation error and its heading and inclination parts (BROAD split).";
   t.columns = {"experiment", "point", "algorithm"};
+  t.unit = "deg";
   const char* parts[3] = {"total", "heading", "inclination"};
   for (int n = 0; n < 2; ++n)
     for (const char* p : parts) t.columns.push_back(std::string(node_name(n)) + " " + p);
@@ -67,6 +68,7 @@ Table recordings_table(const std::vector<std::string>& algorithms, const std::st
               "the BROAD rule as `armtwin log` does: total rotation error and its heading and "
               "inclination parts of each filter's estimate (the Mahony-EKF's after correction).";
   t.columns = {"trial"};
+  t.unit = "deg";
   const char* parts[3] = {"total", "heading", "inclination"};
   for (const auto& a : algorithms)
     for (const char* p : parts) t.columns.push_back(a + " " + p);

@@ -19,6 +19,7 @@ ExperimentTables elbow_tables(const SuiteDefinition& def, size_t ei,
   t.title = "Table 1: offset angle [deg] at each elbow bending rate";
   t.caption = "ours = RMS error, mean ± std over seeds";
   t.columns = {"angle"};
+  t.unit = "deg";
   for (const auto& p : e.points) {
     t.columns.push_back(p.label + " paper");
     t.columns.push_back(p.label + " ours after");
@@ -77,6 +78,7 @@ ExperimentTables elbow_tables(const SuiteDefinition& def, size_t ei,
       "about the world's vertical, inclination = the rest); ours = mean ± std over seeds; the "
       "paper gives no such figure";
   q.columns = {"node", "error"};
+  q.unit = "deg";
   for (const auto& p : e.points) {
     q.columns.push_back(p.label + " after");
     q.columns.push_back(p.label + " before");

@@ -37,6 +37,8 @@ ExperimentTables goniometer_tables(const SuiteDefinition& def, size_t ei,
                  "ours after",
                  "true (ours)",
                  "point"};
+    t.unit = "deg";
+    t.column_units[6] = "";
     LinePlot pl;
     pl.png = "plots/" + t.id + ".png";
     pl.title = std::string("Goniometer ") + ang + ", " + node_name(n) + ": measured - set";

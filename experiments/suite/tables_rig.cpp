@@ -44,6 +44,8 @@ ExperimentTables rig_tables(const SuiteDefinition& def, size_t ei,
                "offset after (worst)",
                "true overshoot (worst)",
                "moves"};
+  t.unit = "deg";
+  t.column_units = {{5, "deg^2"}, {6, "deg^2"}, {16, ""}};
   LinePlot pl;
   pl.png = "plots/" + e.id + "_summary.png";
   pl.title = "Stepper rig: worst overshoot of the exercised angle";

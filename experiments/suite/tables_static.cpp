@@ -30,6 +30,7 @@ ExperimentTables static_tables(const SuiteDefinition& def, size_t ei,
                "RMS after",
                "drift before [deg/min]",
                "drift after [deg/min]"};
+  t.unit = "deg";
   for (int n = 0; n < 2; ++n)
     for (int a = 0; a < 3; ++a) {
       std::vector<Cell> row = {Cell::of_text(node_name(n)), Cell::of_text(kAngleKeys[a]),

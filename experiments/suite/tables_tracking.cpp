@@ -20,6 +20,7 @@ ExperimentTables tracking_tables(const SuiteDefinition& def, size_t ei,
   t.title = "Fig. 8, arm tracking: attitude errors [deg]";
   t.caption = "RMS over the scoring window; mean ± std over seeds";
   t.columns = {"quantity", "paper", "before (Mahony)", "after (Mahony-EKF)"};
+  t.unit = "deg";
   for (int n = 0; n < 2; ++n)
     for (int q = 0; q < 3; ++q) {
       const char* qn[3] = {"total", "heading", "inclination"};
@@ -39,6 +40,7 @@ ExperimentTables tracking_tables(const SuiteDefinition& def, size_t ei,
   j.caption = "RMS error against the true joint angle, after correction; mean ± std over seeds";
   j.columns = {"joint", "paper", "the paper's way (Euler-angle differences)",
                "from the relative rotation"};
+  j.unit = "deg";
   for (int k = 0; k < 2; ++k) {
     std::vector<Cell> row = {Cell::of_text(k == 0 ? "elbow flexion" : "forearm pronation"),
                              Cell::of_text("qualitative")};

@@ -512,6 +512,7 @@ void write_allan_csv(const SensorIdentification& id, const std::string& path) {
   const std::array<const InertialIdentification*, 2> paths{&id.gyro, &id.accel};
   const std::array<const char*, 2> names{"gyro", "accel"};
   const std::array<const char*, 2> units{"rad/s", "m/s^2"};
+  const std::array<const char*, 2> suffixes{"_rad_s", "_m_s2"};  // of the columns' names
   const char* ax = "xyz";
   std::ostringstream o;
   for (int p = 0; p < 2; ++p)
@@ -527,7 +528,8 @@ void write_allan_csv(const SensorIdentification& id, const std::string& path) {
   o << "tau_s";
   for (int p = 0; p < 2; ++p)
     for (int a = 0; a < 3; ++a)
-      o << "," << names[p] << "_" << ax[a] << "," << names[p] << "_" << ax[a] << "_fit";
+      o << "," << names[p] << "_" << ax[a] << suffixes[p] << "," << names[p] << "_" << ax[a]
+        << "_fit" << suffixes[p];
   o << "\n";
   const size_t rows = id.gyro.allan[0].size();
   for (size_t i = 0; i < rows; ++i) {

@@ -25,6 +25,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from atomic_save import save_figure  # noqa: E402
 
 PATHS = ("gyro", "accel")
+SUFFIX = {"gyro": "_rad_s", "accel": "_m_s2"}  # the unit in each column's name
 AXES = "xyz"
 COLOURS = {"x": "tab:red", "y": "tab:green", "z": "tab:blue"}
 
@@ -75,12 +76,13 @@ def main():
     for panel, path in zip(panels, PATHS):
         for axis in AXES:
             name = f"{path}_{axis}"
-            measured = [(t, v) for t, v in zip(tau, cols[name]) if math.isfinite(v) and v > 0]
+            measured = [(t, v) for t, v in zip(tau, cols[name + SUFFIX[path]])
+                        if math.isfinite(v) and v > 0]
             if not measured:
                 continue
             panel.loglog(*zip(*measured), "o", ms=3, color=COLOURS[axis],
                          label=label(axis, fits[name]))
-            panel.loglog(tau, cols[name + "_fit"], "-", lw=1.2, color=COLOURS[axis])
+            panel.loglog(tau, cols[name + "_fit" + SUFFIX[path]], "-", lw=1.2, color=COLOURS[axis])
         # The conventional read-outs of the x axis: N at tau = 1 s, K at tau = 3 s.
         fit = fits[f"{path}_x"]
         n, k = float(fit["N"]), float(fit["K"])

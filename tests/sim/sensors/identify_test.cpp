@@ -359,7 +359,7 @@ TEST(Identify, GivenIdentificationWhenAllanCsvWrittenThenRowsMatchCurves) {
     }
     if (!header) {
       header = true;
-      EXPECT_EQ(line.rfind("tau_s,gyro_x,gyro_x_fit,", 0), 0u);
+      EXPECT_EQ(line.rfind("tau_s,gyro_x_rad_s,gyro_x_fit_rad_s,", 0), 0u);
       continue;
     }
     const auto cells = io::split_csv(line);

@@ -54,6 +54,16 @@ add_test(NAME Cli.GivenAWornScenarioWhenTheDeviceIsMirroredThenTheTwinScoresAsTh
 set_tests_properties(Cli.GivenAWornScenarioWhenTheDeviceIsMirroredThenTheTwinScoresAsTheRun PROPERTIES
                      LABELS "experiments;cli;twin" TIMEOUT 300)
 
+# A capture named by its bare file name in the working directory replays (its folder is the
+# empty path, which the check against overwriting its own recording must take as "."), and a
+# replay into the folder of its own raw log is refused with exit 2.
+set(twin_bare_out ${CMAKE_CURRENT_BINARY_DIR}/twin_bare_out)
+add_test(NAME Cli.GivenACaptureInTheWorkingDirectoryWhenReplayedByNameThenItIsRecorded
+         COMMAND sh -c "set -e; rm -rf \"$2\"; mkdir -p \"$2\"; cd \"$2\"; \"$0\" device \"$1\" --file capture.bin --speed 0 -q -o dev; \"$0\" twin --replay capture.bin --speed 0 --no-http -q -o rec; test -s rec/frames.csv; if \"$0\" twin --replay rec/raw.atwr --speed 0 --no-http -q -o rec/ 2> refused.txt; then exit 1; else test $? -eq 2; fi; grep -q 'would overwrite its own recording' refused.txt"
+                 $<TARGET_FILE:armtwin> ${CMAKE_CURRENT_BINARY_DIR}/twin_elbow.toml ${twin_bare_out})
+set_tests_properties(Cli.GivenACaptureInTheWorkingDirectoryWhenReplayedByNameThenItIsRecorded PROPERTIES
+                     LABELS "experiments;cli;twin" TIMEOUT 300)
+
 # Bad input: a port out of range, and a replay file that is neither a raw log nor readable.
 add_test(NAME Cli.GivenAPortOutOfRangeWhenTheTwinStartsThenItExitsNonZeroNamingIt
          COMMAND sh -c "out=$(\"$0\" twin --udp 99999 --no-http -o \"$1\" 2>&1); rc=$?; echo \"$out\"; test $rc -ne 0 && echo \"$out\" | grep -q 'endpoint \"99999\": port must be 0..65535'"

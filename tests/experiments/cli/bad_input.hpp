@@ -5,6 +5,7 @@
 
 #include "tests/support/test_files.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -46,17 +47,18 @@ inline std::string substitute(std::string s, const std::string& dir) {
 // for a killed child, -1 if it could not start). A case that runs longer than 120 s is killed
 // by `timeout`, which shows as exit 124.
 inline int run_armtwin(const std::vector<std::string>& args, const std::string& log) {
+  // Built before fork(): the child calls only async-signal-safe functions.
+  const std::string exe = ARMTWIN_BAD_INPUT_EXE;
+  std::vector<std::string> argv_s = {"timeout", "120", exe};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid < 0) return -1;
   if (pid == 0) {
-    const std::string exe = ARMTWIN_BAD_INPUT_EXE;
-    std::vector<std::string> argv_s = {"timeout", "120", exe};
-    argv_s.insert(argv_s.end(), args.begin(), args.end());
-    std::vector<char*> argv;
-    for (auto& a : argv_s) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    if (!std::freopen(log.c_str(), "w", stdout)) _exit(127);
-    if (dup2(fileno(stdout), fileno(stderr)) < 0) _exit(127);
+    const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out < 0 || dup2(out, 1) < 0 || dup2(out, 2) < 0) _exit(127);
     execvp("timeout", argv.data());
     _exit(127);
   }

@@ -70,6 +70,26 @@ class CdpBrowser {
     const std::string size = "--window-size=" + std::to_string(width) + "," + std::to_string(height);
     const std::string log = (dir / "chromium.log").string();
     const std::string bin = chromium_binary();
+    // Everything the child needs is built here: after fork() in a process with other threads
+    // the child may only call async-signal-safe functions (an allocation there can deadlock on
+    // a lock another thread held at the fork, as ASan's allocator did).
+    std::vector<std::string> args = {bin,
+                                      "--headless=new",
+                                      "--no-sandbox",
+                                      "--disable-gpu",
+                                      "--disable-dev-shm-usage",
+                                      "--no-first-run",
+                                      "--no-default-browser-check",
+                                      "--disable-extensions",
+                                      "--hide-scrollbars",
+                                      "--mute-audio",
+                                      "--remote-debugging-pipe",
+                                      profile,
+                                      size,
+                                      "about:blank"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
@@ -83,23 +103,6 @@ class CdpBrowser {
       if (err >= 0) ::dup2(err, 2);
       const int null = ::open("/dev/null", O_RDWR);
       if (null >= 0) ::dup2(null, 1);
-      std::vector<std::string> args = {bin,
-                                        "--headless=new",
-                                        "--no-sandbox",
-                                        "--disable-gpu",
-                                        "--disable-dev-shm-usage",
-                                        "--no-first-run",
-                                        "--no-default-browser-check",
-                                        "--disable-extensions",
-                                        "--hide-scrollbars",
-                                        "--mute-audio",
-                                        "--remote-debugging-pipe",
-                                        profile,
-                                        size,
-                                        "about:blank"};
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
       ::execv(bin.c_str(), argv.data());
       ::_exit(127);
     }

@@ -91,11 +91,11 @@ TEST(WebView, GivenAPortInUse_WhenASecondViewStarts_ThenItThrowsNamingHostAndPor
   EXPECT_THROW(third.start(), std::runtime_error);
 }
 
-// A raw TCP client that sends one request and then never reads its answer.
-int stalled_viewer(int port, const std::string& path) {
+// A TCP connection to the view on loopback; rcvbuf_bytes > 0 sets a small receive buffer first
+// (before connecting, so the window is small from the start). -1 if it cannot connect.
+int connect_raw(int port, int rcvbuf_bytes = 0) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  int small = 4096;
-  ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+  if (rcvbuf_bytes > 0) ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf_bytes, sizeof rcvbuf_bytes);
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(static_cast<uint16_t>(port));
@@ -104,6 +104,13 @@ int stalled_viewer(int port, const std::string& path) {
     ::close(fd);
     return -1;
   }
+  return fd;
+}
+
+// A raw TCP client that sends one request and then never reads its answer.
+int stalled_viewer(int port, const std::string& path) {
+  const int fd = connect_raw(port, 4096);
+  if (fd < 0) return -1;
   const std::string req = "GET " + path + " HTTP/1.1\r\nHost: x\r\n\r\n";
   (void)::send(fd, req.data(), req.size(), 0);
   return fd;
@@ -148,19 +155,6 @@ TEST(WebView, GivenViewersThatStopReading_WhenTheReceiverPublishes_ThenItIsNever
   cli.set_read_timeout(10, 0);
   EXPECT_EQ(get_json(cli, "/api/status")["latest_index"], next - 1);
   view.stop();  // returns: nothing waits for ever on a viewer
-}
-
-int connect_raw(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  return fd;
 }
 
 // True once the server has closed `fd` (a read gives 0 or a reset; what it sent first is read

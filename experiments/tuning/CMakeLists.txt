@@ -4,7 +4,7 @@ add_library(armtwin_experiments_tuning sensor_stream.cpp params.cpp objective.cp
   journal.cpp search.cpp tune_definition.cpp stream_cache.cpp evaluation.cpp tune_outputs.cpp
   tune_job.cpp tune_bench.cpp batch_eval.cpp log_streams.cpp lanes/lane_replay.cpp)
 add_library(armtwin::experiments_tuning ALIAS armtwin_experiments_tuning)
-target_link_libraries(armtwin_experiments_tuning PUBLIC armtwin::experiments_runner)
+target_link_libraries(armtwin_experiments_tuning PUBLIC armtwin::experiments_runner armtwin::experiments_report)
 find_package(Threads REQUIRED)
 target_link_libraries(armtwin_experiments_tuning PUBLIC Threads::Threads)
 # The SIMD lanes (lanes/lane_replay.cpp) select AVX2 for their own functions by pragma; D8 values

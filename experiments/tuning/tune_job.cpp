@@ -1,5 +1,6 @@
 #include "experiments/tuning/tune_job.hpp"
 
+#include "experiments/report/python.hpp"
 #include "experiments/runner/parallel.hpp"
 #include "experiments/runner/progress.hpp"
 #include "experiments/tuning/evaluation.hpp"
@@ -59,12 +60,18 @@ Journal load_journal(const TuneDefinition& def, const std::string& out,
 }
 
 void plot_sensitivity(const std::string& out, bool quiet) {
-  // The system interpreter carries python3-matplotlib; a PATH one (pyenv) may not.
-  const std::string py =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = py + " '" + sim::io::data_path("experiments/tuning/plot_sensitivity.py") +
-                          "' '" + out + "/sensitivity.csv' '" + out +
-                          "/sensitivity.png' >/dev/null 2>&1";
+  std::string py;
+  try {
+    py = report::plotting_python("python3");
+  } catch (const report::PythonError& e) {
+    if (!quiet) std::fprintf(stderr, "warning: no sensitivity.png: %s\n", e.what());
+    return;
+  }
+  using sim::io::shell_quote;
+  const std::string script = sim::io::data_path("experiments/tuning/plot_sensitivity.py");
+  const std::string cmd = shell_quote(py) + " " + shell_quote(script) + " " +
+                          shell_quote(out + "/sensitivity.csv") + " " +
+                          shell_quote(out + "/sensitivity.png") + " >/dev/null 2>&1";
   if (std::system(cmd.c_str()) != 0 && !quiet)
     std::fprintf(stderr, "warning: no sensitivity.png (python3-matplotlib missing?)\n");
 }

@@ -12,7 +12,11 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(ARMTWIN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(ARMTWIN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ARMTWIN_BUILD_TESTS "Build the test suite" ON)
+# OFF: the GoogleTest executables are left out of the default build and out of ctest; the tests
+# that run whole programs stay (the CLI, the STM32F405 images under QEMU, the fuzzers, Python, the
+# installed package). CI builds them once, in the sanitizer build (.ci/test).
+option(ARMTWIN_BUILD_UNIT_TESTS "Build and register the GoogleTest executables" ON)
 option(ARMTWIN_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(ARMTWIN_BUILD_TARGET "Cross-build the STM32F405 image and run it under QEMU in the tests" ON)
 

@@ -1,0 +1,2 @@
+// The translation unit that carries the tests' precompiled header (tests/CMakeLists.txt); every
+// test target reuses it.

@@ -24,12 +24,17 @@ target_link_libraries(armtwin_experiments_runner PUBLIC armtwin::experiments arm
 find_package(Threads REQUIRED)
 target_link_libraries(armtwin_experiments_runner PUBLIC Threads::Threads)
 
+# The commands (experiments/cli/): one file each, parsing options and calling the libraries; a
+# library so the tests of a command link it instead of compiling it again.
+add_library(armtwin_experiments_cli STATIC cli/commands.cpp cli/truth_command.cpp cli/log_command.cpp
+            cli/run_command.cpp cli/render_command.cpp cli/suite_command.cpp cli/tune_command.cpp
+            cli/gates_command.cpp cli/twin_command.cpp cli/realism_command.cpp)
+add_library(armtwin::experiments_cli ALIAS armtwin_experiments_cli)
+target_link_libraries(armtwin_experiments_cli PUBLIC armtwin::experiments armtwin::experiments_runner armtwin::experiments_suite armtwin::experiments_gates armtwin::experiments_twin armtwin::experiments_twin_web armtwin::experiments_realism armtwin::sim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The user's entry point, at the top of the build tree: build/armtwin.
-add_executable(armtwin cli/armtwin.cpp cli/commands.cpp cli/truth_command.cpp cli/log_command.cpp cli/run_command.cpp
-                       cli/render_command.cpp cli/suite_command.cpp cli/tune_command.cpp cli/gates_command.cpp cli/twin_command.cpp
-                       cli/realism_command.cpp)
-target_link_libraries(armtwin PRIVATE armtwin::experiments armtwin::experiments_runner armtwin::experiments_suite armtwin::experiments_gates armtwin::experiments_twin armtwin::experiments_twin_web armtwin::experiments_realism armtwin::sim_render CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(armtwin PRIVATE ARMTWIN_BINARY_DIR="${CMAKE_BINARY_DIR}" ARMTWIN_VERSION="${PROJECT_VERSION}")
+add_executable(armtwin cli/armtwin.cpp)
+target_link_libraries(armtwin PRIVATE armtwin::experiments_cli)
+target_compile_definitions(armtwin PRIVATE ARMTWIN_VERSION="${PROJECT_VERSION}")
 # `armtwin --version`'s git revision, taken at every build (cmake/git_revision.cmake).
 add_custom_target(armtwin_git_revision
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/armtwin/revision.hpp

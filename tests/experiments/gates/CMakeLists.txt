@@ -1,7 +1,7 @@
 # gates_test: the gates machinery (files, errors, table, exit codes) on a constructed short run.
 armtwin_add_test(NAME gates_test
-  SOURCES gates_test.cpp ${PROJECT_SOURCE_DIR}/experiments/cli/gates_command.cpp
-  LIBS armtwin::experiments_gates CLI11::CLI11
+  SOURCES gates_test.cpp
+  LIBS armtwin::experiments_cli
   LABELS experiments)
 # project_gates_test: the project's own regression gates for the paper's claims
 # (experiments/gates/paper.toml), and a degraded parameter set that must fail them.
@@ -11,6 +11,6 @@ armtwin_add_test(NAME project_gates_test
   LABELS gates)
 # gate_reports_test: what `armtwin gates` writes besides its table: --junit, --json, --baseline.
 armtwin_add_test(NAME gate_reports_test
-  SOURCES gate_reports_test.cpp ${PROJECT_SOURCE_DIR}/experiments/cli/gates_command.cpp
-  LIBS armtwin::experiments_gates CLI11::CLI11
+  SOURCES gate_reports_test.cpp
+  LIBS armtwin::experiments_cli
   LABELS experiments)

@@ -1,7 +1,8 @@
 # suite_driver: `armtwin suite` alone (the same register_suite_command), run by the command-line
 # tests of the suite without the whole armtwin binary.
-add_executable(suite_driver suite_driver.cpp ${PROJECT_SOURCE_DIR}/experiments/cli/suite_command.cpp)
-target_link_libraries(suite_driver PRIVATE armtwin::experiments_suite armtwin::root CLI11::CLI11)
+add_executable(suite_driver suite_driver.cpp)
+target_link_libraries(suite_driver PRIVATE armtwin::experiments_cli armtwin::root)
+armtwin_unit_test_only(suite_driver)
 
 armtwin_add_test(NAME experiments_suite_test
   SOURCES suite_test.cpp

@@ -16,6 +16,7 @@
 // Innovations of roll and yaw are wrapped to +-pi.
 #pragma once
 
+#include "fusion/filter_base.hpp"
 #include "fusion/portable_math.hpp"
 #include "fusion/scalar.hpp"
 #include "fusion/value_ops.hpp"
@@ -182,26 +183,18 @@ inline void predictValues(EkfValues<V>& k, const Values3<V>& omega_S,
 
 // Eqs 17-19 with H = I and R = diag(r) (EulerEkf::correct) on the values, angles not yet
 // normalised; roll and yaw innovations wrapped to +-pi. S = P- + R is symmetric, so
-// S^-1 = adj(S) / det(S) from 6 cofactors; K = P- S^-1; x = x- + K y; P = (I - K) P- = P- - K P-,
+// S^-1 = adj(S) / det(S) (symmetricInverse); K = P- S^-1; x = x- + K y; P = (I - K) P- = P- - K P-,
 // which is symmetric (P- S^-1 P-): its upper triangle is computed.
 template <typename V>
 inline void correctValues(EkfValues<V>& k, const Values3<V>& z_rad, const Values3<V>& r_rad2) {
   using O = ValueOps<V>;
-  using S = typename O::Scalar;
   const V y0 = O::wrapPi(z_rad.x - k.x0);
   const V y1 = z_rad.y - k.x1;
   const V y2 = O::wrapPi(z_rad.z - k.x2);
   const V p00 = k.p00, p01 = k.p01, p02 = k.p02, p11 = k.p11, p12 = k.p12, p22 = k.p22;
   const V s00 = p00 + r_rad2.x, s11 = p11 + r_rad2.y, s22 = p22 + r_rad2.z;
-  // Cofactors of S (symmetric), then S^-1.
-  const V c00 = s11 * s22 - p12 * p12;
-  const V c01 = p12 * p02 - p01 * s22;
-  const V c02 = p01 * p12 - s11 * p02;
-  const V inv_det = S(1) / (s00 * c00 + p01 * c01 + p02 * c02);
-  const V i00 = c00 * inv_det, i01 = c01 * inv_det, i02 = c02 * inv_det;
-  const V i11 = (s00 * s22 - p02 * p02) * inv_det;
-  const V i12 = (p01 * p02 - s00 * p12) * inv_det;
-  const V i22 = (s00 * s11 - p01 * p01) * inv_det;
+  const Symmetric3<V> inv = symmetricInverse(Symmetric3<V>{s00, p01, p02, s11, p12, s22});
+  const V i00 = inv.m00, i01 = inv.m01, i02 = inv.m02, i11 = inv.m11, i12 = inv.m12, i22 = inv.m22;
   // K = P- S^-1 (not symmetric).
   const V k00 = p00 * i00 + p01 * i01 + p02 * i02;
   const V k01 = p00 * i01 + p01 * i11 + p02 * i12;
@@ -263,11 +256,12 @@ inline typename ValueOps<V>::Mask stepValues(EkfValues<V>& k, const Values3<V>& 
 }
 
 template <typename T>
-class EulerEkf {
+class EulerEkf : public FilterParts<EulerEkfParams<T>, EulerEkfState<T>, EulerEkfCoefficients<T>> {
+  using Parts = FilterParts<EulerEkfParams<T>, EulerEkfState<T>, EulerEkfCoefficients<T>>;
+  using Parts::params_, Parts::coeffs_, Parts::state_;
+
  public:
-  using Params = EulerEkfParams<T>;
-  using State = EulerEkfState<T>;
-  using Coefficients = EulerEkfCoefficients<T>;
+  using typename Parts::Params, typename Parts::State, typename Parts::Coefficients;
 
   EulerEkf() { setup(Params{}, T(0.001)); }
   EulerEkf(const Params& params, T dt_s) { setup(params, dt_s); }
@@ -278,12 +272,6 @@ class EulerEkf {
     coeffs_.q_step_rad2 = params.q_rad2_s * dt_s;
     coeffs_.inv_g = T(1) / params.gravity_mps2;
   }
-
-  void reset() { state_ = State{}; }
-  const State& getState() const { return state_; }
-  void setState(const State& s) { state_ = s; }
-  const Params& params() const { return params_; }
-  const Coefficients& coefficients() const { return coeffs_; }
 
   // State from a first measurement, P = diag(p0).
   void initialise(const Vec3<T>& z_rad) {
@@ -388,9 +376,6 @@ class EulerEkf {
     p(2, 2) = k.p22;
   }
 
-  Params params_{};
-  Coefficients coeffs_{};
-  State state_{};
   T last_r_scale_ = T(1);
   bool last_gimbal_ = false;
 };

@@ -13,7 +13,7 @@
 // part to magnetic north, +y turned by the declination towards east (+x).
 #pragma once
 
-#include "fusion/finite_guard.hpp"
+#include "fusion/filter_base.hpp"
 #include "fusion/portable_math.hpp"
 #include "fusion/quaternion.hpp"
 #include "fusion/scalar.hpp"
@@ -78,12 +78,16 @@ inline void addObjectiveGradient(const Quat<T>& q, const Vec3<T>& d, const Vec3<
   g[3] += T(2) * (f0 * a0z + f1 * a1z + f2 * a2z);
 }
 
+// update() (FiniteGuard) runs updateUnguarded() and probes the gyro, dt, attitude and bias; a
+// non-finite one restarts the filter.
 template <typename T>
-class Madgwick {
+class Madgwick : public FilterParts<MadgwickParams<T>, MadgwickState<T>, MadgwickCoefficients<T>>,
+                 public FiniteGuard<Madgwick<T>, T> {
+  using Parts = FilterParts<MadgwickParams<T>, MadgwickState<T>, MadgwickCoefficients<T>>;
+  using Parts::params_, Parts::coeffs_, Parts::state_;
+
  public:
-  using Params = MadgwickParams<T>;
-  using State = MadgwickState<T>;
-  using Coefficients = MadgwickCoefficients<T>;
+  using typename Parts::Params, typename Parts::State, typename Parts::Coefficients;
 
   Madgwick() { setup(Params{}, T(0.001)); }
   Madgwick(const Params& params, T dt_s) { setup(params, dt_s); }
@@ -92,16 +96,8 @@ class Madgwick {
   void setup(const Params& params, T dt_s) {
     params_ = params;
     coeffs_.dt_s = dt_s;
-    coeffs_.accel.setup(params.accel_min_mps2, params.accel_max_mps2);
-    coeffs_.mag.setup(params.mag_min_uT, params.mag_max_uT);
-    pm::sinCos(params.declination_rad, coeffs_.sin_decl, coeffs_.cos_decl);
+    setupGates(params, coeffs_);
   }
-
-  void reset() { state_ = State{}; }
-  const State& getState() const { return state_; }
-  void setState(const State& s) { state_ = s; }
-  const Params& params() const { return params_; }
-  const Coefficients& coefficients() const { return coeffs_; }
 
   // Attitude from one resting sample: up from f_S; with a usable field, north from the field's
   // horizontal part (turned by the declination), else heading 0. Clears the bias. Returns false
@@ -121,23 +117,8 @@ class Madgwick {
   // One step. omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s]; m_fresh: m_S is a new sample
   // (a repeated old one ages, and is dropped after mag_max_age_s). Until initialised, the first
   // usable accelerometer sample initialises the attitude (and that step does not integrate).
-  // A non-finite input or result restarts the filter (reset()) and is counted in
-  // guardCounters(); the gyro and dt are probed as inputs because normalized() maps a NaN
-  // attitude to the identity.
-  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
-              bool m_fresh = true) {
-    step(omega_S, f_S, m_S, dt_s, m_fresh);
-    const T probe = finiteProbe(omega_S) + dt_s * T(0) + finiteProbe(state_.q_WS) +
-                    finiteProbe(state_.bias_rad_s);
-    if (!probeFinite(probe)) {
-      reset();
-      ++guard_.state_resets;
-    }
-  }
-  const FiniteGuardCounters& guardCounters() const { return guard_; }
-
- private:
-  void step(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s, bool m_fresh) {
+  void updateUnguarded(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
+                       bool m_fresh = true) {
     ageMagnetometer(state_.mag_age_s, m_fresh, dt_s);
     const bool accel_ok = coeffs_.accel.contains(f_S);
     const bool mag_ok = accel_ok && params_.use_magnetometer &&
@@ -185,10 +166,9 @@ class Madgwick {
         Quat<T>{q.w + qd.w * dt_s, q.x + qd.x * dt_s, q.y + qd.y * dt_s, q.z + qd.z * dt_s});
   }
 
- public:
-  // Same with the nominal period given to setup().
-  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S) {
-    update(omega_S, f_S, m_S, coeffs_.dt_s, true);
+  // The inputs' probe plus the state's (finite_guard.hpp): attitude and bias.
+  T probeWith(T inputs) const {
+    return inputs + finiteProbe(state_.q_WS) + finiteProbe(state_.bias_rad_s);
   }
 
   const Quat<T>& quat_WS() const { return state_.q_WS; }
@@ -198,10 +178,6 @@ class Madgwick {
   bool lastMagUsed() const { return last_mag_used_; }
 
  private:
-  Params params_{};
-  Coefficients coeffs_{};
-  State state_{};
-  FiniteGuardCounters guard_{};
   bool last_accel_used_ = false;
   bool last_mag_used_ = false;
 };

@@ -11,11 +11,9 @@ namespace armtwin::fusion {
 // The gates, the declination and the magnetometer switch have no key: a [fusion] table shares
 // the Mahony-EKF's site values with every filter, and the gates keep their defaults.
 template <typename T>
-struct MadgwickFields {
-  using Params = MadgwickParams<T>;
-  using Scalar = T;
-  using P = Params;
-  using M = ParamFieldMaker<P, T>;
+struct MadgwickFields : FieldTable<MadgwickParams<T>, T> {
+  using P = MadgwickParams<T>;
+  using M = FieldTable<P, T>;
   using R = FieldRole;
   using Q = FieldQuantity;
   static constexpr ParamField<P, T> kFields[] = {
@@ -23,7 +21,8 @@ struct MadgwickFields {
                 [](P& p) { return &p.beta_rad_s; }),
       M::number("zeta_rad_s2", "madgwick_zeta", R::kFilter, Q::kNumber, "rad/s^2", 0, false,
                 [](P& p) { return &p.zeta_rad_s2; }),
-      M::flag("use_magnetometer", nullptr, R::kFilter, [](P& p) { return &p.use_magnetometer; }),
+      M::magnetometerSwitch("use_magnetometer", R::kFilter,
+                            [](P& p) { return &p.use_magnetometer; }),
       M::number("accel_min_mps2", nullptr, R::kFilter, Q::kAcceleration, "m/s^2", 0, false,
                 [](P& p) { return &p.accel_min_mps2; }),
       M::number("accel_max_mps2", nullptr, R::kFilter, Q::kAcceleration, "m/s^2", 0, true,
@@ -34,8 +33,7 @@ struct MadgwickFields {
                 [](P& p) { return &p.mag_max_uT; }),
       M::number("mag_max_age_s", nullptr, R::kFilter, Q::kTime, "s", 0, false,
                 [](P& p) { return &p.mag_max_age_s; }),
-      M::number("declination_rad", nullptr, R::kFilter, Q::kAngle, "rad", -3.14159265358979323846,
-                false, [](P& p) { return &p.declination_rad; }, 3.14159265358979323846),
+      M::declination("declination_rad", R::kFilter, [](P& p) { return &p.declination_rad; }),
   };
 };
 

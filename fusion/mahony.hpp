@@ -22,7 +22,7 @@
 // by the declination towards east (+x).
 #pragma once
 
-#include "fusion/finite_guard.hpp"
+#include "fusion/filter_base.hpp"
 #include "fusion/portable_math.hpp"
 #include "fusion/quaternion.hpp"
 #include "fusion/robust_gates.hpp"
@@ -110,12 +110,18 @@ inline Quat<V> attitudeStepOf(const Quat<V>& q, const Values3<W>& omega_S, const
   return normalized(multiply(q, expRotationVectorOf(cx * dt_s, cy * dt_s, cz * dt_s)));
 }
 
+// update() (FiniteGuard) runs updateUnguarded() and probes the gyro, dt and stateProbe(); the
+// accelerometer's NaN fails the norm band, an infinity there gives a NaN error; the
+// magnetometer's fails its band. A non-finite probe restarts the filter (reset(): the next
+// valid accelerometer sample initialises it again).
 template <typename T>
-class Mahony {
+class Mahony : public FilterParts<MahonyParams<T>, MahonyState<T>, MahonyCoefficients<T>>,
+               public FiniteGuard<Mahony<T>, T> {
+  using Parts = FilterParts<MahonyParams<T>, MahonyState<T>, MahonyCoefficients<T>>;
+  using Parts::params_, Parts::coeffs_, Parts::state_;
+
  public:
-  using Params = MahonyParams<T>;
-  using State = MahonyState<T>;
-  using Coefficients = MahonyCoefficients<T>;
+  using typename Parts::Params, typename Parts::State, typename Parts::Coefficients;
 
   Mahony() { setup(Params{}, T(0.001)); }
   Mahony(const Params& params, T dt_s) { setup(params, dt_s); }
@@ -124,19 +130,11 @@ class Mahony {
   void setup(const Params& params, T dt_s) {
     params_ = params;
     coeffs_.dt_s = dt_s;
-    coeffs_.accel.setup(params.accel_min_mps2, params.accel_max_mps2);
-    coeffs_.mag.setup(params.mag_min_uT, params.mag_max_uT);
-    pm::sinCos(params.declination_rad, coeffs_.sin_decl, coeffs_.cos_decl);
+    setupGates(params, coeffs_);
     coeffs_.integral_bound = params.ki > T(0) ? params.integral_limit_rad_s / params.ki : T(0);
     coeffs_.accel_cos_tol =
         params.accel_rejection.enabled ? pm::cos(params.accel_rejection.angle_tol_rad) : T(-1);
   }
-
-  void reset() { state_ = State{}; }
-  const State& getState() const { return state_; }
-  void setState(const State& s) { state_ = s; }
-  const Params& params() const { return params_; }
-  const Coefficients& coefficients() const { return coeffs_; }
 
   // Attitude from one resting sample (the paper's level power-up): roll and pitch from gravity,
   // yaw from the tilt-compensated field if the magnetometer is used and valid, else yaw = 0.
@@ -153,33 +151,18 @@ class Mahony {
     return true;
   }
 
-  // One step. omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s]; m_fresh: m_S is a new sample
-  // (a repeated old one ages, and is dropped after mag_max_age_s). Until initialised, the first
-  // valid accelerometer sample initialises the attitude (and that step does not integrate).
-  // A non-finite input or result restarts the filter (reset(): the next valid accelerometer
-  // sample initialises it again) and is counted in guardCounters().
-  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
-              bool m_fresh = true) {
-    updateUnguarded(omega_S, f_S, m_S, dt_s, m_fresh);
-    // The gyro and dt reach q only through normalized(), which maps a NaN to the identity, so
-    // they are probed as inputs; the accelerometer's NaN fails the norm band, an infinity there
-    // gives a NaN error; the magnetometer's fails its band.
-    const T probe = finiteProbe(omega_S) + dt_s * T(0) + stateProbe();
-    if (!probeFinite(probe)) {
-      reset();
-      ++guard_.state_resets;
-    }
-  }
-
   // The state's probe (finite_guard.hpp): attitude, integral and rest bias.
   T stateProbe() const {
     return finiteProbe(state_.q_WS) + finiteProbe(state_.integral_e) +
            finiteProbe(state_.rest.bias_S);
   }
-  const FiniteGuardCounters& guardCounters() const { return guard_; }
+  // The inputs' probe plus the state's.
+  T probeWith(T inputs) const { return inputs + stateProbe(); }
 
-  // update() without the guard, for a filter that composes Mahony and guards the whole step
-  // (MahonyEkf).
+  // One step without the guard (update() guards it; MahonyEkf guards its whole step instead).
+  // omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s]; m_fresh: m_S is a new sample (a repeated
+  // old one ages, and is dropped after mag_max_age_s). Until initialised, the first valid
+  // accelerometer sample initialises the attitude (and that step does not integrate).
   void updateUnguarded(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
                        bool m_fresh = true) {
     ageMagnetometer(state_.mag_age_s, m_fresh, dt_s);
@@ -267,11 +250,6 @@ class Mahony {
     return omega_b_S + params_.ki * state_.integral_e;
   }
 
-  // Same with the nominal period given to setup().
-  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S) {
-    update(omega_S, f_S, m_S, coeffs_.dt_s, true);
-  }
-
   const Quat<T>& quat_WS() const { return state_.q_WS; }
   EulerAngles<T> euler() const { return toEuler(state_.q_WS); }
   // Diagnostics of the last update (not part of the State: recomputed every step).
@@ -296,10 +274,6 @@ class Mahony {
     return e_m;
   }
   static Values3<T> values3(const Vec3<T>& v) { return Values3<T>{v.x(), v.y(), v.z()}; }
-  Params params_{};
-  Coefficients coeffs_{};
-  State state_{};
-  FiniteGuardCounters guard_{};
   Vec3<T> last_error_ = Vec3<T>::Zero();
   bool last_accel_used_ = false;
   bool last_mag_used_ = false;

@@ -18,11 +18,9 @@ namespace armtwin::fusion {
 // site's declination and the node's magnetometer switch have no key here: a scenario sets them
 // (its [fusion] keys `declination`, `use_magnetometer`) and a fusion file keeps them.
 template <typename T>
-struct MahonyEkfFields {
-  using Params = MahonyEkfParams<T>;
-  using Scalar = T;
-  using P = Params;
-  using M = ParamFieldMaker<P, T>;
+struct MahonyEkfFields : FieldTable<MahonyEkfParams<T>, T> {
+  using P = MahonyEkfParams<T>;
+  using M = FieldTable<P, T>;
   using R = FieldRole;
   using Q = FieldQuantity;
   // Ordered as the structs; a band's maximum after its minimum, as the readers' checks expect.
@@ -34,8 +32,8 @@ struct MahonyEkfFields {
                 [](P& p) { return &p.mahony.ki; }),
       M::number("mahony.integral_limit_rad_s", "integral_limit", R::kMahonyGain, Q::kAngularRate,
                 "rad/s", 0, false, [](P& p) { return &p.mahony.integral_limit_rad_s; }),
-      M::flag("mahony.use_magnetometer", nullptr, R::kMahonySetup,
-              [](P& p) { return &p.mahony.use_magnetometer; }),
+      M::magnetometerSwitch("mahony.use_magnetometer", R::kMahonySetup,
+                            [](P& p) { return &p.mahony.use_magnetometer; }),
       M::number("mahony.accel_min_mps2", "accel_min", R::kMahonySetup, Q::kAcceleration, "m/s^2",
                 0, false, [](P& p) { return &p.mahony.accel_min_mps2; }),
       M::number("mahony.accel_max_mps2", "accel_max", R::kMahonySetup, Q::kAcceleration, "m/s^2",
@@ -46,9 +44,8 @@ struct MahonyEkfFields {
                 [](P& p) { return &p.mahony.mag_max_uT; }),
       M::number("mahony.mag_max_age_s", "mag_max_age", R::kMahonySetup, Q::kTime, "s", 0, false,
                 [](P& p) { return &p.mahony.mag_max_age_s; }),
-      M::number("mahony.declination_rad", nullptr, R::kMahonySetup, Q::kAngle, "rad",
-                -3.14159265358979323846, false, [](P& p) { return &p.mahony.declination_rad; },
-                3.14159265358979323846),
+      M::declination("mahony.declination_rad", R::kMahonySetup,
+                     [](P& p) { return &p.mahony.declination_rad; }),
       M::number("mahony.mag_gain_ratio", "mag_gain_ratio", R::kMahonySetup, Q::kNumber, "", 0,
                 false, [](P& p) { return &p.mahony.mag_gain_ratio; }),
       M::number("mahony.mag_rate_max_rad_s", "mag_rate_max", R::kMahonySetup, Q::kAngularRate,

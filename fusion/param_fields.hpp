@@ -80,7 +80,25 @@ struct ParamFieldMaker {
 };
 
 // A table is a struct with `Params`, `Scalar` and `static constexpr ParamField<Params, Scalar>
-// kFields[]`.
+// kFields[]`: a FieldTable with the entries of its filter.
+template <typename P, typename T>
+struct FieldTable : ParamFieldMaker<P, T> {
+  using Params = P;
+  using Scalar = T;
+  using Field = ParamField<P, T>;
+  // The node's magnetometer switch and the site's declination, which every filter has: no
+  // [fusion] key (a scenario sets them, a fusion file keeps them); the declination in +-pi.
+  static constexpr Field magnetometerSwitch(const char* path, FieldRole role,
+                                            bool* (*field)(P&)) {
+    return ParamFieldMaker<P, T>::flag(path, nullptr, role, field);
+  }
+  static constexpr Field declination(const char* path, FieldRole role, T* (*field)(P&)) {
+    return ParamFieldMaker<P, T>::number(path, nullptr, role, FieldQuantity::kAngle, "rad",
+                                         -3.14159265358979323846, false, field,
+                                         3.14159265358979323846);
+  }
+};
+
 // f(entry, field) for every entry of Table::kFields, in its order; field is T&, bool& or
 // Vec3<T>& (const if P is const).
 template <typename Table, typename P, typename F>

@@ -234,28 +234,27 @@ inline void sinCos(T x, T& s, T& c) {
   }
 }
 
+// sin and cos of x as one value, for the single-function forms below.
+template <typename T>
+struct SinCos {
+  T s, c;
+  explicit SinCos(T x) { sinCos(x, s, c); }
+};
+
 template <typename T>
 inline T sin(T x) {
-  T s;
-  T c;
-  sinCos(x, s, c);
-  return s;
+  return SinCos<T>(x).s;
 }
 
 template <typename T>
 inline T cos(T x) {
-  T s;
-  T c;
-  sinCos(x, s, c);
-  return c;
+  return SinCos<T>(x).c;
 }
 
 template <typename T>
 inline T tan(T x) {
-  T s;
-  T c;
-  sinCos(x, s, c);
-  return s / c;
+  const SinCos<T> sc(x);
+  return sc.s / sc.c;
 }
 
 // atan2(y, x) in (-pi, pi]; atan2(0, 0) = 0 (either sign of zero).

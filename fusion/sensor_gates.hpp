@@ -60,4 +60,14 @@ inline Quat<T> restingAttitude(const Vec3<T>& f_S, const Vec3<T>& m_S, bool use_
   return fromEuler(e);
 }
 
+// The gates' coefficients of a filter from its Params (accel_min_mps2, accel_max_mps2,
+// mag_min_uT, mag_max_uT, declination_rad) into its Coefficients (accel, mag, sin_decl,
+// cos_decl).
+template <typename P, typename C>
+inline void setupGates(const P& params, C& coeffs) {
+  coeffs.accel.setup(params.accel_min_mps2, params.accel_max_mps2);
+  coeffs.mag.setup(params.mag_min_uT, params.mag_max_uT);
+  pm::sinCos(params.declination_rad, coeffs.sin_decl, coeffs.cos_decl);
+}
+
 }  // namespace armtwin::fusion

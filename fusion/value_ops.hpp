@@ -33,4 +33,26 @@ struct Values3 {
   V x, y, z;
 };
 
+// A symmetric 3x3 matrix of values by its upper triangle.
+template <typename V>
+struct Symmetric3 {
+  V m00, m01, m02, m11, m12, m22;
+};
+
+// The inverse of a symmetric 3x3 matrix, adj(s) / det(s) from its 6 cofactors (symmetric too).
+template <typename V>
+inline Symmetric3<V> symmetricInverse(const Symmetric3<V>& s) {
+  using S = typename ValueOps<V>::Scalar;
+  const V c00 = s.m11 * s.m22 - s.m12 * s.m12;
+  const V c01 = s.m12 * s.m02 - s.m01 * s.m22;
+  const V c02 = s.m01 * s.m12 - s.m11 * s.m02;
+  const V inv_det = S(1) / (s.m00 * c00 + s.m01 * c01 + s.m02 * c02);
+  return Symmetric3<V>{c00 * inv_det,
+                       c01 * inv_det,
+                       c02 * inv_det,
+                       (s.m00 * s.m22 - s.m02 * s.m02) * inv_det,
+                       (s.m01 * s.m02 - s.m00 * s.m12) * inv_det,
+                       (s.m00 * s.m11 - s.m01 * s.m01) * inv_det};
+}
+
 }  // namespace armtwin::fusion

@@ -19,7 +19,7 @@
 // integration, so timing jitter integrates correctly; a different rate needs setup() again.
 #pragma once
 
-#include "fusion/finite_guard.hpp"
+#include "fusion/filter_base.hpp"
 #include "fusion/portable_math.hpp"
 #include "fusion/quaternion.hpp"
 #include "fusion/scalar.hpp"
@@ -117,12 +117,16 @@ struct VqfCoefficients {
   T mag_new_min_gyr_rad_s = T(0);
 };
 
+// update() (FiniteGuard) runs updateUnguarded() and probes the gyro, dt, both attitudes, the
+// bias and the heading; a non-finite one restarts the filter.
 template <typename T>
-class Vqf {
+class Vqf : public FilterParts<VqfParams<T>, VqfState<T>, VqfCoefficients<T>>,
+            public FiniteGuard<Vqf<T>, T> {
+  using Parts = FilterParts<VqfParams<T>, VqfState<T>, VqfCoefficients<T>>;
+  using Parts::params_, Parts::coeffs_, Parts::state_;
+
  public:
-  using Params = VqfParams<T>;
-  using State = VqfState<T>;
-  using Coefficients = VqfCoefficients<T>;
+  using typename Parts::Params, typename Parts::State, typename Parts::Coefficients;
 
   Vqf() {
     setup(Params{}, T(0.001));
@@ -178,37 +182,25 @@ class Vqf {
     state_.bias_P = Mat3<T>::Identity() * coeffs_.bias_P0;
     state_.mag_reject_t_s = params_.mag_max_rejection_time_s;
   }
-  const State& getState() const { return state_; }
-  void setState(const State& s) { state_ = s; }
-  const Params& params() const { return params_; }
-  const Coefficients& coefficients() const { return coeffs_; }
 
   // One step. omega_S [rad/s], f_S [m/s^2], m_S [uT, any unit], dt_s [s] for the gyro
   // integration; m_fresh: m_S is a new sample (a repeated one is skipped). An all-zero f_S or
   // m_S is skipped too (no sample).
-  // A non-finite input or result restarts the filter (reset()) and is counted in
-  // guardCounters(); the gyro and dt are probed as inputs because normalized() maps a NaN
-  // attitude to the identity.
-  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
-              bool m_fresh = true) {
+  void updateUnguarded(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S, T dt_s,
+                       bool m_fresh = true) {
     updateGyr(omega_S, dt_s);
     updateAcc(f_S);
     if (m_fresh && params_.use_magnetometer) {
       updateMag(m_S);
     }
-    const State& s = state_;
-    const T probe = finiteProbe(omega_S) + dt_s * T(0) + finiteProbe(s.q_IS) + finiteProbe(s.q_EI) +
-                    finiteProbe(s.bias_rad_s) + s.delta_rad * T(0);
-    if (!probeFinite(probe)) {
-      reset();
-      ++guard_.state_resets;
-    }
   }
-  const FiniteGuardCounters& guardCounters() const { return guard_; }
 
-  // Same with the nominal period given to setup().
-  void update(const Vec3<T>& omega_S, const Vec3<T>& f_S, const Vec3<T>& m_S) {
-    update(omega_S, f_S, m_S, coeffs_.dt_s, true);
+  // The inputs' probe plus the state's (finite_guard.hpp): both attitudes, the bias and the
+  // heading.
+  T probeWith(T inputs) const {
+    const State& s = state_;
+    return inputs + finiteProbe(s.q_IS) + finiteProbe(s.q_EI) + finiteProbe(s.bias_rad_s) +
+           s.delta_rad * T(0);
   }
 
   // Gyro part: rest detection on the gyro, then the strapdown step with the bias removed.
@@ -481,15 +473,9 @@ class Vqf {
     const T s00 = dotRows(0, 0) + w_meas.x(), s11 = dotRows(1, 1) + w_meas.y(),
             s22 = dotRows(2, 2) + w_meas.z();
     const T s01 = dotRows(0, 1), s02 = dotRows(0, 2), s12 = dotRows(1, 2);
-    // S^-1 from the cofactors of the symmetric S.
-    const T c00 = s11 * s22 - s12 * s12;
-    const T c01 = s12 * s02 - s01 * s22;
-    const T c02 = s01 * s12 - s11 * s02;
-    const T inv_det = T(1) / (s00 * c00 + s01 * c01 + s02 * c02);
-    const T i00 = c00 * inv_det, i01 = c01 * inv_det, i02 = c02 * inv_det;
-    const T i11 = (s00 * s22 - s02 * s02) * inv_det;
-    const T i12 = (s01 * s02 - s00 * s12) * inv_det;
-    const T i22 = (s00 * s11 - s01 * s01) * inv_det;
+    const Symmetric3<T> inv = symmetricInverse(Symmetric3<T>{s00, s01, s02, s11, s12, s22});
+    const T i00 = inv.m00, i01 = inv.m01, i02 = inv.m02, i11 = inv.m11, i12 = inv.m12,
+            i22 = inv.m22;
     // K = P H^T S^-1 = A^T S^-1: b += A^T (S^-1 e); P -= A^T S^-1 A (symmetric, upper
     // triangle computed and mirrored).
     const T u0 = i00 * e.x() + i01 * e.y() + i02 * e.z();
@@ -516,11 +502,6 @@ class Vqf {
       bias[i] = bias[i] < -clip ? -clip : (bias[i] > clip ? clip : bias[i]);
     }
   }
-
-  Params params_{};
-  Coefficients coeffs_{};
-  State state_{};
-  FiniteGuardCounters guard_{};
 };
 
 }  // namespace armtwin::fusion

@@ -12,11 +12,9 @@ namespace armtwin::fusion {
 // The declination and the magnetometer switch are the Mahony-EKF's site values, shared by a
 // [fusion] table with every filter. Fields in deg or deg/s are plain numbers in that unit.
 template <typename T>
-struct VqfFields {
-  using Params = VqfParams<T>;
-  using Scalar = T;
-  using P = Params;
-  using M = ParamFieldMaker<P, T>;
+struct VqfFields : FieldTable<VqfParams<T>, T> {
+  using P = VqfParams<T>;
+  using M = FieldTable<P, T>;
   using R = FieldRole;
   using Q = FieldQuantity;
   static constexpr ParamField<P, T> kFields[] = {
@@ -24,7 +22,8 @@ struct VqfFields {
                 [](P& p) { return &p.tau_acc_s; }),
       M::number("tau_mag_s", "vqf_tau_mag", R::kFilter, Q::kTime, "s", 0, true,
                 [](P& p) { return &p.tau_mag_s; }),
-      M::flag("use_magnetometer", nullptr, R::kFilter, [](P& p) { return &p.use_magnetometer; }),
+      M::magnetometerSwitch("use_magnetometer", R::kFilter,
+                            [](P& p) { return &p.use_magnetometer; }),
       M::flag("motion_bias_est", "vqf_motion_bias_estimation", R::kFilter,
               [](P& p) { return &p.motion_bias_est; }),
       M::flag("rest_bias_est", "vqf_rest_bias_estimation", R::kFilter,
@@ -71,8 +70,7 @@ struct VqfFields {
                 [](P& p) { return &p.mag_max_rejection_time_s; }),
       M::number("mag_rejection_factor", nullptr, R::kFilter, Q::kNumber, "", 0, true,
                 [](P& p) { return &p.mag_rejection_factor; }),
-      M::number("declination_rad", nullptr, R::kFilter, Q::kAngle, "rad", -3.14159265358979323846,
-                false, [](P& p) { return &p.declination_rad; }, 3.14159265358979323846),
+      M::declination("declination_rad", R::kFilter, [](P& p) { return &p.declination_rad; }),
   };
 };
 

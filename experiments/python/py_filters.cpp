@@ -3,11 +3,16 @@
 // (fusion/*_fields.hpp), one sample per update() or a whole array per update_batch().
 #include "experiments/python/py_common.hpp"
 
+// GCC 12 warns, wrongly, of a write past the end when a filter's reset() inlines through its
+// FiniteGuard base into the bindings' step (-Wstringop-overflow on MahonyState).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wstringop-overflow"
 #include "experiments/recordings/log_run.hpp"
 #include "firmware/tools/fusion_file.hpp"
 #include "fusion/madgwick_fields.hpp"
 #include "fusion/mahony_ekf_fields.hpp"
 #include "fusion/vqf_fields.hpp"
+#pragma GCC diagnostic pop
 
 #include <pybind11/stl.h>
 

@@ -1,5 +1,7 @@
 #include "firmware/link/frames.hpp"
 
+#include <type_traits>
+
 namespace armtwin::firmware::link {
 
 namespace {
@@ -52,27 +54,69 @@ struct Writer {
   }
 };
 
+// Reads what Writer writes, through the same calls (each fills its argument).
 struct Reader {
   const uint8_t* p;
-  uint8_t u8() { return *p++; }
-  uint16_t u16() {
-    const uint16_t lo = u8();
-    return static_cast<uint16_t>(lo | (static_cast<uint16_t>(u8()) << 8));
+  void u8(uint8_t& v) { v = *p++; }
+  void u16(uint16_t& v) {
+    uint8_t lo, hi;
+    u8(lo);
+    u8(hi);
+    v = static_cast<uint16_t>(lo | (static_cast<uint16_t>(hi) << 8));
   }
-  uint32_t u32() {
-    const uint32_t lo = u16();
-    return lo | (static_cast<uint32_t>(u16()) << 16);
+  void u32(uint32_t& v) {
+    uint16_t lo, hi;
+    u16(lo);
+    u16(hi);
+    v = lo | (static_cast<uint32_t>(hi) << 16);
   }
-  float f32() {
-    const uint32_t u = u32();
-    float v;
+  void f32(float& v) {
+    uint32_t u;
+    u32(u);
     std::memcpy(&v, &u, 4);
-    return v;
   }
   void f32s(float* v, int n) {
-    for (int i = 0; i < n; ++i) v[i] = f32();
+    for (int i = 0; i < n; ++i) f32(v[i]);
   }
 };
+
+// Each payload's fields in wire order, once for both directions: Io is the Writer (P a const
+// payload) or the Reader (P the payload it fills).
+template <typename P, typename Payload>
+using IfPayload = std::enable_if_t<std::is_same_v<std::remove_const_t<P>, Payload>>;
+
+template <typename Io, typename P>
+IfPayload<P, SlaveEulerPayload> payload_fields(Io& io, P& p) {
+  io.f32s(p.rpy_after, 3);
+  io.f32s(p.rpy_before, 3);
+  io.u8(p.flags);
+  io.u8(p.reserved);
+  io.u32(p.status);
+  io.u16(p.fault_events);
+}
+
+template <typename Io, typename P>
+IfPayload<P, SlaveSyncPayload> payload_fields(Io& io, P& p) {
+  io.u32(p.sync_count);
+  io.u32(p.tick);
+}
+
+template <typename Io, typename P>
+IfPayload<P, HostJointPayload> payload_fields(Io& io, P& p) {
+  io.f32s(p.q_WU, 4);
+  io.f32s(p.q_WF, 4);
+  io.f32s(p.rpy_before_U, 3);
+  io.f32s(p.rpy_before_F, 3);
+  io.f32s(p.joint_paper, 3);
+  io.f32s(p.joint_relative, 3);
+  io.u32(p.slave_t_us);
+  io.u8(p.flags);
+  io.u8(p.reserved);
+  io.u32(p.status_U);
+  io.u32(p.status_F);
+  io.u16(p.fault_events_U);
+  io.u16(p.fault_events_F);
+}
 
 uint8_t* begin_frame(const FrameHeader& h, uint8_t* out) {
   Writer w{out};
@@ -92,81 +136,46 @@ std::size_t end_frame(uint8_t* out, uint8_t* end) {
   return static_cast<std::size_t>(w.p - out);
 }
 
+// The frame of type `type` around payload p: header (h0 with that type), payload, CRC.
+template <typename P>
+std::size_t encode_frame(const FrameHeader& h0, FrameType type, const P& p, uint8_t* out) {
+  FrameHeader h = h0;
+  h.type = type;
+  Writer w{begin_frame(h, out)};
+  payload_fields(w, p);
+  return end_frame(out, w.p);
+}
+
+template <typename P>
+void parse_payload(const uint8_t* payload, P& p) {
+  Reader r{payload};
+  payload_fields(r, p);
+}
+
 }  // namespace
 
-std::size_t encode(const FrameHeader& h0, const SlaveEulerPayload& p, uint8_t* out) {
-  FrameHeader h = h0;
-  h.type = FrameType::kSlaveEuler;
-  Writer w{begin_frame(h, out)};
-  w.f32s(p.rpy_after, 3);
-  w.f32s(p.rpy_before, 3);
-  w.u8(p.flags);
-  w.u8(p.reserved);
-  w.u32(p.status);
-  w.u16(p.fault_events);
-  return end_frame(out, w.p);
+std::size_t encode(const FrameHeader& h, const SlaveEulerPayload& p, uint8_t* out) {
+  return encode_frame(h, FrameType::kSlaveEuler, p, out);
 }
 
-std::size_t encode(const FrameHeader& h0, const SlaveSyncPayload& p, uint8_t* out) {
-  FrameHeader h = h0;
-  h.type = FrameType::kSlaveSync;
-  Writer w{begin_frame(h, out)};
-  w.u32(p.sync_count);
-  w.u32(p.tick);
-  return end_frame(out, w.p);
+std::size_t encode(const FrameHeader& h, const SlaveSyncPayload& p, uint8_t* out) {
+  return encode_frame(h, FrameType::kSlaveSync, p, out);
 }
 
-std::size_t encode(const FrameHeader& h0, const HostJointPayload& p, uint8_t* out) {
-  FrameHeader h = h0;
-  h.type = FrameType::kHostJoint;
-  Writer w{begin_frame(h, out)};
-  w.f32s(p.q_WU, 4);
-  w.f32s(p.q_WF, 4);
-  w.f32s(p.rpy_before_U, 3);
-  w.f32s(p.rpy_before_F, 3);
-  w.f32s(p.joint_paper, 3);
-  w.f32s(p.joint_relative, 3);
-  w.u32(p.slave_t_us);
-  w.u8(p.flags);
-  w.u8(p.reserved);
-  w.u32(p.status_U);
-  w.u32(p.status_F);
-  w.u16(p.fault_events_U);
-  w.u16(p.fault_events_F);
-  return end_frame(out, w.p);
+std::size_t encode(const FrameHeader& h, const HostJointPayload& p, uint8_t* out) {
+  return encode_frame(h, FrameType::kHostJoint, p, out);
 }
 
 void parse(const uint8_t* payload, SlaveEulerPayload& p) {
-  Reader r{payload};
-  r.f32s(p.rpy_after, 3);
-  r.f32s(p.rpy_before, 3);
-  p.flags = r.u8();
-  p.reserved = r.u8();
-  p.status = r.u32();
-  p.fault_events = r.u16();
+  parse_payload(payload, p);
 }
 
 void parse(const uint8_t* payload, SlaveSyncPayload& p) {
-  Reader r{payload};
-  p.sync_count = r.u32();
-  p.tick = r.u32();
+  parse_payload(payload, p);
 }
 
 void parse(const uint8_t* payload, HostJointPayload& p) {
-  Reader r{payload};
-  r.f32s(p.q_WU, 4);
-  r.f32s(p.q_WF, 4);
-  r.f32s(p.rpy_before_U, 3);
-  r.f32s(p.rpy_before_F, 3);
-  r.f32s(p.joint_paper, 3);
-  r.f32s(p.joint_relative, 3);
-  p.slave_t_us = r.u32();
-  p.flags = r.u8();
-  p.reserved = r.u8();
-  p.status_U = r.u32();
-  p.status_F = r.u32();
-  p.fault_events_U = r.u16();
-  p.fault_events_F = r.u16();
+  parse_payload(payload, p);
 }
 
 }  // namespace armtwin::firmware::link

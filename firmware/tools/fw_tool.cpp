@@ -10,43 +10,28 @@
 //   armtwin_fw_tool frames <link.bin>
 //       decodes the frames a node sent on a UART (captured bytes) and prints their count, how
 //       many carried an attitude, and the health bits their status words held.
-#include <algorithm>
-
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <iterator>
-#include <stdexcept>
 #include <string>
 #include <vector>
-#include "sim/io/text_io.hpp"
 
+#include "firmware/link/decoder.hpp"
+#include "firmware/node/health.hpp"
 #include "firmware/ports/host/byte_buffers.hpp"
 #include "firmware/ports/host/simulated_system.hpp"
 #include "firmware/ports/host/synthetic_truth.hpp"
 #include "firmware/record/record_format.hpp"
-#include "firmware/link/decoder.hpp"
-#include "firmware/node/health.hpp"
 #include "firmware/record/replayer.hpp"
+#include "firmware/tools/target_run_files.hpp"
 
 namespace fw = armtwin::firmware;
 
 namespace {
 
-std::vector<uint8_t> read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open");
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-
-void write_bytes(const std::string& path, const std::vector<uint8_t>& data) {
-  armtwin::sim::io::write_file_atomically(
-      path, std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
-}
-
 using armtwin::firmware::host::VecSink;
 using armtwin::firmware::host::VecSource;
+using armtwin::firmware::tools::read_file;
+using armtwin::firmware::tools::write_bytes;
 
 int record(const std::string& dir, double seconds) {
   fw::host::SimulatedSystemParams p;
@@ -75,44 +60,16 @@ int record(const std::string& dir, double seconds) {
 }
 
 int stats(const std::string& path) {
-  const std::vector<uint8_t> d = read_file(path);
-  std::vector<uint32_t> c(d.size() / 4);
-  for (std::size_t i = 0; i < c.size(); ++i) c[i] = fw::record::get_u32(&d[4 * i]);
-  if (c.empty()) {
-    std::fprintf(stderr, "%s: no instruction counts\n", path.c_str());
-    return 1;
-  }
-  std::vector<uint32_t> s = c;
-  std::sort(s.begin(), s.end());
-  double sum = 0;
-  for (uint32_t v : c) sum += v;
-  std::printf(
-      "instructions per Mahony-EKF update (NodeCore::update, %zu updates): min %u, "
-      "median %u, mean %.0f, p99 %u, max %u\n",
-      s.size(), s.front(), s[s.size() / 2], sum / static_cast<double>(s.size()),
-      s[s.size() * 99 / 100], s.back());
+  const std::vector<uint32_t> c = fw::tools::read_counts(path);
+  if (c.empty()) return 1;
+  fw::tools::print_instruction_stats("Mahony-EKF", "NodeCore::update, ", c);
   return 0;
 }
 
 int compare(const std::string& a_path, const std::string& b_path) {
-  const std::vector<uint8_t> a = read_file(a_path);
-  const std::vector<uint8_t> b = read_file(b_path);
-  if (a == b) {
-    std::printf("compare: %zu bytes, bit-identical\n", a.size());
-    return 0;
-  }
-  const std::size_t n = std::min(a.size(), b.size());
-  std::size_t i = 0;
-  while (i < n && a[i] == b[i]) ++i;
-  std::printf("compare: sizes %zu and %zu, first difference at byte %zu", a.size(), b.size(), i);
-  if (i >= fw::record::kOutputHeaderBytes) {
-    const std::size_t rec = (i - fw::record::kOutputHeaderBytes) / fw::record::kOutputTickBytes;
-    const std::size_t field =
-        ((i - fw::record::kOutputHeaderBytes) % fw::record::kOutputTickBytes) / 4;
-    std::printf(" (tick record %zu, field %zu of tick,rpy_before[3],rpy_after[3],q[4])", rec, field);
-  }
-  std::printf("\n");
-  return 1;
+  return fw::tools::compare_outputs(a_path, b_path, fw::record::kOutputHeaderBytes,
+                                    fw::record::kOutputTickBytes, "tick record",
+                                    "tick,rpy_before[3],rpy_after[3],q[4]");
 }
 
 int frames(const std::string& path) {
@@ -155,7 +112,7 @@ int frames(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return fw::tools::run_tool("armtwin_fw_tool", [&] {
     const std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd == "record" && argc >= 3) return record(argv[2], argc > 3 ? std::stod(argv[3]) : 4.0);
     if (cmd == "stats" && argc == 3) return stats(argv[2]);
@@ -165,8 +122,5 @@ int main(int argc, char** argv) {
                  "usage: armtwin_fw_tool record <dir> [seconds] | stats <icount.bin> | "
                  "compare <a.bin> <b.bin> | frames <link.bin>\n");
     return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armtwin_fw_tool: %s\n", e.what());
-    return 1;
-  }
+  });
 }

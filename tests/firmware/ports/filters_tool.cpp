@@ -11,36 +11,22 @@
 //       compares two outputs; on a difference prints the first differing sample and field.
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <iterator>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "experiments/recordings/imu_log.hpp"
 #include "firmware/ports/host/byte_buffers.hpp"
 #include "firmware/ports/stm32f405/filter_replay.hpp"
-#include "sim/io/text_io.hpp"
+#include "firmware/tools/target_run_files.hpp"
 
 namespace flt = armtwin::firmware::filters;
-namespace rec = armtwin::firmware::record;
+namespace tools = armtwin::firmware::tools;
 
 namespace {
 
-std::vector<uint8_t> read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open");
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-
-void write_bytes(const std::string& path, const std::vector<uint8_t>& data) {
-  armtwin::sim::io::write_file_atomically(
-      path, std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));
-}
-
 using armtwin::firmware::host::VecSink;
 using armtwin::firmware::host::VecSource;
+using tools::write_bytes;
 
 int record(const std::string& trial, const std::string& dir, long long max_samples) {
   const armtwin::experiments::ImuLog log = armtwin::experiments::read_trial(trial);
@@ -70,63 +56,33 @@ int record(const std::string& trial, const std::string& dir, long long max_sampl
   return err == flt::FilterReplayError::kOk ? 0 : 1;
 }
 
-void print_stats(const char* name, std::vector<uint32_t> c) {
-  std::sort(c.begin(), c.end());
-  double sum = 0;
-  for (uint32_t v : c) sum += v;
-  std::printf(
-      "instructions per %s update (%zu updates): min %u, median %u, mean %.0f, p99 %u, "
-      "max %u\n",
-      name, c.size(), c.front(), c[c.size() / 2], sum / static_cast<double>(c.size()),
-      c[c.size() * 99 / 100], c.back());
-}
-
 int stats(const std::string& path) {
-  const std::vector<uint8_t> d = read_file(path);
-  constexpr std::size_t kRow = 4 * flt::kFilters;
-  const std::size_t n = d.size() / kRow;
-  if (n == 0) {
-    std::fprintf(stderr, "%s: no instruction counts\n", path.c_str());
-    return 1;
-  }
+  constexpr std::size_t kRow = flt::kFilters;  // one count per filter and sample
+  const std::vector<uint32_t> c = tools::read_counts(path, kRow);
+  if (c.empty()) return 1;
+  const std::size_t n = c.size() / kRow;
   const char* names[flt::kFilters] = {"Mahony (Mahony<float>::update, robust defaults)",
                                       "the paper's Mahony-EKF (MahonyEkf<float>::update)",
                                       "Madgwick (Madgwick<float>::update)",
                                       "VQF (Vqf<float>::update)"};
   for (int f = 0; f < flt::kFilters; ++f) {
-    std::vector<uint32_t> c(n);
-    for (std::size_t i = 0; i < n; ++i) c[i] = rec::get_u32(&d[kRow * i + 4 * static_cast<std::size_t>(f)]);
-    print_stats(names[f], c);
+    std::vector<uint32_t> of_filter(n);
+    for (std::size_t i = 0; i < n; ++i) of_filter[i] = c[kRow * i + static_cast<std::size_t>(f)];
+    tools::print_instruction_stats(names[f], "", of_filter);
   }
   return 0;
 }
 
 int compare(const std::string& a_path, const std::string& b_path) {
-  const std::vector<uint8_t> a = read_file(a_path);
-  const std::vector<uint8_t> b = read_file(b_path);
-  if (a == b) {
-    std::printf("compare: %zu bytes, bit-identical\n", a.size());
-    return 0;
-  }
-  const std::size_t n = std::min(a.size(), b.size());
-  std::size_t i = 0;
-  while (i < n && a[i] == b[i]) ++i;
-  std::printf("compare: sizes %zu and %zu, first difference at byte %zu", a.size(), b.size(), i);
-  if (i >= flt::kOutHeaderBytes) {
-    const std::size_t k = (i - flt::kOutHeaderBytes) / flt::kOutSampleBytes;
-    const std::size_t field = ((i - flt::kOutHeaderBytes) % flt::kOutSampleBytes) / 4;
-    std::printf(" (sample %zu, field %zu of q_mahony[4],q_paper_mahony_ekf[4],q_madgwick[4],"
-                "q_vqf[4])",
-                k, field);
-  }
-  std::printf("\n");
-  return 1;
+  return tools::compare_outputs(a_path, b_path, flt::kOutHeaderBytes, flt::kOutSampleBytes,
+                                "sample",
+                                "q_mahony[4],q_paper_mahony_ekf[4],q_madgwick[4],q_vqf[4]");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return tools::run_tool("armtwin_filters_tool", [&] {
     const std::string cmd = argc > 1 ? argv[1] : "";
     if (cmd == "record" && (argc == 4 || argc == 5)) {
       return record(argv[2], argv[3], argc == 5 ? std::stoll(argv[4]) : 0);
@@ -137,8 +93,5 @@ int main(int argc, char** argv) {
                  "usage: armtwin_filters_tool record <trial> <dir> [max_samples] | "
                  "stats <icount.bin> | compare <a.bin> <b.bin>\n");
     return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armtwin_filters_tool: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -8,18 +8,22 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ARMTWIN_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 add_library(armtwin::httplib ALIAS PkgConfig::ARMTWIN_HTTPLIB)
 
-# index.html goes into the binary as a raw string, generated at build time, so the server has no
-# run-time file dependency and an edit to the page rebuilds it.
-set(ARMTWIN_WEB_PAGE_CPP ${CMAKE_CURRENT_BINARY_DIR}/index_html.cpp)
+# The page (index.html and its scripts) goes into the binary as raw strings, generated at build
+# time, so the server has no run-time file dependency and an edit to the page rebuilds it.
+set(ARMTWIN_WEB_PAGE_FILES index.html state.js scene.js plots.js status.js)
+set(ARMTWIN_WEB_PAGE_CPP ${CMAKE_CURRENT_BINARY_DIR}/page_files.cpp)
+list(TRANSFORM ARMTWIN_WEB_PAGE_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/ OUTPUT_VARIABLE _armtwin_web_page_paths)
+string(REPLACE ";" "," _armtwin_web_page_names "${ARMTWIN_WEB_PAGE_FILES}")
 add_custom_command(
   OUTPUT ${ARMTWIN_WEB_PAGE_CPP}
-  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/index.html -DOUT=${ARMTWIN_WEB_PAGE_CPP}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/index.html ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
-  COMMENT "Embedding experiments/twin/web/index.html"
+  COMMAND ${CMAKE_COMMAND} -DDIR=${CMAKE_CURRENT_SOURCE_DIR} -DFILES=${_armtwin_web_page_names}
+          -DOUT=${ARMTWIN_WEB_PAGE_CPP} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  DEPENDS ${_armtwin_web_page_paths} ${CMAKE_CURRENT_SOURCE_DIR}/embed_text.cmake
+  COMMENT "Embedding experiments/twin/web/index.html and its scripts"
   VERBATIM)
 
-add_library(armtwin_experiments_twin_web web_view.cpp web_json.cpp device_view.cpp ${ARMTWIN_WEB_PAGE_CPP})
+add_library(armtwin_experiments_twin_web web_view.cpp http_server.cpp web_json.cpp device_view.cpp
+  ${ARMTWIN_WEB_PAGE_CPP})
 add_library(armtwin::experiments_twin_web ALIAS armtwin_experiments_twin_web)
 # httplib stays PRIVATE: web_view.hpp does not include it, so users need none of its flags.
 # experiments_twin for the session's node_status_json (/api/status carries what stats.json does)

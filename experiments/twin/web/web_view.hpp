@@ -1,8 +1,9 @@
-// The twin's live view in a browser: a small HTTP server (cpp-httplib) that serves one page
-// (index.html, embedded at build time), the scripts it runs (three.js and Chart.js, read at start
-// from Debian's libjs-three and libjs-chart.js), the arm model, a JSON API over a LiveFeed, and
-// an event stream (Server-Sent Events) pushing new points and the status. It listens on 127.0.0.1
-// unless asked otherwise. docs/twin.md, "Live view", lists the endpoints.
+// The twin's live view in a browser: a small HTTP server (cpp-httplib, http_server.hpp) that
+// serves one page (index.html and its own scripts, embedded at build time: page_files.hpp), the
+// libraries it runs (three.js and Chart.js, read at start from Debian's libjs-three and
+// libjs-chart.js), the arm model, a JSON API over a LiveFeed, and an event stream (Server-Sent
+// Events) pushing new points and the status. It listens on 127.0.0.1 unless asked otherwise.
+// docs/twin.md, "Live view", lists the endpoints.
 //
 // The server only reads the feed: every request, and every step of an event stream, takes the
 // feed's lock once, for a copy of at most kMaxPointsPerResponse points (or the status, or a
@@ -62,7 +63,7 @@ class WebView {
   // Points in one /api/points response at most; a larger max= is clamped to it.
   static constexpr std::size_t kMaxPointsPerResponse = 5000;
 
-  // The scripts the page loads: URL path under /js/, file under javascript_dir, Debian package.
+  // Debian's scripts the page loads: URL path under /js/, file under javascript_dir, package.
   struct Script {
     const char* url_name;
     const char* file;

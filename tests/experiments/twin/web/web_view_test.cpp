@@ -226,6 +226,18 @@ TEST(WebView, GivenATitle_WhenThePageIsFetched_ThenItIsSelfContainedHtmlWithTheT
     EXPECT_NE(res->body.find(js), std::string::npos) << js;
 }
 
+// GET url answers 200 with the bytes of the file at path, byte for byte, as JavaScript.
+void expect_script_is_file(httplib::Client& cli, const std::string& url, const std::string& path) {
+  const auto res = cli.Get(url);
+  ASSERT_TRUE(res) << url;
+  EXPECT_EQ(res->status, 200) << url;
+  EXPECT_EQ(res->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
+  std::ifstream in(path, std::ios::binary);
+  const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_FALSE(file.empty()) << path;
+  EXPECT_TRUE(res->body == file) << url;
+}
+
 TEST(WebView, GivenDebiansScripts_WhenTheyAreFetched_ThenTheyAreThoseFilesByteForByte) {
   // GIVEN
   LiveFeed feed;
@@ -233,18 +245,33 @@ TEST(WebView, GivenDebiansScripts_WhenTheyAreFetched_ThenTheyAreThoseFilesByteFo
   view.start();
   httplib::Client cli("127.0.0.1", view.port());
   for (const WebView::Script& sc : WebView::kScripts) {
-    // WHEN
-    const auto res = cli.Get(std::string("/js/") + sc.url_name);
-    // THEN
-    ASSERT_TRUE(res) << sc.url_name;
-    EXPECT_EQ(res->status, 200) << sc.url_name;
-    EXPECT_EQ(res->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
-    std::ifstream in(std::string("/usr/share/javascript/") + sc.file, std::ios::binary);
-    const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_FALSE(file.empty()) << sc.file;
-    EXPECT_TRUE(res->body == file) << sc.url_name;
+    // WHEN it is fetched, THEN it is Debian's file
+    expect_script_is_file(cli, std::string("/js/") + sc.url_name,
+                          std::string("/usr/share/javascript/") + sc.file);
   }
   EXPECT_EQ(get_json(cli, "/js/nothing.js", 404)["error"], "no script /js/nothing.js");
+}
+
+TEST(WebView, GivenThePage_WhenItsOwnScriptsAreFetched_ThenTheyAreTheFilesBesideIndexHtml) {
+  // GIVEN the page as served, its own scripts named after Debian's (they use THREE and Chart),
+  // state.js first (the others use its state and history)
+  LiveFeed feed;
+  WebView view(feed, any_port());
+  view.start();
+  httplib::Client cli("127.0.0.1", view.port());
+  std::string page;
+  if (const auto res = cli.Get("/")) page = res->body;
+  std::size_t after = page.find("<script src=\"/js/chart.min.js\">");
+  ASSERT_NE(after, std::string::npos);
+  for (const char* name : {"state.js", "scene.js", "plots.js", "status.js"}) {
+    const std::size_t at = page.find(std::string("<script src=\"/js/") + name + "\">");
+    EXPECT_NE(at, std::string::npos) << name;
+    EXPECT_GT(at, after) << name << " comes after the scripts it uses";
+    after = at;
+    // WHEN it is fetched, THEN it is experiments/twin/web/<name>
+    const std::string file = std::string(ARMTWIN_SOURCE_DIR "/experiments/twin/web/") + name;
+    expect_script_is_file(cli, std::string("/js/") + name, file);
+  }
 }
 
 TEST(WebView, GivenNoScriptsWhereLooked_WhenStarted_ThenTheErrorNamesTheFileAndItsPackage) {

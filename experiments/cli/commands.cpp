@@ -53,9 +53,7 @@ void register_commands(CLI::App& app) {
     auto* sub = app.add_subcommand(
         "truth",
         "Run a scenario's physics and write its 1 kHz ground truth for both nodes as CSV.");
-    sub->add_option("scenario", opts->scenario, "Scenario file (TOML)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    add_scenario_argument(sub, opts->scenario);
     add_out_option(sub, opts->output,
                    "Output CSV (default: out/<scenario name>/truth.csv); written to a temporary "
                    "file and renamed, so an earlier output is never half-overwritten",
@@ -152,8 +150,7 @@ void register_commands(CLI::App& app) {
       if (o->output.empty()) {
         std::fwrite(xml.data(), 1, xml.size(), stdout);
       } else {
-        sim::io::write_file_atomically(o->output, xml);
-        if (!o->quiet) std::printf("wrote %s\n", o->output.c_str());
+        write_output_file(o->output, xml, o->quiet);
       }
       return 0;
     });

@@ -1,17 +1,30 @@
 // The options every armtwin command spells the same way (docs/cli.md "Common options"):
-// -o/--out (where the command writes), -q/--quiet (no progress, no table: only what a script
-// needs) and --json FILE (the command's result as JSON). One place adds them, so their names,
-// short forms and wording agree across commands. Header-only: the test drivers that compile a
-// command's source need nothing more.
+// the scenario argument, -o/--out (where the command writes), -q/--quiet (no progress, no table:
+// only what a script needs) and --json FILE (the command's result as JSON). One place adds them, so
+// their names, short forms and wording agree across commands. Header-only: the test drivers that
+// compile a command's source need nothing more.
 #pragma once
 
 #include "sim/io/text_io.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
+#include <functional>
 #include <string>
 
 namespace armtwin::experiments::cli {
+
+// How a command's register function binds a subcommand to its action: add(sub, run) makes
+// `run` the body of `armtwin <sub>`, its result the exit code.
+using AddAction = std::function<void(CLI::App*, std::function<int()>)>;
+
+// The scenario file a command runs: its positional argument, required and existing.
+inline CLI::Option* add_scenario_argument(CLI::App* sub, std::string& scenario) {
+  return sub->add_option("scenario", scenario, "Scenario file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+}
 
 // -o,--out with `what` as its help text. `also_output`: --output is accepted as well (the
 // spelling of the commands that write one file).
@@ -35,6 +48,12 @@ inline CLI::Option* add_json_option(CLI::App* sub, std::string& json, const std:
 inline void write_json_file(const std::string& path, const std::string& text) {
   if (path.empty()) return;
   sim::io::write_file_atomically(path, text.empty() || text.back() != '\n' ? text + "\n" : text);
+}
+
+// Writes `text` to `path` atomically and, unless `quiet`, says so ("wrote <path>").
+inline void write_output_file(const std::string& path, const std::string& text, bool quiet) {
+  sim::io::write_file_atomically(path, text);
+  if (!quiet) std::printf("wrote %s\n", path.c_str());
 }
 
 // The line `armtwin --version` prints: "armtwin <version> (git <revision>)".

@@ -13,8 +13,7 @@
 
 namespace armtwin::experiments::cli {
 
-void register_gates_command(CLI::App& app,
-                            std::function<void(CLI::App*, std::function<int()>)> add) {
+void register_gates_command(CLI::App& app, AddAction add) {
   struct Opts {
     std::string file, fusion, junit, json, baseline;
     bool update_baseline = false;
@@ -64,10 +63,9 @@ void register_gates_command(CLI::App& app,
       const auto results = gates::run_gates(gf, opt, &runs);
       std::fputs(gates::gates_table(results).c_str(), stdout);
       if (!o->junit.empty()) {
-        sim::io::write_file_atomically(
-            o->junit,
-            gates::junit_xml(std::filesystem::path(o->file).stem().string(), results));
-        if (!o->quiet) std::printf("wrote %s\n", o->junit.c_str());
+        write_output_file(o->junit,
+                          gates::junit_xml(std::filesystem::path(o->file).stem().string(), results),
+                          o->quiet);
       }
       write_json_file(o->json, gates::gates_json(results).dump(2));
       bool changed = false;

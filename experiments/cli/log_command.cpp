@@ -56,8 +56,7 @@ std::string default_broad_dir() {
 
 }  // namespace
 
-void register_log_commands(CLI::App& app,
-                           std::function<void(CLI::App*, std::function<int()>)> add) {
+void register_log_commands(CLI::App& app, AddAction add) {
   {
     auto o = std::make_shared<LogOptions>();
     auto* sub = app.add_subcommand(

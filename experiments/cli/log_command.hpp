@@ -2,10 +2,10 @@
 // and `armtwin broad` (the six shipped BROAD trials beside the benchmark's reference figures).
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "experiments/cli/common_options.hpp"
 
 namespace armtwin::experiments::cli {
 
-void register_log_commands(CLI::App& app, std::function<void(CLI::App*, std::function<int()>)> add);
+void register_log_commands(CLI::App& app, AddAction add);
 
 }  // namespace armtwin::experiments::cli

@@ -11,8 +11,7 @@
 
 namespace armtwin::experiments::cli {
 
-void register_realism_command(CLI::App& app,
-                              std::function<void(CLI::App*, std::function<int()>)> add) {
+void register_realism_command(CLI::App& app, AddAction add) {
   struct Options {
     realism::RealismOptions run;
     std::string category, json;

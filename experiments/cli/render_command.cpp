@@ -11,8 +11,7 @@
 
 namespace armtwin::experiments::cli {
 
-void register_render_command(CLI::App& app,
-                             std::function<void(CLI::App*, std::function<int()>)> add) {
+void register_render_command(CLI::App& app, AddAction add) {
   struct Opts {
     std::string input, out, method = "after", json;
     int every = 4;

@@ -2,13 +2,10 @@
 // of a plain truth CSV.
 #pragma once
 
-#include <CLI/CLI.hpp>
-
-#include <functional>
+#include "experiments/cli/common_options.hpp"
 
 namespace armtwin::experiments::cli {
 
-void register_render_command(CLI::App& app,
-                             std::function<void(CLI::App*, std::function<int()>)> add);
+void register_render_command(CLI::App& app, AddAction add);
 
 }  // namespace armtwin::experiments::cli

@@ -48,7 +48,7 @@ void print_run_table(const RunResult& r) {
   }
 }
 
-void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::function<int()>)> add) {
+void register_run_command(CLI::App& app, AddAction add) {
   struct Opts {
     std::string scenario, out, fusion, json;
     int every = 10;
@@ -60,9 +60,7 @@ void register_run_command(CLI::App& app, std::function<void(CLI::App*, std::func
       "Run one scenario end to end: physics truth -> virtual ICM-20602/AK8975 -> the node firmware "
       "(host build, Mahony-EKF at 1 kHz) -> errors against truth. Writes metrics.json, series.csv "
       "and the scenario used into the output directory.");
-  sub->add_option("scenario", o->scenario, "Scenario file (TOML)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  add_scenario_argument(sub, o->scenario);
   add_out_option(sub, o->out, "Output directory (default: out/<scenario name>)");
   add_quiet_flag(sub, o->quiet, "No progress bar and no table (errors still go to stderr)");
   add_json_option(sub, o->json, "Also write the run's metrics (metrics.json's content) here");

@@ -34,8 +34,7 @@ int run_suite_and_print(const suite::SuiteOptions& options, const SuitePrintOpti
   }
 }
 
-void register_suite_command(CLI::App& app,
-                            std::function<void(CLI::App*, std::function<int()>)> add) {
+void register_suite_command(CLI::App& app, AddAction add) {
   auto o = std::make_shared<suite::SuiteOptions>();
   auto print = std::make_shared<SuitePrintOptions>();
   auto* sub = app.add_subcommand(

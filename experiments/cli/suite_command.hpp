@@ -1,19 +1,15 @@
 // `armtwin suite`: the paper's experiments end to end (experiments/suite, docs/suite.md).
 #pragma once
 
+#include "experiments/cli/common_options.hpp"
 #include "experiments/suite/suite.hpp"
-
-#include <CLI/CLI.hpp>
-
-#include <functional>
 
 namespace armtwin::experiments::cli {
 
 // Adds `armtwin suite [--experiments a,b] [--seeds N] [--short] [--out DIR] [--jobs N]
 // [--suite FILE] [--fusion FILE] [--no-plots] [--no-stills]`; `add` binds the subcommand to its
 // action.
-void register_suite_command(CLI::App& app,
-                            std::function<void(CLI::App*, std::function<int()>)> add);
+void register_suite_command(CLI::App& app, AddAction add);
 
 // What `armtwin suite` and `armtwin main` print besides the report.
 struct SuitePrintOptions {

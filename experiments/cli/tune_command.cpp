@@ -17,8 +17,7 @@
 
 namespace armtwin::experiments::cli {
 
-void register_tune_commands(CLI::App& app,
-                            std::function<void(CLI::App*, std::function<int()>)> add) {
+void register_tune_commands(CLI::App& app, AddAction add) {
   {
     struct Opts {
       std::string scenario, out, fusion;
@@ -30,9 +29,7 @@ void register_tune_commands(CLI::App& app,
         "record-stream",
         "Run a scenario (physics, chips, firmware) and record per node and 1 kHz tick the "
         "calibrated sensor sample the fusion sees, with the truth: the input of 'armtwin tune'.");
-    sub->add_option("scenario", o->scenario, "Scenario file (TOML)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    add_scenario_argument(sub, o->scenario);
     add_out_option(sub, o->out, "Stream file (default: out/streams/<name>.stream)",
                    /*also_output=*/true);
     add_quiet_flag(sub, o->quiet, "No \"wrote\" line");

@@ -1,13 +1,10 @@
 // `armtwin record-stream`, `armtwin tune` and `armtwin tune-bench` (docs/tuning.md).
 #pragma once
 
-#include <CLI/CLI.hpp>
-
-#include <functional>
+#include "experiments/cli/common_options.hpp"
 
 namespace armtwin::experiments::cli {
 
-void register_tune_commands(CLI::App& app,
-                            std::function<void(CLI::App*, std::function<int()>)> add);
+void register_tune_commands(CLI::App& app, AddAction add);
 
 }  // namespace armtwin::experiments::cli

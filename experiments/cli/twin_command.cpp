@@ -226,8 +226,7 @@ int run_device_command(const DeviceOpts& o) {
 
 }  // namespace
 
-void register_twin_commands(CLI::App& app,
-                            std::function<void(CLI::App*, std::function<int()>)> add) {
+void register_twin_commands(CLI::App& app, AddAction add) {
   {
     auto o = std::make_shared<TwinOpts>();
     auto* sub = app.add_subcommand(
@@ -283,7 +282,7 @@ void register_twin_commands(CLI::App& app,
     sub->add_option("--idle-timeout", o->idle_timeout_s,
                     "Stop when no bytes came for this long after the first [s]")
         ->check(CLI::NonNegativeNumber);
-    sub->add_flag("-q,--quiet", o->quiet, "No progress line");
+    add_quiet_flag(sub, o->quiet, "No progress line");
     add(sub, [o] { return run_twin(*o); });
   }
   {
@@ -292,9 +291,7 @@ void register_twin_commands(CLI::App& app,
         "device",
         "The simulated device: run a scenario through both nodes' firmware (host build) and send "
         "the master's host frames like the ESP-01S (UDP to 127.0.0.1:9750 by default).");
-    sub->add_option("scenario", o->scenario, "Scenario file (TOML)")
-        ->required()
-        ->check(CLI::ExistingFile);
+    add_scenario_argument(sub, o->scenario);
     sub->add_option("--udp", o->udp, "Send one datagram per frame to HOST:PORT");
     sub->add_option("--tcp", o->tcp, "Connect to HOST:PORT and send the byte stream");
     sub->add_option("--serial", o->serial, "Write the byte stream to a serial device or pty");
@@ -304,8 +301,7 @@ void register_twin_commands(CLI::App& app,
         ->capture_default_str();
     sub->add_option("--drop-every", o->drop_every, "Drop every N-th frame on purpose");
     sub->add_option("--corrupt-every", o->corrupt_every, "Corrupt one bit of every N-th frame");
-    sub->add_option("-o,--out", o->out,
-                    "Write the truth (truth.csv), scenario and device.json here");
+    add_out_option(sub, o->out, "Write the truth (truth.csv), scenario and device.json here");
     sub->add_option("--truth-every", o->truth_every, "truth.csv keeps every N-th 1 kHz sample")
         ->check(CLI::PositiveNumber)
         ->capture_default_str();

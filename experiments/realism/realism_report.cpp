@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <numbers>
 
 namespace armtwin::experiments::realism {
@@ -29,6 +30,18 @@ nlohmann::json vec_json(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
 }
 
+// A 3x3 matrix as its three rows.
+nlohmann::json rows_json(const Eigen::Matrix3d& m) {
+  return {vec_json(m.row(0)), vec_json(m.row(1)), vec_json(m.row(2))};
+}
+
+nlohmann::json dipole_json(const DipoleFit& d) {
+  return {{"p_W_m", vec_json(d.p_W)},
+          {"moment_W_A_m2", vec_json(d.moment_W)},
+          {"residual_rms_uT", d.residual_rms_uT},
+          {"residual_rms_room_only_uT", d.residual_rms_without_uT}};
+}
+
 // The goal band of the benchmark Mahony's ratio for a category (issue's table goal).
 std::pair<double, double> goal_band(Category c) {
   if (c == Category::kUndisturbed) return {0.8, 1.25};
@@ -39,6 +52,18 @@ std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
+}
+
+// A section's heading and its table up to the first row: "<h2>title</h2><table><tr><th>..."
+std::string table_head(const std::string& title, std::initializer_list<const char*> columns) {
+  std::string h = "<h2>" + title + "</h2><table><tr>";
+  for (const char* c : columns) h += std::string("<th>") + c + "</th>";
+  return h + "</tr>";
+}
+
+// "x / y / z" to two decimals.
+std::string xyz_text(const Eigen::Vector3d& v) {
+  return fmt("%.2f", v.x()) + " / " + fmt("%.2f", v.y()) + " / " + fmt("%.2f", v.z());
 }
 
 }  // namespace
@@ -62,22 +87,18 @@ nlohmann::json to_json(const std::vector<TrialRealism>& trials) {
     const auto [lo, hi] = goal_band(t.category);
     o["ratio_goal"] = {lo, hi};
     const auto& d = t.derivation;
-    o["derivation"] = {
-        {"clock_offset_s", d.clock_offset_s},
-        {"rows", d.rows},
-        {"gyro_rms_deg_s", vec_json(d.gyro_rms_rad_s * kRadToDeg)},
-        {"gyro_rms_norm_deg_s", d.gyro_rms_norm() * kRadToDeg},
-        {"gyro_signal_rms_deg_s", d.gyro_signal_rms_rad_s * kRadToDeg},
-        {"accel_rms_mps2", vec_json(d.accel_rms_mps2)},
-        {"accel_rms_norm_mps2", d.accel_rms_norm()},
-        {"accel_dynamic_rms_mps2", d.accel_dynamic_rms_mps2},
-        {"gyro_bias_deg_s", vec_json(d.gyro_bias_rad_s * kRadToDeg)},
-        {"accel_bias_mps2", vec_json(d.accel_bias_mps2)},
-        {"gyro_map",
-         {vec_json(d.gyro_map.row(0)), vec_json(d.gyro_map.row(1)), vec_json(d.gyro_map.row(2))}},
-        {"accel_map",
-         {vec_json(d.accel_map.row(0)), vec_json(d.accel_map.row(1)),
-          vec_json(d.accel_map.row(2))}}};
+    o["derivation"] = {{"clock_offset_s", d.clock_offset_s},
+                       {"rows", d.rows},
+                       {"gyro_rms_deg_s", vec_json(d.gyro_rms_rad_s * kRadToDeg)},
+                       {"gyro_rms_norm_deg_s", d.gyro_rms_norm() * kRadToDeg},
+                       {"gyro_signal_rms_deg_s", d.gyro_signal_rms_rad_s * kRadToDeg},
+                       {"accel_rms_mps2", vec_json(d.accel_rms_mps2)},
+                       {"accel_rms_norm_mps2", d.accel_rms_norm()},
+                       {"accel_dynamic_rms_mps2", d.accel_dynamic_rms_mps2},
+                       {"gyro_bias_deg_s", vec_json(d.gyro_bias_rad_s * kRadToDeg)},
+                       {"accel_bias_mps2", vec_json(d.accel_bias_mps2)},
+                       {"gyro_map", rows_json(d.gyro_map)},
+                       {"accel_map", rows_json(d.accel_map)}};
     const auto& s = t.sensor;
     o["sensor"] = {{"gyro_noise_density_deg_s_sqrt_hz", vec_json(s.gyro.noise_density * kRadToDeg)},
                    {"gyro_bias_deg_s", vec_json(s.gyro.bias * kRadToDeg)},
@@ -89,26 +110,14 @@ nlohmann::json to_json(const std::vector<TrialRealism>& trials) {
                    {"field_dip_deg", s.field_dip_rad * kRadToDeg},
                    {"longest_tau_s", s.gyro.longest_tau_s}};
     const auto& df = t.disturbance;
-    o["disturbance"]["field"] = {
-        {"m0_W_uT", vec_json(df.field.m0_W_uT)},
-        {"gradient_uT_per_m_norm", df.field.G_uT_per_m.norm()},
-        {"offset_S_uT", vec_json(df.field.offset_S_uT)},
-        {"soft_iron_S",
-         {vec_json(df.field.soft_iron_S.row(0)), vec_json(df.field.soft_iron_S.row(1)),
-          vec_json(df.field.soft_iron_S.row(2))}},
-        {"residual_rms_uT", df.field.residual_rms_uT}};
-    if (df.dipole)
-      o["disturbance"]["dipole"] = {
-          {"p_W_m", vec_json(df.dipole->p_W)},
-          {"moment_W_A_m2", vec_json(df.dipole->moment_W)},
-          {"residual_rms_uT", df.dipole->residual_rms_uT},
-          {"residual_rms_room_only_uT", df.dipole->residual_rms_without_uT}};
+    o["disturbance"]["field"] = {{"m0_W_uT", vec_json(df.field.m0_W_uT)},
+                                 {"gradient_uT_per_m_norm", df.field.G_uT_per_m.norm()},
+                                 {"offset_S_uT", vec_json(df.field.offset_S_uT)},
+                                 {"soft_iron_S", rows_json(df.field.soft_iron_S)},
+                                 {"residual_rms_uT", df.field.residual_rms_uT}};
+    if (df.dipole) o["disturbance"]["dipole"] = dipole_json(*df.dipole);
     if (df.unexplained_dipole)
-      o["disturbance"]["dipole_not_found"] = {
-          {"p_W_m", vec_json(df.unexplained_dipole->p_W)},
-          {"moment_W_A_m2", vec_json(df.unexplained_dipole->moment_W)},
-          {"residual_rms_uT", df.unexplained_dipole->residual_rms_uT},
-          {"residual_rms_room_only_uT", df.unexplained_dipole->residual_rms_without_uT}};
+      o["disturbance"]["dipole_not_found"] = dipole_json(*df.unexplained_dipole);
     if (df.attached_magnet)
       o["disturbance"]["attached_magnet"] = {
           {"hard_iron_S_uT", vec_json(df.attached_magnet->hard_iron_S_uT)},
@@ -227,9 +236,8 @@ void write_realism_report(const std::vector<TrialRealism>& trials, const Realism
        "undisturbed trials' benchmark-Mahony ratio within [0.8, 1.25], disturbed within "
        "[0.67, 1.5]. " +
        std::to_string(o.seeds) + " seeds. docs/realism.md explains each step.</p>";
-  h += "<h2>Errors</h2><table><tr><th>trial</th><th>category</th><th>filter</th><th>real total / "
-       "heading / incl. [deg]</th><th>synthetic total (mean ± std) / heading / incl. [deg]</th>"
-       "<th>ratio</th></tr>";
+  h += table_head("Errors", {"trial", "category", "filter", "real total / heading / incl. [deg]",
+                             "synthetic total (mean ± std) / heading / incl. [deg]", "ratio"});
   for (const auto& t : trials)
     for (const auto& f : t.filters) {
       const bool gated = f.key == "benchmark_mahony";
@@ -243,25 +251,23 @@ void write_realism_report(const std::vector<TrialRealism>& trials, const Realism
            (gated ? (within_goal(t, f) ? "ok" : "miss") : "") + "\">" + fmt("%.2f", f.ratio_total) +
            (verdicts_agree(f) ? "" : " (verdicts differ)") + "</td></tr>";
     }
-  h += "</table><h2>The truth: derived from the reference against the IMU</h2><table><tr><th>"
-       "trial</th><th>clock offset [ms]</th><th>gyro residual RMS x/y/z [deg/s]</th><th>gyro "
-       "signal RMS [deg/s]</th><th>accel residual RMS x/y/z [m/s²]</th><th>dynamic accel RMS "
-       "[m/s²]</th></tr>";
+  h += "</table>" + table_head("The truth: derived from the reference against the IMU",
+                               {"trial", "clock offset [ms]", "gyro residual RMS x/y/z [deg/s]",
+                                "gyro signal RMS [deg/s]", "accel residual RMS x/y/z [m/s²]",
+                                "dynamic accel RMS [m/s²]"});
   for (const auto& t : trials) {
     const auto& d = t.derivation;
     const Eigen::Vector3d g = d.gyro_rms_rad_s * kRadToDeg;
     h += "<tr><td>" + t.name + "</td><td class=num>" + fmt("%.2f", d.clock_offset_s * 1e3) +
-         "</td><td class=num>" + fmt("%.2f", g.x()) + " / " + fmt("%.2f", g.y()) + " / " +
-         fmt("%.2f", g.z()) + "</td><td class=num>" +
+         "</td><td class=num>" + xyz_text(g) + "</td><td class=num>" +
          fmt("%.1f", d.gyro_signal_rms_rad_s * kRadToDeg) + "</td><td class=num>" +
-         fmt("%.2f", d.accel_rms_mps2.x()) + " / " + fmt("%.2f", d.accel_rms_mps2.y()) + " / " +
-         fmt("%.2f", d.accel_rms_mps2.z()) + "</td><td class=num>" +
+         xyz_text(d.accel_rms_mps2) + "</td><td class=num>" +
          fmt("%.2f", d.accel_dynamic_rms_mps2) + "</td></tr>";
   }
-  h += "</table><h2>Identified sensor and fitted disturbances</h2><table><tr><th>trial</th>"
-       "<th>gyro noise [deg/s/√Hz]</th><th>accel noise [m/s²/√Hz]</th><th>mag noise [µT]</th>"
-       "<th>field norm [µT], dip [deg]</th><th>room field fit residual [µT]</th><th>fitted "
-       "disturbance</th></tr>";
+  h += "</table>" + table_head("Identified sensor and fitted disturbances",
+                               {"trial", "gyro noise [deg/s/√Hz]", "accel noise [m/s²/√Hz]",
+                                "mag noise [µT]", "field norm [µT], dip [deg]",
+                                "room field fit residual [µT]", "fitted disturbance"});
   for (const auto& t : trials) {
     const auto& s = t.sensor;
     const auto& df = t.disturbance;

@@ -41,6 +41,18 @@ double read_time(TableReader& t, std::string_view key, std::optional<double> fal
   return v;
 }
 
+double read_positive(TableReader& t, std::string_view key, Dimension d, double fallback) {
+  const double v = t.quantity(key, d, fallback);
+  if (v <= 0) t.fail(key, "must be positive");
+  return v;
+}
+
+double read_non_negative(TableReader& t, std::string_view key, Dimension d, double fallback) {
+  const double v = t.quantity(key, d, fallback);
+  if (v < 0) t.fail(key, "must not be negative");
+  return v;
+}
+
 // An integer key within [lo, hi], checked before it is narrowed.
 int read_int(TableReader& t, std::string_view key, int64_t fallback, int64_t lo, int64_t hi) {
   const int64_t v = t.integer(key, fallback);

@@ -25,6 +25,9 @@ std::string longer_than_a_run(double s);
 // A time key: not negative (`positive`: above 0) and no longer than a run may last.
 double read_time(TableReader& t, std::string_view key, std::optional<double> fallback,
                  bool positive);
+// A quantity key above 0 (read_positive) or not below 0 (read_non_negative).
+double read_positive(TableReader& t, std::string_view key, Dimension d, double fallback);
+double read_non_negative(TableReader& t, std::string_view key, Dimension d, double fallback);
 // An integer key within [lo, hi], checked before it is narrowed.
 int read_int(TableReader& t, std::string_view key, int64_t fallback, int64_t lo, int64_t hi);
 

@@ -110,12 +110,11 @@ models::RigParams read_rig(TableReader t, models::RigParams r) {
       s->fail("full_step", "must be in (0 deg, 90 deg]");
     p.microsteps = read_int(*s, "microsteps", p.microsteps, 1, 256);
     p.rotor_teeth = read_int(*s, "rotor_teeth", p.rotor_teeth, 1, 1000);
-    p.holding_torque_Nm = s->quantity("holding_torque", Dimension::kTorque, p.holding_torque_Nm);
-    if (p.holding_torque_Nm <= 0) s->fail("holding_torque", "must be positive");
-    p.rotor_inertia_kgm2 = s->quantity("rotor_inertia", Dimension::kInertia, p.rotor_inertia_kgm2);
-    if (p.rotor_inertia_kgm2 <= 0) s->fail("rotor_inertia", "must be positive");
-    p.damping_Nms = s->quantity("damping", Dimension::kRotaryDamping, p.damping_Nms);
-    if (p.damping_Nms < 0) s->fail("damping", "must not be negative");
+    p.holding_torque_Nm =
+        read_positive(*s, "holding_torque", Dimension::kTorque, p.holding_torque_Nm);
+    p.rotor_inertia_kgm2 =
+        read_positive(*s, "rotor_inertia", Dimension::kInertia, p.rotor_inertia_kgm2);
+    p.damping_Nms = read_non_negative(*s, "damping", Dimension::kRotaryDamping, p.damping_Nms);
     s->finish();
   }
   t.finish();
@@ -176,8 +175,7 @@ sim::MotionSpec read_motion(TableReader t, sim::SceneKind scene, const models::A
     if (!(m.bandwidth_hz >= 0.1)) t.fail("bandwidth", "must be at least 0.1 Hz");
     m.max_rate_rad_s =
         positive("max_rate", t.quantity("max_rate", Dimension::kAngularRate, m.max_rate_rad_s));
-    m.margin_rad = t.quantity("margin", Dimension::kAngle, m.margin_rad);
-    if (m.margin_rad < 0) t.fail("margin", "must not be negative");
+    m.margin_rad = read_non_negative(t, "margin", Dimension::kAngle, m.margin_rad);
     m.components = read_int(t, "components", m.components, 1, 32);
     m.fixed = joints("fixed");
     m.lead_in_s = read_time(t, "lead_in", m.lead_in_s, false);

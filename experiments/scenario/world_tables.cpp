@@ -6,6 +6,7 @@
 #include <iterator>
 #include <numbers>
 #include <variant>
+#include <vector>
 
 namespace armtwin::experiments::scenario_tables {
 namespace {
@@ -39,6 +40,29 @@ void read_start_stop(TableReader& t, double& start_s, double& stop_s, double run
   if (t.has("stop")) {
     stop_s = read_time(t, "stop", std::nullopt, false);
     if (stop_s < start_s) t.fail("stop", "must not come before start");
+  }
+}
+
+// A 3x3 matrix given as three row keys, each three quantities; an absent row keeps the
+// fallback's.
+Eigen::Matrix3d read_rows(TableReader& t, const char* const (&rows)[3], Dimension d,
+                          const Eigen::Matrix3d& fallback) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    m.row(i) = t.vector3(rows[i], d, Eigen::Vector3d(fallback.row(i).transpose())).transpose();
+  return m;
+}
+
+// Each table of `key` ([a.b] or [[a.b]]) read by `read` into a fresh X; then its `nodes`, and
+// every key of it must have been read.
+template <typename X, typename Read>
+void read_each(TableReader& t, std::string_view key, std::vector<X>& out, Read read) {
+  for (TableReader r : t.tables(key)) {
+    X x;
+    read(r, x);
+    x.nodes = read_nodes(r);
+    r.finish();
+    out.push_back(x);
   }
 }
 
@@ -91,42 +115,26 @@ sim::world::DisturbanceParams read_disturbances(TableReader t, double run_s, dou
              "vibration");
     }
   }
-  for (TableReader d : t.tables("dipole")) {
-    w::StationaryDipole x;
+  read_each(t, "dipole", p.dipoles, [&](TableReader& d, w::StationaryDipole& x) {
     x.p_W = d.vector3("position", Dimension::kLength);
     x.moment_W = d.vector3("moment", Dimension::kMagneticMoment);
-    x.min_distance_m = d.quantity("min_distance", Dimension::kLength, x.min_distance_m);
-    if (x.min_distance_m <= 0) d.fail("min_distance", "must be positive");
-    x.nodes = read_nodes(d);
-    d.finish();
-    p.dipoles.push_back(x);
-  }
-  for (TableReader a : t.tables("attached_magnet")) {
-    w::AttachedMagnet x;
+    x.min_distance_m = read_positive(d, "min_distance", Dimension::kLength, x.min_distance_m);
+  });
+  read_each(t, "attached_magnet", p.attached_magnets, [&](TableReader& a, w::AttachedMagnet& x) {
     x.r_S = a.vector3("position", Dimension::kLength);
     if (x.r_S.norm() < 1e-3)
       a.fail("position", "the magnet must be at least 1 mm from the sensor (r = 0 is inside it)");
     x.moment_S = a.vector3("moment", Dimension::kMagneticMoment);
-    const char* rows[3] = {"soft_iron_x", "soft_iron_y", "soft_iron_z"};
-    for (int i = 0; i < 3; ++i) {
-      x.soft_iron_S.row(i) =
-          a.vector3(rows[i], Dimension::kDimensionless, Eigen::Vector3d::Unit(i)).transpose();
-    }
+    const char* const rows[3] = {"soft_iron_x", "soft_iron_y", "soft_iron_z"};
+    x.soft_iron_S = read_rows(a, rows, Dimension::kDimensionless, Eigen::Matrix3d::Identity());
     if (!(x.soft_iron_S.determinant() > 0.0))
       a.fail(a.has("soft_iron_x") ? "soft_iron_x" : "",
              "soft iron must have a positive determinant (it cannot flip or flatten the field)");
-    x.nodes = read_nodes(a);
-    a.finish();
-    p.attached_magnets.push_back(x);
-  }
-  for (TableReader g : t.tables("gradient")) {
-    w::FieldGradient x;
+  });
+  read_each(t, "gradient", p.gradients, [&](TableReader& g, w::FieldGradient& x) {
     x.p0_W = g.vector3("origin", Dimension::kLength, x.p0_W);
-    const char* rows[3] = {"gradient_x", "gradient_y", "gradient_z"};
-    for (int i = 0; i < 3; ++i) {
-      x.G_uT_per_m.row(i) =
-          g.vector3(rows[i], Dimension::kMagneticGradient, Eigen::Vector3d::Zero()).transpose();
-    }
+    const char* const rows[3] = {"gradient_x", "gradient_y", "gradient_z"};
+    x.G_uT_per_m = read_rows(g, rows, Dimension::kMagneticGradient, Eigen::Matrix3d::Zero());
     // Errors point at a row the file gives: one of the asymmetric pair, or the last for a trace.
     const Eigen::Matrix3d asym = (x.G_uT_per_m - x.G_uT_per_m.transpose()).cwiseAbs();
     Eigen::Index i_max = 0, j_max = 0;
@@ -149,19 +157,14 @@ sim::world::DisturbanceParams read_disturbances(TableReader t, double run_s, dou
                     x.G_uT_per_m.trace());
       g.fail(g.has(rows[2]) ? rows[2] : g.has(rows[1]) ? rows[1] : rows[0], buf);
     }
-    x.nodes = read_nodes(g);
-    g.finish();
-    p.gradients.push_back(x);
-  }
-  for (TableReader k : t.tables("tapping")) {
-    w::Tapping x;
-    x.rate_hz = k.quantity("rate", Dimension::kFrequency, x.rate_hz);
-    if (x.rate_hz <= 0) k.fail("rate", "must be positive");
+  });
+  read_each(t, "tapping", p.tapping, [&](TableReader& k, w::Tapping& x) {
+    x.rate_hz = read_positive(k, "rate", Dimension::kFrequency, x.rate_hz);
     x.regular = k.choice("timing", {"poisson", "regular"}, "poisson") == "regular";
-    x.peak_accel_mps2 = k.quantity("peak_accel", Dimension::kAcceleration, x.peak_accel_mps2);
-    if (x.peak_accel_mps2 < 0) k.fail("peak_accel", "must not be negative");
-    x.peak_rate_rad_s = k.quantity("peak_rate", Dimension::kAngularRate, x.peak_rate_rad_s);
-    if (x.peak_rate_rad_s < 0) k.fail("peak_rate", "must not be negative");
+    x.peak_accel_mps2 =
+        read_non_negative(k, "peak_accel", Dimension::kAcceleration, x.peak_accel_mps2);
+    x.peak_rate_rad_s =
+        read_non_negative(k, "peak_rate", Dimension::kAngularRate, x.peak_rate_rad_s);
     x.duration_s = read_time(k, "duration", x.duration_s, true);
     // Taps are added to the truth at its samples: a shorter one falls between them.
     if (x.duration_s * rate_hz < 2) {
@@ -181,20 +184,13 @@ sim::world::DisturbanceParams read_disturbances(TableReader t, double run_s, dou
     x.accel_axis_S = read_axis(k, "accel_axis", x.accel_axis_S);
     x.rate_axis_S = read_axis(k, "rate_axis", x.rate_axis_S);
     read_start_stop(k, x.start_s, x.stop_s, run_s);
-    x.nodes = read_nodes(k);
-    k.finish();
-    p.tapping.push_back(x);
-  }
-  for (TableReader v : t.tables("vibration")) {
-    w::Vibration x;
-    x.frequency_hz = v.quantity("frequency", Dimension::kFrequency, x.frequency_hz);
-    if (x.frequency_hz <= 0) v.fail("frequency", "must be positive");
+  });
+  read_each(t, "vibration", p.vibration, [&](TableReader& v, w::Vibration& x) {
+    x.frequency_hz = read_positive(v, "frequency", Dimension::kFrequency, x.frequency_hz);
     x.accel_amplitude_mps2 =
-        v.quantity("accel_amplitude", Dimension::kAcceleration, x.accel_amplitude_mps2);
-    if (x.accel_amplitude_mps2 < 0) v.fail("accel_amplitude", "must not be negative");
+        read_non_negative(v, "accel_amplitude", Dimension::kAcceleration, x.accel_amplitude_mps2);
     x.rate_amplitude_rad_s =
-        v.quantity("rate_amplitude", Dimension::kAngularRate, x.rate_amplitude_rad_s);
-    if (x.rate_amplitude_rad_s < 0) v.fail("rate_amplitude", "must not be negative");
+        read_non_negative(v, "rate_amplitude", Dimension::kAngularRate, x.rate_amplitude_rad_s);
     for (const auto& h : v.strings("harmonics", std::vector<std::string>{})) {
       std::string why;
       const auto r = parse_quantity(h, Dimension::kDimensionless, &why);
@@ -217,10 +213,7 @@ sim::world::DisturbanceParams read_disturbances(TableReader t, double run_s, dou
     x.rate_axis_S = read_axis(v, "rate_axis", x.rate_axis_S);
     x.random_phase = v.boolean("random_phase", x.random_phase);
     read_start_stop(v, x.start_s, x.stop_s, run_s);
-    x.nodes = read_nodes(v);
-    v.finish();
-    p.vibration.push_back(x);
-  }
+  });
   // The model's own checks, so code-built and file-read params pass the same gate.
   try {
     sim::world::validate(p);

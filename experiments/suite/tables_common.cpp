@@ -1,6 +1,7 @@
 #include "experiments/suite/tables_common.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace armtwin::experiments::suite::detail {
 
@@ -12,6 +13,13 @@ double wrap180(double d) {
   d = std::fmod(d + 180.0, 360.0);
   if (d < 0) d += 360.0;
   return d - 180.0;
+}
+
+ExperimentTables tables_of(size_t ei, std::string description) {
+  ExperimentTables out;
+  out.experiment = ei;
+  out.description = std::move(description);
+  return out;
 }
 
 std::vector<const SuiteRun*> point_runs(const std::vector<SuiteRun>& runs, size_t e, size_t p) {

@@ -23,6 +23,9 @@ const char* node_name(int n);  // "upper arm", "forearm"
 // d wrapped to [-180, 180).
 double wrap180(double d);
 
+// Experiment ei's tables before any is added: its index and how it is run and scored.
+ExperimentTables tables_of(size_t ei, std::string description);
+
 // The runs of one point of one experiment, in seed order.
 std::vector<const SuiteRun*> point_runs(const std::vector<SuiteRun>& runs, size_t e, size_t p);
 

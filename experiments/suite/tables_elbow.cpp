@@ -7,13 +7,12 @@ namespace armtwin::experiments::suite::detail {
 ExperimentTables elbow_tables(const SuiteDefinition& def, size_t ei,
                               const std::vector<SuiteRun>& runs) {
   const Experiment& e = def.experiments.at(ei);
-  ExperimentTables out;
-  out.experiment = ei;
-  out.description =
+  ExperimentTables out = tables_of(
+      ei,
       "The elbow bends at a constant rate with the upper arm level. Ours: the offset angle is "
       "taken as the RMS error of each node's Euler angle (estimate - truth) over the run "
       "(holds included, after calibration). The paper's Table 1 beside ours, after correction "
-      "(Mahony-EKF) and before (Mahony alone).";
+      "(Mahony-EKF) and before (Mahony alone).");
   Table t;
   t.id = e.id;
   t.title = "Table 1: offset angle [deg] at each elbow bending rate";

@@ -10,16 +10,14 @@ ExperimentTables goniometer_tables(const SuiteDefinition& def, size_t ei,
                                    const std::vector<SuiteRun>& runs,
                                    std::vector<std::string>& notes) {
   const Experiment& e = def.experiments.at(ei);
-  ExperimentTables out;
-  out.experiment = ei;
   const char* ang = kAngleKeys[e.angle];
-  out.description =
-      std::string("Each point holds the arm still at a set angle. Ours: the mean estimated ") +
-      ang + " in the scoring window (mean true " + ang +
-      " + mean error), in the paper's convention: paper value = " + (e.sign < 0 ? "-" : "") +
-      "(our z-y-x Euler " + ang +
-      " of the node's q_WS), unwrapped to lie within 180 deg of the set angle. 'true' is "
-      "the simulated pose's own angle, which equals the set angle up to the node's mount.";
+  ExperimentTables out = tables_of(
+      ei, std::string("Each point holds the arm still at a set angle. Ours: the mean estimated ") +
+              ang + " in the scoring window (mean true " + ang +
+              " + mean error), in the paper's convention: paper value = " +
+              (e.sign < 0 ? "-" : "") + "(our z-y-x Euler " + ang +
+              " of the node's q_WS), unwrapped to lie within 180 deg of the set angle. 'true' is "
+              "the simulated pose's own angle, which equals the set angle up to the node's mount.");
   const std::array<int, 2> tn = paper_goniometer_tables(e.angle);
   const std::string tb = "Table " + std::to_string(tn[0]);
   const std::string ta = "Table " + std::to_string(tn[1]);

@@ -10,9 +10,8 @@ namespace armtwin::experiments::suite::detail {
 ExperimentTables rig_tables(const SuiteDefinition& def, size_t ei,
                             const std::vector<SuiteRun>& runs) {
   const Experiment& e = def.experiments.at(ei);
-  ExperimentTables out;
-  out.experiment = ei;
-  out.description =
+  ExperimentTables out = tables_of(
+      ei,
       "The stepper rig turns the platform with both nodes back and forth through 30 deg about "
       "one axis of W per point. Ours: the standard deviation (and variance) of the error of "
       "the exercised angle in the scoring window (the paper's steady window, 10-15 s); after "
@@ -20,7 +19,7 @@ ExperimentTables rig_tables(const SuiteDefinition& def, size_t ei,
       "value, the mean over the last quarter of the hold) and its static offset (settled value "
       "- true final angle), mean and worst over the moves (docs/metrics.md). The paper "
       "(Figs. 6-7) gives no numbers: Mahony alone overshoots, after the EKF the overshoot is "
-      "gone and the variance is lower.";
+      "gone and the variance is lower.");
   Table t;
   t.id = e.id;
   t.title = "Figs. 6-7, stepper rig: noise, overshoot and offset of the exercised angle";
@@ -78,8 +77,8 @@ ExperimentTables rig_tables(const SuiteDefinition& def, size_t ei,
         return summarize_rig_moves(r.result.rig_moves, n, m);
       };
       for (int m = 0; m < 2; ++m)
-        row.push_back(Cell::of_values(collect(
-            rs, [&](const SuiteRun& r) { return deg(summary(r, m).overshoot_mean_rad); })));
+        row.push_back(Cell::of_values(
+            collect(rs, [&](const SuiteRun& r) { return deg(summary(r, m).overshoot_mean_rad); })));
       for (int m = 0; m < 2; ++m) {
         row.push_back(Cell::of_values(
             collect(rs, [&](const SuiteRun& r) { return deg(summary(r, m).overshoot_max_rad); })));

@@ -8,12 +8,11 @@ namespace armtwin::experiments::suite::detail {
 ExperimentTables static_tables(const SuiteDefinition& def, size_t ei,
                                const std::vector<SuiteRun>& runs) {
   const Experiment& e = def.experiments.at(ei);
-  ExperimentTables out;
-  out.experiment = ei;
-  out.description =
+  ExperimentTables out = tables_of(
+      ei,
       "Both nodes at rest. Ours: the error of each Euler angle (estimate - truth) over the "
       "scoring window, after the firmware's calibration; drift is the least-squares slope of "
-      "that error. The paper (Fig. 5): after the EKF every angle stays within 0.5 deg.";
+      "that error. The paper (Fig. 5): after the EKF every angle stays within 0.5 deg.");
   const auto rs = point_runs(runs, ei, 0);
   Table t;
   t.id = e.id;

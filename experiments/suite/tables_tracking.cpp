@@ -7,13 +7,12 @@ namespace armtwin::experiments::suite::detail {
 ExperimentTables tracking_tables(const SuiteDefinition& def, size_t ei,
                                  const std::vector<SuiteRun>& runs) {
   const Experiment& e = def.experiments.at(ei);
-  ExperimentTables out;
-  out.experiment = ei;
-  out.description =
+  ExperimentTables out = tables_of(
+      ei,
       "Free, smooth random motion of all five joints. The paper (Fig. 8) shows the live 3D arm "
       "qualitatively, with no numbers. Ours: the total rotation error of each node's q_WS and "
       "its heading / inclination split, and the elbow-flexion error of the master's joint "
-      "angles (the paper's Euler-angle differences, and from the relative rotation).";
+      "angles (the paper's Euler-angle differences, and from the relative rotation).");
   const auto rs = point_runs(runs, ei, 0);
   Table t;
   t.id = e.id;

@@ -35,6 +35,14 @@ std::string errno_text() {
   return std::strerror(errno);
 }
 
+// Closes a socket whose bind or listen failed and throws "<url>: cannot <what>: <errno's text>".
+[[noreturn]] void close_and_fail(int fd, const std::string& scheme, const Endpoint& at,
+                                 const char* what) {
+  const std::string why = errno_text();
+  ::close(fd);
+  throw std::runtime_error(endpoint_url(scheme, at) + ": cannot " + what + ": " + why);
+}
+
 int bound_port(int fd) {
   sockaddr_in a{};
   socklen_t len = sizeof a;
@@ -95,6 +103,10 @@ sockaddr_in ipv4_address(const Endpoint& e) {
   return a;
 }
 
+std::string endpoint_url(const std::string& scheme, const Endpoint& e) {
+  return scheme + "://" + e.host + ":" + std::to_string(e.port);
+}
+
 SessionClock::SessionClock() : start_ns_(steady_ns()) {}
 int64_t SessionClock::now_ns() const {
   return steady_ns() - start_ns_;
@@ -135,12 +147,8 @@ UdpSource::UdpSource(const Endpoint& bind_to) : host_(bind_to.host) {
   // Each datagram then carries the socket's drop count so far.
   const int yes = 1;
   ::setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &yes, sizeof yes);
-  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
-    const std::string why = errno_text();
-    ::close(fd_);
-    throw std::runtime_error("udp://" + bind_to.host + ":" + std::to_string(bind_to.port) +
-                             ": cannot bind: " + why);
-  }
+  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
+    close_and_fail(fd_, "udp", bind_to, "bind");
   port_ = bound_port(fd_);
 }
 
@@ -197,7 +205,7 @@ std::optional<uint64_t> UdpSource::kernel_drops() const {
 }
 
 std::string UdpSource::describe() const {
-  return "udp://" + host_ + ":" + std::to_string(port_);
+  return endpoint_url("udp", {host_, port_});
 }
 
 // ---- TCP ----
@@ -215,12 +223,8 @@ TcpSource::TcpSource(const Endpoint& listen_on, bool once, const TcpParams& para
   const int yes = 1;
   ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   if (::bind(listen_fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 ||
-      ::listen(listen_fd_, 16) != 0) {
-    const std::string why = errno_text();
-    ::close(listen_fd_);
-    throw std::runtime_error("tcp://" + listen_on.host + ":" + std::to_string(listen_on.port) +
-                             ": cannot listen: " + why);
-  }
+      ::listen(listen_fd_, 16) != 0)
+    close_and_fail(listen_fd_, "tcp", listen_on, "listen");
   port_ = bound_port(listen_fd_);
 }
 
@@ -308,7 +312,7 @@ ReadStatus TcpSource::read(std::vector<uint8_t>& out, int timeout_ms, int64_t& r
 }
 
 std::string TcpSource::describe() const {
-  return "tcp://" + host_ + ":" + std::to_string(port_);
+  return endpoint_url("tcp", {host_, port_});
 }
 
 // ---- serial ----

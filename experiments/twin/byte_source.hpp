@@ -45,6 +45,8 @@ struct Endpoint {
 Endpoint parse_endpoint(const std::string& text);
 // The socket address of an endpoint; throws std::invalid_argument for a host that is not IPv4.
 sockaddr_in ipv4_address(const Endpoint& e);
+// How messages name an endpoint: "<scheme>://host:port", e.g. "udp://127.0.0.1:9750".
+std::string endpoint_url(const std::string& scheme, const Endpoint& e);
 
 class UdpSource final : public ByteSource {
  public:

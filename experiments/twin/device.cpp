@@ -41,34 +41,39 @@ void write_all(int fd, const uint8_t* data, std::size_t n, const std::string& wh
   }
 }
 
-class UdpSink final : public FrameSink {
+// A sink on a socket to `to`, named "<scheme>://host:port"; the socket closes with it.
+class SocketSink : public FrameSink {
  public:
-  explicit UdpSink(const Endpoint& to) : to_(to) {
+  ~SocketSink() override {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  std::string describe() const override { return endpoint_url(scheme_, to_); }
+
+ protected:
+  SocketSink(const char* scheme, const Endpoint& to) : scheme_(scheme), to_(to) {}
+  const char* scheme_;
+  Endpoint to_;
+  int fd_ = -1;
+};
+
+class UdpSink final : public SocketSink {
+ public:
+  explicit UdpSink(const Endpoint& to) : SocketSink("udp", to) {
     const sockaddr_in a = ipv4_address(to);
     fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     if (fd_ < 0 || ::connect(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0)
       throw std::runtime_error(describe() + ": " + std::strerror(errno));
-  }
-  ~UdpSink() override {
-    if (fd_ >= 0) ::close(fd_);
   }
   void send(const uint8_t* data, std::size_t n) override {
     // Nobody listening yet gives ECONNREFUSED on loopback: the frame is lost, as on Wi-Fi.
     if (::send(fd_, data, n, 0) < 0 && errno != ECONNREFUSED)
       throw std::runtime_error(describe() + ": send: " + std::strerror(errno));
   }
-  std::string describe() const override {
-    return "udp://" + to_.host + ":" + std::to_string(to_.port);
-  }
-
- private:
-  Endpoint to_;
-  int fd_ = -1;
 };
 
-class TcpSink final : public FrameSink {
+class TcpSink final : public SocketSink {
  public:
-  TcpSink(const Endpoint& to, double timeout_s) : to_(to) {
+  TcpSink(const Endpoint& to, double timeout_s) : SocketSink("tcp", to) {
     const sockaddr_in a = ipv4_address(to);
     const auto deadline =
         std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -83,17 +88,7 @@ class TcpSink final : public FrameSink {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
-  ~TcpSink() override {
-    if (fd_ >= 0) ::close(fd_);
-  }
   void send(const uint8_t* data, std::size_t n) override { write_all(fd_, data, n, describe()); }
-  std::string describe() const override {
-    return "tcp://" + to_.host + ":" + std::to_string(to_.port);
-  }
-
- private:
-  Endpoint to_;
-  int fd_ = -1;
 };
 
 class SerialSink final : public FrameSink {

@@ -192,8 +192,10 @@ std::string arm_view_mjcf(const models::ArmModel& arm, const models::SceneOption
 
 ArmView::ArmView(const models::ArmModel& arm, const models::SceneOptions& scene, int width,
                  int height, const RenderOptions& options)
-    : arm_(arm), scene_(scene), mjcf_(arm_view_mjcf(arm, scene, width, height, options)) {
-  renderer_ = std::make_unique<SceneRenderer>(mjcf_, "arm view of " + arm.source_path, options);
+    : MocapView(arm_view_mjcf(arm, scene, width, height, options), "arm view of " + arm.source_path,
+                options),
+      arm_(arm),
+      scene_(scene) {
   const ArmGeometry g = arm_geometry(arm, scene);
   p_shoulder_W_ = g.p_shoulder_W;
   p_elbow_U_ = g.p_elbow_U;
@@ -228,12 +230,6 @@ ArmPose ArmView::estimated_pose(const EstimateQ& q_WS) const {
   p.X_WF.linear() = q_WF.toRotationMatrix();
   p.X_WF.translation() = p_elbow_W + q_WF * p_F_elbow_F_;
   return p;
-}
-
-Image ArmView::render(const TruthSample& truth, const EstimateQ* est, const Camera& camera) {
-  Image img;
-  render(truth, est, camera, img);
-  return img;
 }
 
 void ArmView::render(const TruthSample& truth, const EstimateQ* est, const Camera& camera,
@@ -299,8 +295,9 @@ std::string rig_view_mjcf(const models::RigParams& rig, const models::SceneOptio
 
 RigView::RigView(const models::RigParams& rig, const models::SceneOptions& scene, int width,
                  int height, const RenderOptions& options)
-    : rig_(rig), scene_(scene), mjcf_(rig_view_mjcf(rig, scene, width, height, options)) {
-  renderer_ = std::make_unique<SceneRenderer>(mjcf_, "rig view", options);
+    : MocapView(rig_view_mjcf(rig, scene, width, height, options), "rig view", options),
+      rig_(rig),
+      scene_(scene) {
   q_SP_[0] = rpy_quat(scene.upper_arm.misalignment_rpy_rad).conjugate();
   q_SP_[1] = rpy_quat(scene.forearm.misalignment_rpy_rad).conjugate();
   p_node_P_[0] = rig.upper_arm_node_m + scene.upper_arm.offset_m;
@@ -311,12 +308,6 @@ RigView::RigView(const models::RigParams& rig, const models::SceneOptions& scene
 }
 
 RigView::~RigView() = default;
-
-Image RigView::render(const TruthSample& truth, const EstimateQ* est, const Camera& camera) {
-  Image img;
-  render(truth, est, camera, img);
-  return img;
-}
 
 void RigView::render(const TruthSample& truth, const EstimateQ* est, const Camera& camera,
                      Image& out) {

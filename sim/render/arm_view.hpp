@@ -14,6 +14,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace armtwin::sim::render {
 
@@ -37,19 +38,43 @@ struct ArmPose {
   Eigen::Isometry3d X_WF = Eigen::Isometry3d::Identity();  // forearm
 };
 
-class ArmView {
+// What the views (ArmView, RigView) share: their display MJCF, the renderer that draws it, and
+// the render() that returns a new image where View's own render() fills one. Not copyable.
+template <typename View>
+class MocapView {
+ public:
+  MocapView(const MocapView&) = delete;
+  MocapView& operator=(const MocapView&) = delete;
+
+  Image render(const TruthSample& truth, const EstimateQ* estimate_q_WS, const Camera& camera) {
+    Image img;
+    static_cast<View*>(this)->render(truth, estimate_q_WS, camera, img);
+    return img;
+  }
+  const std::string& mjcf() const { return mjcf_; }
+  const SceneRenderer& renderer() const { return *renderer_; }
+
+ protected:
+  // `name` names the scene in the renderer's errors.
+  MocapView(std::string mjcf, const std::string& name, const RenderOptions& options)
+      : mjcf_(std::move(mjcf)), renderer_(std::make_unique<SceneRenderer>(mjcf_, name, options)) {}
+  ~MocapView() = default;
+
+  std::string mjcf_;
+  std::unique_ptr<SceneRenderer> renderer_;
+};
+
+class ArmView : public MocapView<ArmView> {
  public:
   // `scene` gives the node mounts (where the node boxes sit, and q_SU / q_SF for the estimate).
   // width and height are the image size [px] (even, for video). Throws on bad input.
   ArmView(const models::ArmModel& arm, const models::SceneOptions& scene, int width, int height,
           const RenderOptions& options = {});
   ~ArmView();
-  ArmView(const ArmView&) = delete;
-  ArmView& operator=(const ArmView&) = delete;
 
   // True pose from truth.q_joint (5 joints, kArmJointNames order) through models::fk_link; with
   // an estimate, the ghost from the estimated node attitudes (estimated_pose()).
-  Image render(const TruthSample& truth, const EstimateQ* estimate_q_WS, const Camera& camera);
+  using MocapView::render;
   void render(const TruthSample& truth, const EstimateQ* estimate_q_WS, const Camera& camera,
               Image& out);  // reuses out's buffer
 
@@ -59,14 +84,9 @@ class ArmView {
   // shoulder + R_WU * (elbow position in U).
   ArmPose estimated_pose(const EstimateQ& q_WS) const;
 
-  const std::string& mjcf() const { return mjcf_; }
-  const SceneRenderer& renderer() const { return *renderer_; }
-
  private:
   models::ArmModel arm_;
   models::SceneOptions scene_;
-  std::string mjcf_;
-  std::unique_ptr<SceneRenderer> renderer_;
   Eigen::Vector3d p_shoulder_W_;  // upper-arm origin (constant: the shoulder joints share it)
   Eigen::Vector3d p_elbow_U_;     // elbow joint in the upper-arm frame
   Eigen::Vector3d p_F_elbow_F_;   // forearm origin relative to the elbow, in the forearm frame
@@ -77,24 +97,19 @@ class ArmView {
 // The stepper rig: the platform box turned by truth.q_joint[0] about RigParams::axis; the ghost
 // platform from the upper-arm (master) node's estimate, q_WP = q_WS * q_SP, and a ghost box for
 // the forearm node's own estimate at its true position.
-class RigView {
+class RigView : public MocapView<RigView> {
  public:
   RigView(const models::RigParams& rig, const models::SceneOptions& scene, int width, int height,
           const RenderOptions& options = {});
   ~RigView();
-  RigView(const RigView&) = delete;
-  RigView& operator=(const RigView&) = delete;
 
-  Image render(const TruthSample& truth, const EstimateQ* estimate_q_WS, const Camera& camera);
+  using MocapView::render;
   void render(const TruthSample& truth, const EstimateQ* estimate_q_WS, const Camera& camera,
               Image& out);
-  const std::string& mjcf() const { return mjcf_; }
 
  private:
   models::RigParams rig_;
   models::SceneOptions scene_;
-  std::string mjcf_;
-  std::unique_ptr<SceneRenderer> renderer_;
   Eigen::Quaterniond q_SP_[kNodeCount];
   Eigen::Vector3d p_node_P_[kNodeCount];
   int m_true_, m_est_, m_est_node_;

@@ -103,6 +103,14 @@ class Once {
     if (!fresh) r_->fail(key, "sets the same quantity as '" + it->second + "'");
     out = *v;
   }
+  // Reads `key` of the table in use with `reader` (quantity, vector3 or matrix3; `plain`: bare
+  // numbers) and sets `out` from it as set() does.
+  template <typename T>
+  void read(std::string_view slot, std::string_view key,
+            std::optional<T> (*reader)(TableReader&, std::string_view, Dimension, bool),
+            Dimension d, T& out, bool plain = false) {
+    set(slot, key, reader(*r_, key, d, plain), out);
+  }
 
  private:
   TableReader* r_;
@@ -161,51 +169,42 @@ void read_inertial(TableReader& r, bool is_gyro, InertialErrorParams& e, Icm2060
   TableReader* const outer = once.use(r);
 
   // Our own names.
-  once.set(s + "noise_density", "noise_density", quantity(r, "noise_density", Ud), e.noise_density);
-  once.set(s + "bias", "bias", vector3(r, "bias", U), e.bias);
-  once.set(s + "turn_on_bias_sigma", "turn_on_bias_sigma", quantity(r, "turn_on_bias_sigma", U),
-           e.turn_on_bias_sigma);
-  once.set(s + "bias_instability", "bias_instability", quantity(r, "bias_instability", U),
-           e.bias_instability_sigma);
-  once.set(s + "bias_instability_tau", "bias_instability_tau",
-           quantity(r, "bias_instability_tau", Dimension::kTime), e.bias_instability_tau_s);
-  once.set(s + "random_walk", "random_walk", quantity(r, "random_walk", Urw), e.random_walk);
-  once.set(s + "scale_error", "scale_error", vector3(r, "scale_error", Dimension::kDimensionless),
-           e.scale_error);
-  once.set(s + "scale_error_sigma", "scale_error_sigma",
-           quantity(r, "scale_error_sigma", Dimension::kDimensionless), e.scale_error_sigma);
-  once.set(s + "misalignment", "misalignment",
-           matrix3(r, "misalignment", Dimension::kDimensionless), e.misalignment);
-  once.set(s + "misalignment_sigma", "misalignment_sigma",
-           quantity(r, "misalignment_sigma", Dimension::kDimensionless), e.misalignment_sigma);
-  once.set(s + "bias_tempco", "bias_tempco", vector3(r, "bias_tempco", UK), e.bias_tempco);
-  once.set(s + "bias_tempco_sigma", "bias_tempco_sigma", quantity(r, "bias_tempco_sigma", UK),
-           e.bias_tempco_sigma);
-  once.set(s + "scale_tempco", "scale_tempco",
-           vector3(r, "scale_tempco", Dimension::kFractionPerKelvin), e.scale_tempco);
-  once.set(s + "scale_tempco_sigma", "scale_tempco_sigma",
-           quantity(r, "scale_tempco_sigma", Dimension::kFractionPerKelvin), e.scale_tempco_sigma);
+  once.read(s + "noise_density", "noise_density", quantity, Ud, e.noise_density);
+  once.read(s + "bias", "bias", vector3, U, e.bias);
+  once.read(s + "turn_on_bias_sigma", "turn_on_bias_sigma", quantity, U, e.turn_on_bias_sigma);
+  once.read(s + "bias_instability", "bias_instability", quantity, U, e.bias_instability_sigma);
+  once.read(s + "bias_instability_tau", "bias_instability_tau", quantity, Dimension::kTime,
+            e.bias_instability_tau_s);
+  once.read(s + "random_walk", "random_walk", quantity, Urw, e.random_walk);
+  once.read(s + "scale_error", "scale_error", vector3, Dimension::kDimensionless, e.scale_error);
+  once.read(s + "scale_error_sigma", "scale_error_sigma", quantity, Dimension::kDimensionless,
+            e.scale_error_sigma);
+  once.read(s + "misalignment", "misalignment", matrix3, Dimension::kDimensionless, e.misalignment);
+  once.read(s + "misalignment_sigma", "misalignment_sigma", quantity, Dimension::kDimensionless,
+            e.misalignment_sigma);
+  once.read(s + "bias_tempco", "bias_tempco", vector3, UK, e.bias_tempco);
+  once.read(s + "bias_tempco_sigma", "bias_tempco_sigma", quantity, UK, e.bias_tempco_sigma);
+  once.read(s + "scale_tempco", "scale_tempco", vector3, Dimension::kFractionPerKelvin,
+            e.scale_tempco);
+  once.read(s + "scale_tempco_sigma", "scale_tempco_sigma", quantity, Dimension::kFractionPerKelvin,
+            e.scale_tempco_sigma);
   if (is_gyro) {
-    once.set(std::string("gyro.g_sensitivity"), "g_sensitivity",
-             matrix3(r, "g_sensitivity", Dimension::kGSensitivity), p.gyro_g_sensitivity);
-    once.set(std::string("gyro.g_sensitivity_sigma"), "g_sensitivity_sigma",
-             quantity(r, "g_sensitivity_sigma", Dimension::kGSensitivity),
-             p.gyro_g_sensitivity_sigma);
+    once.read("gyro.g_sensitivity", "g_sensitivity", matrix3, Dimension::kGSensitivity,
+              p.gyro_g_sensitivity);
+    once.read("gyro.g_sensitivity_sigma", "g_sensitivity_sigma", quantity, Dimension::kGSensitivity,
+              p.gyro_g_sensitivity_sigma);
   }
 
   // MATLAB imuSensor names, SI units (gyro rad/s, accel m/s^2), percentages where MATLAB uses them.
-  once.set(s + "noise_density", "NoiseDensity", quantity(r, "NoiseDensity", Ud, true),
-           e.noise_density);
-  once.set(s + "bias_instability", "BiasInstability", quantity(r, "BiasInstability", U, true),
-           e.bias_instability_sigma);
-  once.set(s + "random_walk", "RandomWalk", quantity(r, "RandomWalk", Urw, true), e.random_walk);
-  once.set(s + "bias", "ConstantBias", vector3(r, "ConstantBias", U, true), e.bias);
+  once.read(s + "noise_density", "NoiseDensity", quantity, Ud, e.noise_density, true);
+  once.read(s + "bias_instability", "BiasInstability", quantity, U, e.bias_instability_sigma, true);
+  once.read(s + "random_walk", "RandomWalk", quantity, Urw, e.random_walk, true);
+  once.read(s + "bias", "ConstantBias", vector3, U, e.bias, true);
   if (r.has("AxesMisalignment")) {
     std::optional<Eigen::Matrix3d> m = matlab_misalignment(r, "AxesMisalignment");
     once.set(s + "misalignment", "AxesMisalignment", m, e.misalignment);
   }
-  once.set(s + "bias_tempco", "TemperatureBias", vector3(r, "TemperatureBias", UK, true),
-           e.bias_tempco);
+  once.read(s + "bias_tempco", "TemperatureBias", vector3, UK, e.bias_tempco, true);
   if (auto v = vector3(r, "TemperatureScaleFactor", Dimension::kFractionPerKelvin, true)) {
     std::optional<Eigen::Vector3d> frac = *v * 1e-2;  // MATLAB: %/degC
     once.set(s + "scale_tempco", "TemperatureScaleFactor", frac, e.scale_tempco);
@@ -277,18 +276,14 @@ Icm20602Params load_icm20602_params(const toml::table& table, const std::string&
   if (auto v = quantity(r, "reset_time", Dimension::kTime)) p.reset_time_s = *v;
 
   // Kalibr imu.yaml names: rad/s/sqrtHz, rad/s^2/sqrtHz, m/s^2/sqrtHz, m/s^3/sqrtHz, Hz.
-  once.set("gyro.noise_density", "gyroscope_noise_density",
-           quantity(r, "gyroscope_noise_density", Dimension::kAngularRateDensity, true),
-           p.gyro.noise_density);
-  once.set("gyro.random_walk", "gyroscope_random_walk",
-           quantity(r, "gyroscope_random_walk", Dimension::kAngularRateRandomWalk, true),
-           p.gyro.random_walk);
-  once.set("accel.noise_density", "accelerometer_noise_density",
-           quantity(r, "accelerometer_noise_density", Dimension::kAccelerationDensity, true),
-           p.accel.noise_density);
-  once.set("accel.random_walk", "accelerometer_random_walk",
-           quantity(r, "accelerometer_random_walk", Dimension::kAccelerationRandomWalk, true),
-           p.accel.random_walk);
+  once.read("gyro.noise_density", "gyroscope_noise_density", quantity,
+            Dimension::kAngularRateDensity, p.gyro.noise_density, true);
+  once.read("gyro.random_walk", "gyroscope_random_walk", quantity,
+            Dimension::kAngularRateRandomWalk, p.gyro.random_walk, true);
+  once.read("accel.noise_density", "accelerometer_noise_density", quantity,
+            Dimension::kAccelerationDensity, p.accel.noise_density, true);
+  once.read("accel.random_walk", "accelerometer_random_walk", quantity,
+            Dimension::kAccelerationRandomWalk, p.accel.random_walk, true);
   std::optional<double> update_rate = quantity(r, "update_rate", Dimension::kFrequency, true);
   if (r.has("rostopic")) (void)r.string("rostopic");  // so a Kalibr file drops in; not used
 

@@ -61,18 +61,19 @@ void BM_EvaluateTotal(benchmark::State& st) {
   st.counters["evals_per_min"] =
       benchmark::Counter(60.0 * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
-#define ARMTWIN_EVAL_BENCH(method, every, cached)             \
-  BENCHMARK_TEMPLATE(BM_EvaluateTotal, method, every, cached) \
-      ->Unit(benchmark::kMillisecond)                         \
-      ->UseRealTime()                                         \
-      ->Threads(1)                                            \
+// A benchmark template over (method, every, cached or lanes), in real time on one and two threads.
+#define ARMTWIN_TEMPLATE_BENCH(bench, method, every, third) \
+  BENCHMARK_TEMPLATE(bench, method, every, third)           \
+      ->Unit(benchmark::kMillisecond)                       \
+      ->UseRealTime()                                       \
+      ->Threads(1)                                          \
       ->Threads(2)
-ARMTWIN_EVAL_BENCH(kAfter, 1, false);
-ARMTWIN_EVAL_BENCH(kAfter, 10, false);
-ARMTWIN_EVAL_BENCH(kBefore, 1, false);
-ARMTWIN_EVAL_BENCH(kBefore, 10, false);
-ARMTWIN_EVAL_BENCH(kAfter, 1, true);
-ARMTWIN_EVAL_BENCH(kAfter, 10, true);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateTotal, kAfter, 1, false);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateTotal, kAfter, 10, false);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateTotal, kBefore, 1, false);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateTotal, kBefore, 10, false);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateTotal, kAfter, 1, true);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateTotal, kAfter, 10, true);
 
 // A batch of kLanes parameter sets (different kp, ki, q and r0 per set, as a grid chunk or
 // Nelder-Mead's speculative candidates) through evaluate_batch: in SIMD lanes when the CPU has
@@ -94,16 +95,10 @@ void BM_EvaluateBatch(benchmark::State& st) {
       60.0 * kLanes * static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
   st.SetLabel(tuning::lanes_available() ? "AVX2 lanes" : "one by one (no AVX2)");
 }
-#define ARMTWIN_BATCH_BENCH(method, every, lanes)            \
-  BENCHMARK_TEMPLATE(BM_EvaluateBatch, method, every, lanes) \
-      ->Unit(benchmark::kMillisecond)                        \
-      ->UseRealTime()                                        \
-      ->Threads(1)                                           \
-      ->Threads(2)
-ARMTWIN_BATCH_BENCH(kAfter, 1, 8);
-ARMTWIN_BATCH_BENCH(kAfter, 10, 8);
-ARMTWIN_BATCH_BENCH(kBefore, 1, 8);
-ARMTWIN_BATCH_BENCH(kAfter, 1, 4);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateBatch, kAfter, 1, 8);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateBatch, kAfter, 10, 8);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateBatch, kBefore, 1, 8);
+ARMTWIN_TEMPLATE_BENCH(BM_EvaluateBatch, kAfter, 1, 4);
 
 // The first 60 s of a shipped BROAD trial (about 17,000 rows at 286 Hz), read once.
 const ImuLog& broad_log() {

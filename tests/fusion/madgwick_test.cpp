@@ -14,7 +14,7 @@ namespace {
 
 template <typename T>
 class MadgwickTest : public ::testing::Test {
- protected:
+ public:
   static MadgwickParams<T> params(double beta, double zeta = 0.0) {
     MadgwickParams<T> p;
     p.beta_rad_s = T(beta);
@@ -23,10 +23,7 @@ class MadgwickTest : public ::testing::Test {
     return p;
   }
   static MadgwickState<T> startAt(const Eigen::Quaterniond& q) {
-    MadgwickState<T> s;
-    s.q_WS = cast<T>(q);
-    s.initialised = true;
-    return s;
+    return initialisedAt<MadgwickState<T>>(q);
   }
 };
 TYPED_TEST_SUITE(MadgwickTest, Scalars);
@@ -75,12 +72,8 @@ TYPED_TEST(MadgwickTest, GivenStaticTiltAndHeadingWhenStartedWrongThenConvergesT
   Madgwick<T> f(this->params(0.1), T(kDt));
   f.setState(this->startAt(Eigen::Quaterniond::Identity()));
   ASSERT_GT(angleBetween(f.quat_WS(), truth), 60 * kDeg);
-  const Vec3<T> f_S = cast<T>(restingF(truth));
-  const Vec3<T> m_S = cast<T>(restingM(truth));
   // WHEN it runs 60 s on the resting readings (each step moves q by at most beta dt)
-  for (int k = 0; k < 60000; ++k) {
-    f.update(Vec3<T>::Zero(), f_S, m_S, T(kDt));
-  }
+  runAtRest(f, truth, Vec3<T>(Vec3<T>::Zero()), 60000, kDt);
   // THEN the attitude is the truth: within 0.01 deg in double; float stalls where the step's
   // share along the remaining error drops below half an ulp of q (allow 0.05 deg)
   const double tol = (std::is_same_v<T, float> ? 0.05 : 0.01) * kDeg;
@@ -97,13 +90,10 @@ TYPED_TEST(MadgwickTest, GivenZeroBetaWhenConstantRateThenMatchesClosedFormQuate
   f.setState(this->startAt(q0));
   // WHEN it runs 2 s
   const int n = 2000;
-  for (int k = 0; k < n; ++k) {
-    f.update(cast<T>(omega), cast<T>(restingF(q0)), cast<T>(restingM(q0)), T(kDt));
-  }
+  runAtRest(f, q0, cast<T>(omega), n, kDt);
   // THEN q = q0 * exp(omega t / 2), up to the first-order (Euler) step's angle error of
   // |omega dt|^3 / 12 per step (2e-8 rad here) and rounding
-  const Eigen::Quaterniond expected =
-      q0 * Eigen::Quaterniond(Eigen::AngleAxisd(omega.norm() * n * kDt, omega.normalized()));
+  const Eigen::Quaterniond expected = constantRateTruth(q0, omega, n * kDt);
   EXPECT_LT(angleBetween(f.quat_WS(), expected), Tol<T>::kAngle * 10 + 1e-7);
 }
 
@@ -116,14 +106,10 @@ TYPED_TEST(MadgwickTest, GivenImplausibleMagnetometerWhenRunThenSixAxisKeepsHead
   Madgwick<T> f(this->params(0.1), T(kDt));
   f.setState(this->startAt(start));
   const Vec3<T> m_bad = cast<T>(restingM(truth).normalized() * 200.0);
-  for (int k = 0; k < 20000; ++k) {
-    f.update(Vec3<T>::Zero(), cast<T>(restingF(truth)), m_bad, T(kDt));
-  }
+  runOnReadings(f, Vec3<T>(Vec3<T>::Zero()), cast<T>(restingF(truth)), m_bad, 20000, kDt);
   // THEN the magnetometer is not used, the tilt converges ...
   EXPECT_FALSE(f.lastMagUsed());
-  const Eigen::Vector3d up_S_est = toEigen(f.quat_WS()).conjugate() * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d up_S_true = truth.conjugate() * Eigen::Vector3d::UnitZ();
-  EXPECT_LT(std::acos(std::min(1.0, up_S_est.dot(up_S_true))), 0.05 * kDeg);
+  EXPECT_LT(tiltErrorRad(f.quat_WS(), truth), 0.05 * kDeg);
   // ... and the heading is not pulled to the truth (gravity carries no heading information)
   EXPECT_GT(std::fabs(wrap(double(f.euler().yaw_rad) - 40 * kDeg)), 20 * kDeg);
 }
@@ -135,7 +121,7 @@ TYPED_TEST(MadgwickTest, GivenOneRestingSampleWhenFirstUpdateThenInitialisedToTr
   Madgwick<T> f(this->params(0.1), T(kDt));
   ASSERT_FALSE(f.getState().initialised);
   // WHEN the first update sees it
-  f.update(Vec3<T>::Zero(), cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));
+  runAtRest(f, truth, Vec3<T>(Vec3<T>::Zero()), 1, kDt);
   // THEN the attitude is the truth (tilt from gravity, heading from the levelled field)
   EXPECT_TRUE(f.getState().initialised);
   EXPECT_LT(angleBetween(f.quat_WS(), truth), Tol<T>::kAngle * 10);
@@ -144,22 +130,10 @@ TYPED_TEST(MadgwickTest, GivenOneRestingSampleWhenFirstUpdateThenInitialisedToTr
 // Steady state of a static node whose gyro reads a constant bias.
 template <typename T>
 double biasedRunError(double zeta, Vec3<T>* bias_est) {
-  const Eigen::Quaterniond truth = truthFromEuler(-25 * kDeg, 10 * kDeg, 120 * kDeg);
-  MadgwickParams<T> p;
-  p.beta_rad_s = T(0.005);
-  p.zeta_rad_s2 = T(zeta);
-  p.declination_rad = T(declinationRad());
-  Madgwick<T> f(p, T(kDt));
-  MadgwickState<T> s;
-  s.q_WS = cast<T>(truth);
-  s.initialised = true;
-  f.setState(s);
-  const Vec3<T> bias(T(0.01), T(-0.02), T(0.015));  // [rad/s], about 1 deg/s
-  for (int k = 0; k < 120000; ++k) {
-    f.update(bias, cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));
-  }
+  Madgwick<T> f(MadgwickTest<T>::params(0.005, zeta), T(kDt));
+  const double error_rad = biasedRestError<MadgwickState<T>>(f, 120000, kDt);
   *bias_est = f.getState().bias_rad_s;
-  return angleBetween(f.quat_WS(), truth);
+  return error_rad;
 }
 
 TYPED_TEST(MadgwickTest, GivenConstantGyroBiasWhenZetaOnThenBiasEstimatedAndErrorShrinks) {
@@ -186,28 +160,12 @@ TYPED_TEST(MadgwickTest, GivenSavedStateWhenRestoredThenRunContinuesBitIdentical
   using T = TypeParam;
   Madgwick<T> a(this->params(0.1, 0.005), T(kDt));
   Madgwick<T> b(this->params(0.1, 0.005), T(kDt));
-  auto input = [](int k, Vec3<T>& w, Vec3<T>& f, Vec3<T>& m) {
-    const double t = k * kDt;
-    w = Vec3<T>(T(0.5 * std::sin(t)), T(0.3 * std::cos(2 * t)), T(0.2));
-    f = Vec3<T>(T(std::sin(0.5 * t)), T(0.5), T(9.7));
-    m = Vec3<T>(T(20 * std::cos(t)), T(20 * std::sin(t)), T(-35));
-  };
-  Vec3<T> w, f, m;
-  for (int k = 0; k < 1000; ++k) {
-    input(k, w, f, m);
-    a.update(w, f, m, T(kDt), k % 10 == 0);
-  }
+  const WanderingInput input{.dt_s = kDt};
+  input.run(0, 1000, a);
   // GIVEN b restored from a's state; WHEN both continue on the same inputs; THEN equal bits
   b.setState(a.getState());
-  for (int k = 1000; k < 2000; ++k) {
-    input(k, w, f, m);
-    a.update(w, f, m, T(kDt), k % 10 == 0);
-    b.update(w, f, m, T(kDt), k % 10 == 0);
-  }
-  EXPECT_TRUE(sameBits(a.quat_WS().w, b.quat_WS().w));
-  EXPECT_TRUE(sameBits(a.quat_WS().x, b.quat_WS().x));
-  EXPECT_TRUE(sameBits(a.quat_WS().y, b.quat_WS().y));
-  EXPECT_TRUE(sameBits(a.quat_WS().z, b.quat_WS().z));
+  input.run(1000, 2000, a, b);
+  expectSameBits(a.quat_WS(), b.quat_WS());
   EXPECT_EQ(a.getState().bias_rad_s, b.getState().bias_rad_s);
 }
 

@@ -65,10 +65,7 @@ TYPED_TEST(MahonyEkfTest, GivenHugeRWhenGyroBiasedThenAfterIsGyroIntegralBeforeI
   const Eigen::Quaterniond truth = truthFromEuler(0.0, 0.0, 30 * kDeg);
   const Vec3<T> w(T(0), T(0), T(0.01));
   // WHEN it runs 10 s (the first update initialises both filters to the truth)
-  const int n = 10001;
-  for (int k = 0; k < n; ++k) {
-    f.update(w, cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));
-  }
+  runAtRest(f, truth, w, 10001, kDt);
   // THEN after correction = gyro integral: yaw 30 deg + 0.01 * 10 s; roll, pitch 0
   // (float: 10^4 additions of 1e-5 rad to 0.6 rad each round by up to 3e-8 -> 3e-4 rad)
   const double tol = std::is_same_v<T, float> ? 3e-4 : 1e-9;
@@ -91,9 +88,7 @@ TYPED_TEST(MahonyEkfTest, GivenBiasCorrectedOptionWhenGyroBiasedThenEkfDoesNotDr
   const Eigen::Quaterniond truth = truthFromEuler(0.0, 0.0, 30 * kDeg);
   const Vec3<T> w(T(0), T(0), T(0.01));
   // WHEN it runs 60 s
-  for (int k = 0; k < 60000; ++k) {
-    f.update(w, cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));
-  }
+  runAtRest(f, truth, w, 60000, kDt);
   // THEN the EKF differs from Mahony only by the proportional term it does not get:
   // yaw_after - yaw_before = -kp * integral(e_z) -> kp * b / ki = 0.02 rad once Mahony's
   // integral has settled at -b/ki (Mahony itself back on 30 deg); the raw integral would be 0.6.
@@ -156,29 +151,16 @@ TYPED_TEST(MahonyEkfTest, GivenPitchSweepThrough90WhenRunThenFiniteAndBackOnTrac
 
 TYPED_TEST(MahonyEkfTest, GivenSavedStateWhenRestoredThenRunContinuesBitIdentically) {
   using T = TypeParam;
-  auto input = [](int k, Vec3<T>& w, Vec3<T>& f, Vec3<T>& m) {
-    const double t = k * kDt;
-    w = Vec3<T>(T(0.5 * std::sin(t)), T(0.3 * std::cos(2 * t)), T(0.2));
-    f = Vec3<T>(T(2.0 * std::sin(0.5 * t)), T(0.5), T(9.7));
-    m = Vec3<T>(T(20 * std::cos(t)), T(20 * std::sin(t)), T(-35));
-  };
+  const WanderingInput input{.dt_s = kDt, .f_x_m_s2 = 2.0};
   MahonyEkf<T> a(this->params(), T(kDt));
-  Vec3<T> w, f, m;
-  for (int k = 0; k < 1500; ++k) {
-    input(k, w, f, m);
-    a.update(w, f, m, T(kDt), k % 10 == 0);
-  }
+  input.run(0, 1500, a);
   // GIVEN a second filter restored from the saved State (a fresh object, same Params)
   const MahonyEkfState<T> saved = a.getState();
   MahonyEkf<T> b(this->params(), T(kDt));
   b.setState(saved);
   EXPECT_EQ(a.eulerBefore().yaw_rad, b.eulerBefore().yaw_rad);
   // WHEN both continue on the same inputs
-  for (int k = 1500; k < 3000; ++k) {
-    input(k, w, f, m);
-    a.update(w, f, m, T(kDt), k % 10 == 0);
-    b.update(w, f, m, T(kDt), k % 10 == 0);
-  }
+  input.run(1500, 3000, a, b);
   // THEN every output and the whole state are equal bit for bit
   EXPECT_EQ(a.eulerAfter().roll_rad, b.eulerAfter().roll_rad);
   EXPECT_EQ(a.eulerAfter().pitch_rad, b.eulerAfter().pitch_rad);
@@ -189,10 +171,7 @@ TYPED_TEST(MahonyEkfTest, GivenSavedStateWhenRestoredThenRunContinuesBitIdentica
   EXPECT_EQ(a.getState().mahony.integral_e, b.getState().mahony.integral_e);
   // ... and the restored run differs from one that was reset (the state mattered)
   MahonyEkf<T> c(this->params(), T(kDt));
-  for (int k = 1500; k < 3000; ++k) {
-    input(k, w, f, m);
-    c.update(w, f, m, T(kDt), k % 10 == 0);
-  }
+  input.run(1500, 3000, c);
   EXPECT_NE(a.eulerAfter().yaw_rad, c.eulerAfter().yaw_rad);
 }
 

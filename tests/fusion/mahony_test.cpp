@@ -13,7 +13,7 @@ namespace {
 
 template <typename T>
 class MahonyTest : public ::testing::Test {
- protected:
+ public:
   static MahonyParams<T> params(double kp, double ki) {
     MahonyParams<T> p = paperMahonyParams<T>();
     p.kp = T(kp);
@@ -22,10 +22,7 @@ class MahonyTest : public ::testing::Test {
     return p;
   }
   static MahonyState<T> startAt(const Eigen::Quaterniond& q) {
-    MahonyState<T> s;
-    s.q_WS = cast<T>(q);
-    s.initialised = true;
-    return s;
+    return initialisedAt<MahonyState<T>>(q);
   }
 };
 TYPED_TEST_SUITE(MahonyTest, Scalars);
@@ -40,13 +37,9 @@ TYPED_TEST(MahonyTest, GivenStaticTiltAndHeadingWhenStartedWrongThenConvergesToT
   Mahony<T> f(this->params(1.0, 0.0), T(kDt));
   f.setState(this->startAt(Eigen::Quaterniond::Identity()));
   ASSERT_GT(angleBetween(f.quat_WS(), truth), 60 * kDeg);
-  const Vec3<T> f_S = cast<T>(restingF(truth));
-  const Vec3<T> m_S = cast<T>(restingM(truth));
   // WHEN it runs 60 s on the resting readings (heading converges with a time constant near
   // 4 s at kp = 1: the magnetic error's vertical part scales with cos^2(inclination))
-  for (int k = 0; k < 60000; ++k) {
-    f.update(Vec3<T>::Zero(), f_S, m_S, T(kDt));
-  }
+  runAtRest(f, truth, Vec3<T>(Vec3<T>::Zero()), 60000, kDt);
   // THEN attitude (tilt and heading) is the truth within 0.01 deg (double) and 9-axis was used.
   // Float stalls earlier: a correction below half an ulp of q per step (kp*e*dt/2 < 3e-8) is
   // lost, i.e. near 0.02 deg of heading at kp = 1, 1 kHz (docs/fusion.md); allow 0.03 deg.
@@ -66,13 +59,9 @@ TYPED_TEST(MahonyTest, GivenZeroGainsWhenConstantRateThenMatchesClosedFormQuater
   f.setState(this->startAt(q0));
   // WHEN it runs 2 s
   const int n = 2000;
-  for (int k = 0; k < n; ++k) {
-    f.update(cast<T>(omega), cast<T>(restingF(q0)), cast<T>(restingM(q0)), T(kDt));
-  }
+  runAtRest(f, q0, cast<T>(omega), n, kDt);
   // THEN q = q0 * exp(omega t / 2) (body rates multiply on the right)
-  const double t = n * kDt;
-  const Eigen::Quaterniond expected =
-      q0 * Eigen::Quaterniond(Eigen::AngleAxisd(omega.norm() * t, omega.normalized()));
+  const Eigen::Quaterniond expected = constantRateTruth(q0, omega, n * kDt);
   EXPECT_LT(angleBetween(f.quat_WS(), expected), Tol<T>::kAngle * 10);
 }
 
@@ -102,22 +91,10 @@ TYPED_TEST(MahonyTest, GivenConsistentSensorsWhenTurningAboutVerticalThenTracksC
 // Steady state of a static node whose gyro reads a constant bias.
 template <typename T>
 double biasedRunError(double ki, Vec3<T>* integral_term) {
-  const Eigen::Quaterniond truth = truthFromEuler(-25 * kDeg, 10 * kDeg, 120 * kDeg);
-  MahonyParams<T> p = paperMahonyParams<T>();
-  p.kp = T(1);
-  p.ki = T(ki);
-  p.declination_rad = T(declinationRad());
-  Mahony<T> f(p, T(kDt));
-  MahonyState<T> s;
-  s.q_WS = cast<T>(truth);
-  s.initialised = true;
-  f.setState(s);
-  const Vec3<T> bias(T(0.01), T(-0.02), T(0.015));  // [rad/s], about 1 deg/s
-  for (int k = 0; k < 60000; ++k) {
-    f.update(bias, cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));
-  }
+  Mahony<T> f(MahonyTest<T>::params(1.0, ki), T(kDt));
+  const double error_rad = biasedRestError<MahonyState<T>>(f, 60000, kDt);
   *integral_term = f.params().ki * f.getState().integral_e;
-  return angleBetween(f.quat_WS(), truth);
+  return error_rad;
 }
 
 TYPED_TEST(MahonyTest, GivenConstantGyroBiasWhenIntegralOnThenBiasRemovedAndErrorVanishes) {
@@ -147,14 +124,10 @@ TYPED_TEST(MahonyTest, GivenImplausibleMagnetometerWhenRunThenSixAxisKeepsHeadin
   Mahony<T> f(this->params(1.0, 0.0), T(kDt));
   f.setState(this->startAt(start));
   const Vec3<T> m_bad = cast<T>(restingM(truth).normalized() * 200.0);
-  for (int k = 0; k < 20000; ++k) {
-    f.update(Vec3<T>::Zero(), cast<T>(restingF(truth)), m_bad, T(kDt));
-  }
+  runOnReadings(f, Vec3<T>(Vec3<T>::Zero()), cast<T>(restingF(truth)), m_bad, 20000, kDt);
   // THEN the magnetometer is not used, tilt converges (gravity direction right) ...
   EXPECT_FALSE(f.lastMagUsed());
-  const Eigen::Vector3d up_S_est = toEigen(f.quat_WS()).conjugate() * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d up_S_true = truth.conjugate() * Eigen::Vector3d::UnitZ();
-  EXPECT_LT(std::acos(std::min(1.0, up_S_est.dot(up_S_true))), 0.01 * kDeg);
+  EXPECT_LT(tiltErrorRad(f.quat_WS(), truth), 0.01 * kDeg);
   // ... and heading is not pulled to the truth (gravity carries no heading information)
   EXPECT_GT(std::fabs(wrap(double(f.euler().yaw_rad) - 40 * kDeg)), 20 * kDeg);
 }
@@ -189,7 +162,7 @@ TYPED_TEST(MahonyTest, GivenOneRestingSampleWhenFirstUpdateThenInitialisedToTrut
   Mahony<T> f(this->params(1.0, 0.02), T(kDt));
   ASSERT_FALSE(f.getState().initialised);
   // WHEN the first update sees it
-  f.update(Vec3<T>::Zero(), cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));
+  runAtRest(f, truth, Vec3<T>(Vec3<T>::Zero()), 1, kDt);
   // THEN the attitude is the truth (tilt from gravity, heading from the levelled field)
   EXPECT_TRUE(f.getState().initialised);
   EXPECT_LT(angleBetween(f.quat_WS(), truth), Tol<T>::kAngle * 10);
@@ -199,24 +172,11 @@ TYPED_TEST(MahonyTest, GivenSavedStateWhenRestoredThenRunContinuesBitIdentically
   using T = TypeParam;
   Mahony<T> a(this->params(1.0, 0.1), T(kDt));
   Mahony<T> b(this->params(1.0, 0.1), T(kDt));
-  auto input = [](int k, Vec3<T>& w, Vec3<T>& f, Vec3<T>& m) {
-    const double t = k * kDt;
-    w = Vec3<T>(T(0.5 * std::sin(t)), T(0.3 * std::cos(2 * t)), T(0.2));
-    f = Vec3<T>(T(std::sin(0.5 * t)), T(0.5), T(9.7));
-    m = Vec3<T>(T(20 * std::cos(t)), T(20 * std::sin(t)), T(-35));
-  };
-  Vec3<T> w, f, m;
-  for (int k = 0; k < 1000; ++k) {
-    input(k, w, f, m);
-    a.update(w, f, m, T(kDt), k % 10 == 0);
-  }
+  const WanderingInput input{.dt_s = kDt};
+  input.run(0, 1000, a);
   // GIVEN b restored from a's state; WHEN both continue on the same inputs; THEN equal bits
   b.setState(a.getState());
-  for (int k = 1000; k < 2000; ++k) {
-    input(k, w, f, m);
-    a.update(w, f, m, T(kDt), k % 10 == 0);
-    b.update(w, f, m, T(kDt), k % 10 == 0);
-  }
+  input.run(1000, 2000, a, b);
   EXPECT_EQ(a.quat_WS().w, b.quat_WS().w);
   EXPECT_EQ(a.quat_WS().x, b.quat_WS().x);
   EXPECT_EQ(a.quat_WS().y, b.quat_WS().y);

@@ -152,12 +152,8 @@ TYPED_TEST(RobustGatesTest, GivenGyroBiasAtRestWhenRobustThenLearnedWhereThePape
   const Vec3<T> bias(T(0.01), T(-0.012), T(0.008));
   auto run = [&](const MahonyParams<T>& p) {
     Mahony<T> f(withSite(p), T(kDt));
-    MahonyState<T> s;
-    s.q_WS = cast<T>(truth);
-    s.initialised = true;
-    f.setState(s);
-    for (int k = 0; k < 120000; ++k)
-      f.update(bias, cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));
+    f.setState(initialisedAt<MahonyState<T>>(truth));
+    runAtRest(f, truth, bias, 120000, kDt);
     if (p.rest.enabled) {
       for (int i = 0; i < 3; ++i) EXPECT_NEAR(double(f.getState().rest.bias_S[i]), double(bias[i]), 1e-5);
     }
@@ -216,10 +212,7 @@ TYPED_TEST(RobustGatesTest, GivenAnAccelOutsideTheBandWhenRobustThenRecoveryCorr
   const Eigen::Quaterniond start = truthFromEuler(10 * kDeg, 0, 0);
   auto run = [&](const MahonyParams<T>& p) {
     Mahony<T> f(withSite(p), T(kDt));
-    MahonyState<T> s;
-    s.q_WS = cast<T>(start);
-    s.initialised = true;
-    f.setState(s);
+    f.setState(initialisedAt<MahonyState<T>>(start));
     for (int k = 0; k < 60000; ++k)
       f.update(Vec3<T>::Zero(), cast<T>(2.5 * restingF(truth)), cast<T>(restingM(truth)),
                T(kDt));
@@ -241,10 +234,7 @@ TYPED_TEST(RobustGatesTest, GivenAHeadingErrorWhenRobustThenReacquiredAtTheBound
   const Eigen::Quaterniond truth = truthFromEuler(0, 0, 50 * kDeg);
   const Eigen::Quaterniond start = truthFromEuler(0, 0, 70 * kDeg);
   Mahony<T> f(withSite(MahonyParams<T>{}), T(kDt));
-  MahonyState<T> s;
-  s.q_WS = cast<T>(start);
-  s.initialised = true;
-  f.setState(s);
+  f.setState(initialisedAt<MahonyState<T>>(start));
   double err_2s = 0;
   for (int k = 0; k < 120000; ++k) {
     f.update(Vec3<T>::Zero(), cast<T>(restingF(truth)), cast<T>(restingM(truth)), T(kDt));

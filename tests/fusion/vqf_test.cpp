@@ -368,37 +368,18 @@ TYPED_TEST(VqfTest, GivenSavedStateWhenRestoredThenRunContinuesBitIdentically) {
   using T = TypeParam;
   Vqf<T> a(paramsWithDeclination<T>(), T(kDt));
   Vqf<T> b(paramsWithDeclination<T>(), T(kDt));
-  auto input = [](int k, Vec3<T>& w, Vec3<T>& f, Vec3<T>& m) {
-    const double t = k * kDt;
-    w = Vec3<T>(T(0.5 * std::sin(t)), T(0.3 * std::cos(2 * t)), T(0.4));
-    f = Vec3<T>(T(std::sin(0.5 * t)), T(0.5), T(9.7));
-    m = Vec3<T>(T(20 * std::cos(t)), T(20 * std::sin(t)), T(-35));
-  };
-  Vec3<T> w, f, m;
-  for (int k = 0; k < 3000; ++k) {
-    input(k, w, f, m);
-    a.update(w, f, m, T(kDt), k % 4 == 0);
-  }
+  const WanderingInput input{.dt_s = kDt, .omega_z_rad_s = 0.4, .mag_every = 4};
+  input.run(0, 3000, a);
   // GIVEN b restored from a's state; WHEN both continue on the same inputs; THEN equal bits
   b.setState(a.getState());
-  for (int k = 3000; k < 6000; ++k) {
-    input(k, w, f, m);
-    a.update(w, f, m, T(kDt), k % 4 == 0);
-    b.update(w, f, m, T(kDt), k % 4 == 0);
-  }
-  EXPECT_TRUE(sameBits(a.quat_WS().w, b.quat_WS().w));
-  EXPECT_TRUE(sameBits(a.quat_WS().x, b.quat_WS().x));
-  EXPECT_TRUE(sameBits(a.quat_WS().y, b.quat_WS().y));
-  EXPECT_TRUE(sameBits(a.quat_WS().z, b.quat_WS().z));
+  input.run(3000, 6000, a, b);
+  expectSameBits(a.quat_WS(), b.quat_WS());
   EXPECT_EQ(a.bias_rad_s(), b.bias_rad_s());
   EXPECT_EQ(a.getState().bias_P, b.getState().bias_P);
   EXPECT_TRUE(sameBits(a.delta_rad(), b.delta_rad()));
   // ... while a filter reset at the split point differs
   Vqf<T> c(paramsWithDeclination<T>(), T(kDt));
-  for (int k = 3000; k < 6000; ++k) {
-    input(k, w, f, m);
-    c.update(w, f, m, T(kDt), k % 4 == 0);
-  }
+  input.run(3000, 6000, c);
   EXPECT_FALSE(sameBits(a.quat_WS().w, c.quat_WS().w) && sameBits(a.quat_WS().z, c.quat_WS().z));
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,15 @@ inline std::filesystem::path test_dir(const std::string& group, bool fresh = fal
   const auto d = std::filesystem::temp_directory_path() / ("armtwin_" + group) /
                  (std::string(info->test_suite_name()) + "." + info->name());
   if (fresh) std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// <temp>/armtwin_<prefix><name>_<pid>, emptied and created: a directory of this process's own.
+inline std::filesystem::path fresh_process_dir(const std::string& prefix, const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() /
+                 ("armtwin_" + prefix + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
 }

@@ -22,7 +22,7 @@ struct BadInputCase {
   std::string name;  // test name: letters, digits and '_'
   // Files written into the case's directory before the run: {relative path, contents}. "{dir}"
   // and "{data}" in the contents are replaced as in `args`.
-  std::vector<std::pair<std::string, std::string>> files;
+  std::vector<std::pair<std::string, std::string>> files{};
   // Arguments after `armtwin`. "{dir}" is the case's directory, "{data}" the build's data folder
   // (the six BROAD trials), "{models}" the source tree's models/.
   std::vector<std::string> args;

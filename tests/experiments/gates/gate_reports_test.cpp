@@ -8,6 +8,7 @@
 #include "sim/io/text_io.hpp"
 #include "tests/experiments/gates/gates_cli.hpp"
 #include "tests/support/test_files.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -111,15 +112,10 @@ Element parse_xml(const std::string& x) {
 // with the run as classname, and the failed gate alone carries a failure naming value and why.
 TEST(GatesJunit, GivenAPassingAndAFailingGateWhenWrittenAsJunitThenItReadsBackAsTheResults) {
   const std::string sc = short_scenario();
-  const Scenario s = load_scenario(sc);
-  const RunResult run = run_scenario(s, load_run_config(s), RunOutputs{});
-  const double rms = run.to_json()["nodes"]["forearm"]["after"]["total"]["rms_deg"];
+  const double rms = test::forearm_total_rms_deg(sc);
   const std::string gates =
-      write("mixed.toml", "[[gate]]\nscenario = \"" + sc +
-                              "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\nthreshold = " +
-                              std::to_string(rms * 2) + "\n\n[[gate]]\nscenario = \"" + sc +
-                              "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\nthreshold = " +
-                              std::to_string(rms / 2) + "\nwhy = \"half <the> error & \\\"more\\\"\"\n");
+      write("mixed.toml",
+            test::passing_and_failing_gates(sc, rms, "\"half <the> error & \\\"more\\\"\""));
   const std::string xml_path = path_of("junit.xml");
   const std::string json_path = path_of("gates.json");
   std::string out, err;
@@ -229,14 +225,10 @@ TEST(GatesBaseline, GivenAWrittenBaselineWhenReadBackThenValuesAreBitForBitAndTo
 
 TEST(GatesBaseline, GivenMalformedBaselinesWhenReadThenTheErrorNamesFileLineAndColumn) {
   const std::string bad_value = write("v.csv", "scenario,metric,value,tolerance\ns,/a,1.5x,\n");
-  try {
-    (void)load_baseline(bad_value);
-    FAIL() << "accepted";
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.line(), 2);
-    EXPECT_EQ(e.column(), 6);  // "s,/a," is 5 characters
-    EXPECT_EQ(e.key(), "value");
-  }
+  const ScenarioError e = ::armtwin::test::config_error_of([&] { (void)load_baseline(bad_value); });
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_EQ(e.column(), 6);  // "s,/a," is 5 characters
+  EXPECT_EQ(e.key(), "value");
   EXPECT_THROW(load_baseline(write("h.csv", "scenario,metric,value\n")), ScenarioError);
   EXPECT_THROW(load_baseline(write("t.csv", "scenario,metric,value,tolerance\ns,/a,1,-1\n")),
                ScenarioError);
@@ -249,9 +241,8 @@ TEST(GatesBaseline, GivenMalformedBaselinesWhenReadThenTheErrorNamesFileLineAndC
 // and the exit is 1; a malformed baseline is bad input (exit 2) before any run.
 TEST(GatesBaseline, GivenABaselineWhenTheGatesRunAgainstItThenChangesAreListedAndExit1) {
   const std::string sc = short_scenario();
-  const std::string gates = write("pass.toml", "[[gate]]\nscenario = \"" + sc +
-                                                   "\"\nmetric = \"/scored_samples\"\n"
-                                                   "comparison = \">=\"\nthreshold = 1000\n");
+  const std::string gates = write(
+      "pass.toml", test::gate(sc, "/scored_samples", "comparison = \">=\"\nthreshold = 1000\n"));
   const std::string base = path_of("baseline.csv");
   std::filesystem::remove(base);
   std::string out, err;

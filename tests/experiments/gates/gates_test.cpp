@@ -1,6 +1,7 @@
 // Gates files, their errors, the table and the exit codes of `armtwin gates`, on a short run.
 #include "experiments/gates/gates.hpp"
 #include "tests/support/test_files.hpp"
+#include "tests/support/thrown.hpp"
 
 #include "tests/experiments/gates/gates_cli.hpp"
 #include "experiments/scenario/scenario.hpp"
@@ -37,29 +38,22 @@ int run_cli(const std::vector<std::string>& args, std::string* out, std::string*
 
 TEST(GatesFile, GivenAnUnknownKeyWhenLoadedThenTheErrorNamesFileLineAndKey) {
   const std::string sc = short_scenario();
-  const std::string p =
-      write("bad_key.toml", "[[gate]]\nscenario = \"" + sc +
-                                "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\n"
-                                "threshold = 1.0\nthreshhold = 2.0\n");
-  try {
-    (void)load_gates(p);
-    FAIL() << "accepted";
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.file(), p);
-    EXPECT_EQ(e.line(), 5);
-    EXPECT_THAT(e.key(), HasSubstr("threshhold"));
-  }
+  const std::string p = write("bad_key.toml", test::gate(sc, "/nodes/forearm/after/total/rms_deg",
+                                                         "threshold = 1.0\nthreshhold = 2.0\n"));
+  const ScenarioError e = ::armtwin::test::config_error_of([&] { (void)load_gates(p); });
+  EXPECT_EQ(e.file(), p);
+  EXPECT_EQ(e.line(), 5);
+  EXPECT_THAT(e.key(), HasSubstr("threshhold"));
 }
 
 TEST(GatesFile, GivenABadComparisonOrPointerWhenLoadedThenRefused) {
   const std::string sc = short_scenario();
-  EXPECT_THROW(load_gates(write("bad_cmp.toml", "[[gate]]\nscenario = \"" + sc +
-                                                    "\"\nmetric = \"/wall_s\"\nthreshold = 1\n"
-                                                    "comparison = \"=<\"\n")),
+  EXPECT_THROW(load_gates(write("bad_cmp.toml", test::gate(sc, "/wall_s",
+                                                           "threshold = 1\n"
+                                                           "comparison = \"=<\"\n"))),
                ScenarioError);
   EXPECT_THROW(
-      load_gates(write("bad_ptr.toml", "[[gate]]\nscenario = \"" + sc +
-                                           "\"\nmetric = \"nodes.forearm\"\nthreshold = 1\n")),
+      load_gates(write("bad_ptr.toml", test::gate(sc, "nodes.forearm", "threshold = 1\n"))),
       ScenarioError);
   EXPECT_THROW(load_gates(write("no_sc.toml",
                                 "[[gate]]\nscenario = \"nope.toml\"\n"
@@ -70,16 +64,10 @@ TEST(GatesFile, GivenABadComparisonOrPointerWhenLoadedThenRefused) {
 TEST(GatesCli, GivenAPassingAndAFailingGateWhenRunThenExit1AndTheTableShowsBothWithMargins) {
   const std::string sc = short_scenario();
   // The value itself, worked out by the runner directly.
-  const Scenario s = load_scenario(sc);
-  const double rms = run_scenario(s, load_run_config(s), RunOutputs{})
-                         .to_json()["nodes"]["forearm"]["after"]["total"]["rms_deg"];
+  const double rms = test::forearm_total_rms_deg(sc);
   ASSERT_GT(rms, 0.0);  // noisy sensors: never exactly zero
   const std::string p =
-      write("mixed.toml", "[[gate]]\nscenario = \"" + sc +
-                              "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\nthreshold = " +
-                              std::to_string(rms * 2) + "\n\n[[gate]]\nscenario = \"" + sc +
-                              "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\nthreshold = " +
-                              std::to_string(rms / 2) + "\nwhy = \"half the error\"\n");
+      write("mixed.toml", test::passing_and_failing_gates(sc, rms, "\"half the error\""));
   std::string out, err;
   EXPECT_EQ(run_cli({"gates", p, "-q"}, &out, &err), 1);
   EXPECT_THAT(out, HasSubstr("PASS"));
@@ -104,9 +92,8 @@ chip = "icm20602"
 kind = "absent"
 )");
   const std::string p =
-      write("no_imu_gates.toml", "[[gate]]\nscenario = \"" + sc +
-                                     "\"\nmetric = \"/nodes/forearm/after/total/rms_deg\"\n"
-                                     "threshold = 5.0\n");
+      write("no_imu_gates.toml",
+            test::gate(sc, "/nodes/forearm/after/total/rms_deg", "threshold = 5.0\n"));
   // WHEN the gates run
   std::string out, err;
   EXPECT_EQ(run_cli({"gates", p, "-q"}, &out, &err), 1);
@@ -121,9 +108,7 @@ kind = "absent"
 TEST(GatesCli, GivenAMetricNotInMetricsJsonWhenRunThenExit2NamingFileLineAndKey) {
   const std::string sc = short_scenario();
   const std::string p =
-      write("missing.toml", "[[gate]]\nscenario = \"" + sc +
-                                "\"\nmetric = \"/nodes/elbow/after/total/rms_deg\"\n"
-                                "threshold = 1\n");
+      write("missing.toml", test::gate(sc, "/nodes/elbow/after/total/rms_deg", "threshold = 1\n"));
   std::string out, err;
   EXPECT_EQ(run_cli({"gates", p, "-q"}, &out, &err), 2);
   EXPECT_THAT(err, HasSubstr(p + ":3"));  // the metric's line
@@ -133,10 +118,9 @@ TEST(GatesCli, GivenAMetricNotInMetricsJsonWhenRunThenExit2NamingFileLineAndKey)
 
 TEST(GatesCli, GivenAllGatesPassWhenRunThenExit0) {
   const std::string sc = short_scenario();
-  const std::string p =
-      write("pass.toml", "[[gate]]\nscenario = \"" + sc +
-                             "\"\nmetric = \"/scored_samples\"\ncomparison = \">=\"\n"
-                             "threshold = 1000\n");
+  const std::string p = write("pass.toml", test::gate(sc, "/scored_samples",
+                                                      "comparison = \">=\"\n"
+                                                      "threshold = 1000\n"));
   std::string out, err;
   EXPECT_EQ(run_cli({"gates", p, "-q"}, &out, &err), 0) << out << err;
   EXPECT_THAT(out, HasSubstr("1 gates: 1 passed, 0 failed"));

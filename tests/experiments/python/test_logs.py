@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import armtwin
+from quaternion_error import total_error_rad
 
 TRIAL = "24_disturbed_tapping_A.csv"
 
@@ -37,14 +38,7 @@ def test_given_a_broad_trial_when_scored_from_python_then_the_scores_are_the_cli
 
 def total_error_deg(q_est, q_ref):
     """2 atan2(|v|, |w|) of q_est * conj(q_ref) [deg]."""
-    w1, x1, y1, z1 = q_est.T
-    w2, x2, y2, z2 = q_ref.T
-    x2, y2, z2 = -x2, -y2, -z2
-    w = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2
-    x = w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2
-    y = w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2
-    z = w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2
-    return np.degrees(2.0 * np.arctan2(np.sqrt(x * x + y * y + z * z), np.abs(w)))
+    return np.degrees(total_error_rad(q_est, q_ref))
 
 
 @pytest.mark.parametrize("cls, algorithm", [(armtwin.Madgwick, "madgwick"), (armtwin.Vqf, "vqf")])

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import armtwin
+from quaternion_error import total_error_rad
 
 NODES = ("upper_arm", "forearm")
 METHODS = ("before", "after")
@@ -105,18 +106,6 @@ def test_given_the_error_arrays_when_their_statistics_are_recomputed_then_they_a
                 assert mx == got[part]["max_deg"]
 
 
-def quat_error_total(q_est, q_true):
-    """2 atan2(|v|, |w|) of q_est * conj(q_true): the total attitude error, written again here."""
-    w1, x1, y1, z1 = q_est.T
-    w2, x2, y2, z2 = q_true.T
-    x2, y2, z2 = -x2, -y2, -z2
-    w = w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2
-    x = w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2
-    y = w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2
-    z = w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2
-    return 2.0 * np.arctan2(np.sqrt(x * x + y * y + z * z), np.abs(w))
-
-
 def test_given_the_estimates_and_truth_when_errors_are_recomputed_then_they_are_the_runs(full_run):
     # GIVEN a run's estimates and truth
     r = full_run
@@ -126,7 +115,7 @@ def test_given_the_estimates_and_truth_when_errors_are_recomputed_then_they_are_
             # WHEN the errors are worked out again from them
             d = r[m][n]["rpy_rad"][v] - r["truth"][n]["rpy_rad"][v]
             wrapped = np.arctan2(np.sin(d), np.cos(d))
-            total = quat_error_total(r[m][n]["q_WS"][v], r["truth"][n]["q_WS"][v])
+            total = total_error_rad(r[m][n]["q_WS"][v], r["truth"][n]["q_WS"][v])
             # THEN they are the run's, and NaN where the node had no estimate
             np.testing.assert_allclose(r["errors"][m][n]["rpy_rad"][v], wrapped, rtol=0, atol=1e-12)
             np.testing.assert_allclose(r["errors"][m][n]["total_rad"][v], total, rtol=0, atol=1e-9)

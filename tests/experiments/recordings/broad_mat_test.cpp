@@ -2,6 +2,7 @@
 // read_broad_mat, and compared with the same numbers written as a BROAD CSV through read_imu_log.
 #include "experiments/recordings/broad_mat.hpp"
 #include "experiments/recordings/log_run.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 #include <matio.h>
@@ -17,13 +18,7 @@ namespace armtwin::experiments {
 namespace {
 
 std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "nothing thrown";
-  return "";
+  return ::armtwin::test::message_of(f);
 }
 
 // A trial's variables, row-major per sample, as the test writes them.

@@ -30,6 +30,13 @@ std::string trial_path(const Trial& t) {
   return std::string(ARMTWIN_BINARY_DIR) + "/data/broad/" + t.file;
 }
 
+// Each of the three figures within `tol_deg` of the expected one.
+void expect_figures(const RmsSplit& got, const RmsSplit& want, double tol_deg, const char* file) {
+  EXPECT_NEAR(got.total_deg, want.total_deg, tol_deg) << file;
+  EXPECT_NEAR(got.heading_deg, want.heading_deg, tol_deg) << file;
+  EXPECT_NEAR(got.inclination_deg, want.inclination_deg, tol_deg) << file;
+}
+
 const Trial kTrials[] = {
     {"02_undisturbed_slow_rotation_B.csv", {1.38, 1.31, 0.43}, {1.68, 1.55, 0.65}},
     {"06_undisturbed_fast_rotation_A.csv", {4.03, 3.95, 0.80}, {3.83, 3.47, 1.63}},
@@ -47,9 +54,7 @@ class BroadFilters : public ::testing::TestWithParam<Trial> {};
 TEST_P(BroadFilters, GivenTrialWhenRunAsVqfDefaultsThenReferenceFiguresReproduced) {
   const Trial& t = GetParam();
   const RmsSplit r = score(read_trial(trial_path(t)), LogAlgorithm::kVqf);
-  EXPECT_NEAR(r.total_deg, t.vqf.total_deg, 0.1) << t.file;
-  EXPECT_NEAR(r.heading_deg, t.vqf.heading_deg, 0.1) << t.file;
-  EXPECT_NEAR(r.inclination_deg, t.vqf.inclination_deg, 0.1) << t.file;
+  expect_figures(r, t.vqf, 0.1, t.file);
 }
 
 // GIVEN a shipped BROAD trial, WHEN our float Madgwick with its default parameters (beta 0.041
@@ -61,9 +66,7 @@ TEST_P(BroadFilters, GivenTrialWhenRunAsVqfDefaultsThenReferenceFiguresReproduce
 TEST_P(BroadFilters, GivenTrialWhenRunAsMadgwickDefaultsThenMeasuredFiguresHold) {
   const Trial& t = GetParam();
   const RmsSplit r = score(read_trial(trial_path(t)), LogAlgorithm::kMadgwick);
-  EXPECT_NEAR(r.total_deg, t.madgwick.total_deg, 0.05) << t.file;
-  EXPECT_NEAR(r.heading_deg, t.madgwick.heading_deg, 0.05) << t.file;
-  EXPECT_NEAR(r.inclination_deg, t.madgwick.inclination_deg, 0.05) << t.file;
+  expect_figures(r, t.madgwick, 0.05, t.file);
 }
 
 INSTANTIATE_TEST_SUITE_P(SixTrials, BroadFilters, ::testing::ValuesIn(kTrials),

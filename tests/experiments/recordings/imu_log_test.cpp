@@ -1,4 +1,5 @@
 #include "experiments/recordings/imu_log.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,13 +19,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 
 std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "nothing thrown";
-  return "";
+  return ::armtwin::test::message_of(f);
 }
 
 TEST(ImuLogReader, GivenBroadLayoutWhenReadThenValuesNanReferenceAndScoredFlag) {

@@ -1,4 +1,5 @@
 #include "experiments/recordings/log_run.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -69,13 +70,7 @@ TEST(RunLog, GivenBroadTrialsWhenRunAsBenchmarkMahonyThenPublishedFiguresReprodu
 }
 
 std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "nothing thrown";
-  return "";
+  return ::armtwin::test::message_of(f);
 }
 
 // A level, still sensor in a field pointing north, at 200 Hz; its reference is turned `ref_yaw`

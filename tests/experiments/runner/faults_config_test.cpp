@@ -2,6 +2,7 @@
 // its file, line and key.
 #include "experiments/runner/faults_config.hpp"
 #include "experiments/runner/run_config.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -89,16 +90,12 @@ class FaultsConfigBad : public ::testing::TestWithParam<BadFault> {};
 // file, the line of the bad key, the key and why.
 TEST_P(FaultsConfigBad, GivenABadEntryWhenReadThenTheErrorNamesFileLineAndKey) {
   const BadFault& c = GetParam();
-  try {
-    (void)config_of(c.faults);
-    FAIL() << "accepted";
-  } catch (const ScenarioError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(e.file(), "faults.toml");
-    EXPECT_EQ(e.line(), c.line) << what;
-    EXPECT_NE(what.find("'" + c.key + "'"), std::string::npos) << what;
-    EXPECT_NE(what.find(c.words), std::string::npos) << what;
-  }
+  const ScenarioError e = ::armtwin::test::config_error_of([&] { (void)config_of(c.faults); });
+  const std::string what = e.what();
+  EXPECT_EQ(e.file(), "faults.toml");
+  EXPECT_EQ(e.line(), c.line) << what;
+  EXPECT_NE(what.find("'" + c.key + "'"), std::string::npos) << what;
+  EXPECT_NE(what.find(c.words), std::string::npos) << what;
 }
 
 const std::string kHead = "[[faults]]\nnode = \"forearm\"\n";  // lines 9, 10
@@ -155,15 +152,13 @@ INSTANTIATE_TEST_SUITE_P(
 // GIVEN `faults = 3` at the top of the file WHEN read THEN the error names line 1 and asks for
 // [[faults]] tables.
 TEST(FaultsConfig, GivenFaultsThatAreNotTablesWhenReadThenTheErrorAsksForThem) {
-  try {
+  const ScenarioError e = ::armtwin::test::config_error_of([&] {
     (void)load_run_config(parse_scenario("faults = 3\n" + with_faults(""), "faults.toml"));
-    FAIL() << "accepted";
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.line(), 1);
-    EXPECT_NE(std::string(e.what()).find("key 'faults': expected [[faults]] tables"),
-              std::string::npos)
-        << e.what();
-  }
+  });
+  EXPECT_EQ(e.line(), 1);
+  EXPECT_NE(std::string(e.what()).find("key 'faults': expected [[faults]] tables"),
+            std::string::npos)
+      << e.what();
 }
 
 // GIVEN a [[faults]] entry WHEN the scenario alone is loaded (armtwin check) THEN it is accepted

@@ -4,6 +4,8 @@
 #include "experiments/runner/run_config.hpp"
 #include "experiments/runner/runner.hpp"
 #include "experiments/tuning/sensor_stream.hpp"
+#include "tests/experiments/runner/runner_test_util.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,22 +21,13 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // A resting arm; `fusion` is the body of its [fusion] table, whose first key is on line 10.
 Scenario scenario_with_fusion(const std::string& fusion, double seconds = 2.0) {
-  const std::string text =
-      "[scenario]\nname = \"algo_test\"\nseed = 5\n[truth]\nscene = \"arm\"\n"
-      "[motion]\nkind = \"rest\"\nduration = \"" +
-      std::to_string(seconds) + " s\"\n[fusion]\n" + fusion;
-  return parse_scenario(text, std::string(ARMTWIN_SOURCE_DIR) + "/algo_test.toml");
+  return testing::resting_arm("algo_test", 5, seconds, "[fusion]\n" + fusion);
 }
 
 // Loads the config and returns the error it throws (fails the test if none).
 ScenarioError config_error(const std::string& fusion) {
-  try {
-    (void)load_run_config(scenario_with_fusion(fusion));
-  } catch (const ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no error for: " << fusion;
-  return ScenarioError("", 0, 0, "", "");
+  return ::armtwin::test::config_error_of(
+      [&] { (void)load_run_config(scenario_with_fusion(fusion)); }, fusion);
 }
 
 // GIVEN a [fusion] table choosing VQF with its time constants and switches, Madgwick's gains, the

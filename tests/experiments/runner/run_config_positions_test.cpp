@@ -1,6 +1,8 @@
 // Errors in the tables the run reads after the truth ([sensors] and its chip sub-tables, [fusion],
 // [scoring], [[faults]]) name the scenario file, the line the key is on and the dotted key.
 #include "experiments/runner/run_config.hpp"
+#include "tests/experiments/runner/runner_test_util.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,22 +13,13 @@ namespace {
 
 // Eight lines of a valid scenario; `extra` starts on line 9.
 Scenario scenario_with(const std::string& extra) {
-  const std::string text =
-      "[scenario]\nname = \"positions_test\"\nseed = 3\n[truth]\nscene = \"arm\"\n"
-      "[motion]\nkind = \"rest\"\nduration = \"2 s\"\n" +
-      extra;
-  return parse_scenario(text, std::string(ARMTWIN_SOURCE_DIR) + "/positions_test.toml");
+  return testing::resting_arm("positions_test", 3, 2.0, extra);
 }
 
 // The error of loading the run's configuration for `extra` (fails the test if there is none).
 ScenarioError error_of(const std::string& extra) {
-  try {
-    (void)load_run_config(scenario_with(extra));
-  } catch (const ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no ScenarioError for:\n" << extra;
-  return ScenarioError("", 0, 0, "", "");
+  return ::armtwin::test::config_error_of([&] { (void)load_run_config(scenario_with(extra)); },
+                                          extra);
 }
 
 // GIVEN a misspelt key in a node's gyro table, three tables deep in [sensors], on line 11

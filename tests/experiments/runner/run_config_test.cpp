@@ -1,6 +1,7 @@
 // The [clocks] table of a scenario: node oscillators, the sync rate, the joint-angle pairing.
 #include "experiments/runner/run_config.hpp"
 #include "experiments/runner/runner.hpp"
+#include "tests/experiments/runner/runner_test_util.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,11 +11,7 @@ namespace armtwin::experiments {
 namespace {
 
 Scenario rest_scenario(const std::string& extra, double seconds = 2.0) {
-  const std::string text =
-      "[scenario]\nname = \"clocks_test\"\nseed = 3\n[truth]\nscene = \"arm\"\n"
-      "[motion]\nkind = \"rest\"\nduration = \"" +
-      std::to_string(seconds) + " s\"\n" + extra;
-  return parse_scenario(text, std::string(ARMTWIN_SOURCE_DIR) + "/clocks_test.toml");
+  return testing::resting_arm("clocks_test", 3, seconds, extra);
 }
 
 // The error message of loading `extra`, or "" when it loads.

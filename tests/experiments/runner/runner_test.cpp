@@ -1,6 +1,7 @@
 #include "experiments/runner/runner.hpp"
 #include "sim/sensors/identify.hpp"
 #include "sim/sensors/param_file.hpp"
+#include "tests/experiments/runner/runner_test_util.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,29 +13,16 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
+// The error terms of the ICM-20602 that its gyro and its accelerometer both have, each off.
+const std::string kSharedChipTermsOff =
+    "white_noise = false\nbias = false\nturn_on_bias = false\nbias_instability = false\n"
+    "random_walk = false\nscale_factor = false\nmisalignment = false\ntemperature = false\n";
+
 // Chips with every error term off except what no chip can avoid: the DLPF, quantization and
 // saturation. Whatever error remains is the firmware's and the quantization's.
-const char* kIdealChips = R"(
-[sensors.icm20602.gyro.enable]
-white_noise = false
-bias = false
-turn_on_bias = false
-bias_instability = false
-random_walk = false
-scale_factor = false
-misalignment = false
-temperature = false
-g_sensitivity = false
-[sensors.icm20602.accel.enable]
-white_noise = false
-bias = false
-turn_on_bias = false
-bias_instability = false
-random_walk = false
-scale_factor = false
-misalignment = false
-temperature = false
-[sensors.ak8975.enable]
+const std::string kIdealChips = "\n[sensors.icm20602.gyro.enable]\n" + kSharedChipTermsOff +
+                                "g_sensitivity = false\n[sensors.icm20602.accel.enable]\n" +
+                                kSharedChipTermsOff + R"([sensors.ak8975.enable]
 noise = false
 hard_iron = false
 soft_iron = false
@@ -42,11 +30,7 @@ dipoles = false
 )";
 
 Scenario static_scenario(const std::string& extra, double seconds) {
-  const std::string text =
-      "[scenario]\nname = \"static_test\"\nseed = 3\n[truth]\nscene = \"arm\"\n"
-      "[motion]\nkind = \"rest\"\nduration = \"" +
-      std::to_string(seconds) + " s\"\n" + extra;
-  return parse_scenario(text, std::string(ARMTWIN_SOURCE_DIR) + "/static_test.toml");
+  return testing::resting_arm("static_test", 3, seconds, extra);
 }
 
 TEST(Runner, GivenIdealChipsAtRestWhenRunThenErrorsAtTheQuantizationFloor) {
@@ -103,19 +87,9 @@ TEST(Runner, GivenATruthThatTurnsNonFiniteWhenRunThenTheRunFailsNamingTheTime) {
 }
 
 TEST(Runner, GivenRigSwingWhenRunThenEveryMoveFoundWithItsCommandedAngles) {
-  const std::string text = R"([scenario]
-name = "rig_test"
-[truth]
-scene = "rig"
-[truth.rig]
-axis = "y"
-[motion]
-kind = "rig_swing"
-amplitude = "30 deg"
-cycles = 2
-dwell = "0.5 s"
-lead_in = "1.5 s"
-)";
+  const std::string text =
+      std::string("[scenario]\nname = \"rig_test\"\n[truth]\nscene = \"rig\"\n") +
+      testing::kRigSwingsAboutY;
   const Scenario sc = parse_scenario(text, "rig_test.toml");
   const RunResult r = run_scenario(sc, load_run_config(sc), RunOutputs{});
   EXPECT_EQ(r.rig_axis, 1);

@@ -1,6 +1,7 @@
 // Tests of the [disturbances] table of a scenario file: every key read with its unit into
 // sim::world::DisturbanceParams, and each bad value an error naming file, line and key.
 #include "experiments/scenario/scenario.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,16 +13,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-template <typename F>
-ScenarioError error_of(F&& f) {
-  try {
-    f();
-  } catch (const ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no ScenarioError thrown";
-  return ScenarioError("", 0, 0, "", "");
-}
+using ::armtwin::test::config_error_of;
 
 // Lines 1-9: a minimal scenario; the disturbances start on line 10. It lasts 10 s, so every
 // start below lies within the run.
@@ -215,7 +207,7 @@ TEST(ScenarioDisturbances, GivenBadValuesWhenParsedThenErrorsNameFileLineAndKey)
       {"[disturbances.tapping]\nrat = \"1 Hz\"\n", 11, "disturbances.tapping.rat", "unknown key"},
   };
   for (const BadCase& c : cases) {
-    const auto e = error_of([&] { parse(c.text); });
+    const auto e = config_error_of([&] { parse(c.text); });
     EXPECT_EQ(e.file(), "d.toml") << c.text;
     EXPECT_EQ(e.line(), c.line) << c.text << "\n" << e.what();
     EXPECT_EQ(e.key(), c.key) << c.text << "\n" << e.what();

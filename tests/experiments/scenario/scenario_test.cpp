@@ -1,4 +1,5 @@
 #include "experiments/scenario/scenario.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,16 +12,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-template <typename F>
-ScenarioError error_of(F&& f) {
-  try {
-    f();
-  } catch (const ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no ScenarioError thrown";
-  return ScenarioError("", 0, 0, "", "");
-}
+using ::armtwin::test::config_error_of;
 
 const char* kHold = R"(# line 1
 [scenario]
@@ -54,7 +46,7 @@ TEST(Scenario, GivenValidHoldWhenParsedThenTruthConfigInSi) {
 TEST(Scenario, GivenElbowBeyond140WhenParsedThenErrorNamesKeyLineAndRange) {
   std::string text = kHold;
   text.replace(text.find("\"90 deg\""), 8, "\"150 deg\"");
-  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  const auto e = config_error_of([&] { parse_scenario(text, "s.toml"); });
   EXPECT_EQ(e.line(), 16);
   EXPECT_EQ(e.key(), "motion.joints.elbow_flexion");
   EXPECT_NE(std::string(e.what()).find("150 deg is outside"), std::string::npos) << e.what();
@@ -64,7 +56,7 @@ TEST(Scenario, GivenElbowBeyond140WhenParsedThenErrorNamesKeyLineAndRange) {
 TEST(Scenario, GivenWrongUnitWhenParsedThenErrorAtThatKey) {
   std::string text = kHold;
   text.replace(text.find("\"2 s\""), 5, "\"2 deg\"");
-  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  const auto e = config_error_of([&] { parse_scenario(text, "s.toml"); });
   EXPECT_EQ(e.line(), 12);
   EXPECT_EQ(e.key(), "motion.duration");
 }
@@ -72,7 +64,7 @@ TEST(Scenario, GivenWrongUnitWhenParsedThenErrorAtThatKey) {
 TEST(Scenario, GivenUnknownKeyWhenParsedThenErrorNamesIt) {
   std::string text = kHold;
   text.replace(text.find("scene = \"arm\""), 13, "scene = \"arm\"\nsceen = \"rig\"");
-  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  const auto e = config_error_of([&] { parse_scenario(text, "s.toml"); });
   EXPECT_EQ(e.line(), 8);
   EXPECT_EQ(e.key(), "truth.sceen");
   EXPECT_NE(std::string(e.what()).find("unknown key"), std::string::npos);
@@ -81,14 +73,14 @@ TEST(Scenario, GivenUnknownKeyWhenParsedThenErrorNamesIt) {
 TEST(Scenario, GivenUnknownJointWhenParsedThenErrorListsJoints) {
   std::string text = kHold;
   text.replace(text.find("elbow_flexion"), 13, "knee_flexion");
-  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  const auto e = config_error_of([&] { parse_scenario(text, "s.toml"); });
   EXPECT_EQ(e.key(), "motion.joints.knee_flexion");
   EXPECT_NE(std::string(e.what()).find("forearm_pronation"), std::string::npos) << e.what();
 }
 
 TEST(Scenario, GivenRigMotionOnArmSceneWhenParsedThenError) {
   const char* text = "[scenario]\n[truth]\nscene = \"arm\"\n[motion]\nkind = \"rig_swing\"\n";
-  const auto e = error_of([&] { parse_scenario(text, "s.toml"); });
+  const auto e = config_error_of([&] { parse_scenario(text, "s.toml"); });
   EXPECT_EQ(e.key(), "motion.kind");
 }
 
@@ -138,7 +130,7 @@ TEST(Scenario, GivenANameThatIsNoPlainDirectoryNameWhenParsedThenRefused) {
                           "n.toml");
   };
   for (const std::string bad : {"", ".", "..", "../x", "a/b", "a\\\\b", "/abs", "tab\\there"}) {
-    const auto e = error_of([&] { with_name(bad); });
+    const auto e = config_error_of([&] { with_name(bad); });
     EXPECT_EQ(e.line(), 2) << bad << ": " << e.what();
     EXPECT_EQ(e.key(), "scenario.name") << bad << ": " << e.what();
   }
@@ -146,7 +138,7 @@ TEST(Scenario, GivenANameThatIsNoPlainDirectoryNameWhenParsedThenRefused) {
 }
 
 TEST(Scenario, GivenMissingFileWhenLoadedThenErrorNamesIt) {
-  const auto e = error_of([&] { load_scenario("no/such/file.toml"); });
+  const auto e = config_error_of([&] { load_scenario("no/such/file.toml"); });
   EXPECT_EQ(e.file(), "no/such/file.toml");
 }
 
@@ -177,7 +169,7 @@ TEST(Scenario, GivenADataDirectoryWithoutTheArmWhenAnArmScenarioIsParsedThenErro
       "[scenario]\nname = \"r\"\n[truth]\nscene = \"rig\"\n[motion]\nkind = \"rig_swing\"\n"
       "amplitude = \"30 deg\"\ncycles = 1\n";
   // WHEN both are parsed
-  const auto e = error_of([&] { parse_scenario(arm, "arm.toml"); });
+  const auto e = config_error_of([&] { parse_scenario(arm, "arm.toml"); });
   bool rig_ok = true;
   try {
     parse_scenario(rig, "rig.toml");

@@ -1,6 +1,7 @@
 // Tests of the [wear] table of a scenario file: every key read with its unit into
 // sim::world::WearParams, and each bad value an error naming file, line and key.
 #include "experiments/scenario/scenario.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,13 +31,7 @@ Scenario parse(const std::string& wear) {
 }
 
 ScenarioError error_of(const std::string& wear) {
-  try {
-    parse(wear);
-  } catch (const ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no ScenarioError for " << wear;
-  return ScenarioError("", 0, 0, "", "");
+  return ::armtwin::test::config_error_of([&] { parse(wear); }, wear);
 }
 
 // GIVEN no [wear] WHEN parsed THEN the nodes are not worn (today's in-place behaviour).

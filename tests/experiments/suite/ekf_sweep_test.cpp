@@ -5,6 +5,8 @@
 #include "experiments/runner/run_config.hpp"
 #include "experiments/runner/runner.hpp"
 #include "experiments/scenario/scenario.hpp"
+#include "tests/experiments/runner/runner_test_util.hpp"
+#include "tests/experiments/tuning/tuning_test_util.hpp"
 
 #include <gtest/gtest.h>
 
@@ -22,20 +24,14 @@ std::string short_rig_scenario(uint64_t seed) {
   return R"(
 [scenario]
 name = "sweep_rig_pitch"
-seed = )" + std::to_string(seed) +
+seed = )" +
+         std::to_string(seed) +
          R"(
 [truth]
 scene = "rig"
 physics_dt = "0.1 ms"
-[truth.rig]
-axis = "y"
-[motion]
-kind = "rig_swing"
-amplitude = "30 deg"
-cycles = 2
-dwell = "0.5 s"
-lead_in = "1.5 s"
-max_step_rate = "400 steps/s"
+)" + testing::kRigSwingsAboutY +
+         R"(max_step_rate = "400 steps/s"
 step_accel = "2000 steps/s^2"
 [fusion]
 level_calibration = true
@@ -44,29 +40,18 @@ window = ["2 s", "4 s"]
 )";
 }
 
-class EkfSweep : public ::testing::Test {
+class EkfSweep : public tuning::testing::RecordedStreamTest<EkfSweep> {
  protected:
   static void SetUpTestSuite() {
-    sc_ = new Scenario(parse_scenario(short_rig_scenario(6), "tests/sweep_rig_pitch.toml"));
-    rc_ = new RunConfig(load_run_config(*sc_));
+    record(parse_scenario(short_rig_scenario(6), "tests/sweep_rig_pitch.toml"));
     run_ = new RunResult(run_scenario(*sc_, *rc_, RunOutputs{}));
-    stream_ = new SensorStream(record_stream(*sc_, *rc_));
   }
   static void TearDownTestSuite() {
-    delete stream_;
     delete run_;
-    delete rc_;
-    delete sc_;
+    RecordedStreamTest::TearDownTestSuite();
   }
-  static Scenario* sc_;
-  static RunConfig* rc_;
-  static RunResult* run_;
-  static SensorStream* stream_;
+  static inline RunResult* run_ = nullptr;
 };
-Scenario* EkfSweep::sc_ = nullptr;
-RunConfig* EkfSweep::rc_ = nullptr;
-RunResult* EkfSweep::run_ = nullptr;
-SensorStream* EkfSweep::stream_ = nullptr;
 
 TEST_F(EkfSweep, GivenTheRunsOwnParametersThenTheCellReproducesTheRunnersRigScores) {
   // GIVEN a one-cell grid holding the parameters the rig run was made with

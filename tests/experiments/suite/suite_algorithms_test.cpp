@@ -6,6 +6,7 @@
 #include "experiments/runner/runner.hpp"
 #include "experiments/suite/suite.hpp"
 #include "experiments/suite/tables.hpp"
+#include "tests/experiments/suite/suite_test_util.hpp"
 #include "tests/support/test_files.hpp"
 
 #include <gtest/gtest.h>
@@ -121,14 +122,7 @@ TEST(SuiteAlgorithms, GivenAnAlgorithmWhenTheScenarioIsGeneratedThenItsFusionSel
 TEST(SuiteAlgorithms, GivenThreeAlgorithmsWhenTheSuiteRunsThenTheTableHoldsTheirSingleRunScores) {
   const fs::path d = temp_dir("e2e");
   write(d / "s.toml", static_suite(""));
-  SuiteOptions o;
-  o.definition = (d / "s.toml").string();
-  o.short_run = true;
-  o.out_dir = (d / "out").string();
-  o.progress = 0;
-  o.plots = false;
-  o.stills = false;
-  o.revision = "test";
+  SuiteOptions o = short_run_options(d / "s.toml", d / "out");
   o.algorithms = {"vqf", "mahony_ekf", "paper"};
   const SuiteResult r = run_suite(o);
   ASSERT_EQ(r.runs.size(), 2u);

@@ -2,6 +2,8 @@
 // and an end-to-end run in a short configuration that must write every artefact.
 #include "experiments/suite/suite.hpp"
 #include "experiments/suite/tables.hpp"
+#include "tests/experiments/suite/suite_test_util.hpp"
+#include "tests/support/test_files.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -28,11 +30,7 @@ std::string read(const std::string& p) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("armtwin_suite_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return ::armtwin::test::fresh_process_dir("suite_test_", name);
 }
 
 void write(const fs::path& p, const std::string& text) {
@@ -205,12 +203,7 @@ TEST(SuiteTables, GivenThreeSeedsWhenACellIsMadeThenItHoldsMeanAndSampleStd) {
 TEST(Suite, GivenAShortSuiteWhenRunThenEveryArtefactIsWrittenAndConsistent) {
   const fs::path d = temp_dir("e2e");
   write(d / "tiny.toml", tiny_suite());
-  SuiteOptions o;
-  o.definition = (d / "tiny.toml").string();
-  o.short_run = true;
-  o.out_dir = (d / "out").string();
-  o.progress = 0;
-  o.revision = "test";
+  const SuiteOptions o = short_run_options(d / "tiny.toml", d / "out", true);
   const SuiteResult r = run_suite(o);
   // 5 experiments, one point each, 2 seeds.
   ASSERT_EQ(r.runs.size(), 10u);
@@ -307,12 +300,7 @@ TEST(Suite, GivenAnExperimentWhoseForearmHasNoImuWhenRunThenTheSuiteFailsNamingT
   write(d / "suite.toml", "[suite]\nseeds = 1\nshort_seeds = 1\n[[experiment]]\nid = \"static\"\n"
                           "kind = \"static\"\ntitle = \"Static\"\nscenario = \"" +
                               (d / "no_imu.toml").string() + "\"\n");
-  SuiteOptions o;
-  o.definition = (d / "suite.toml").string();
-  o.short_run = true;
-  o.out_dir = (d / "out").string();
-  o.progress = 0;
-  o.revision = "test";
+  const SuiteOptions o = short_run_options(d / "suite.toml", d / "out", true);
   // WHEN it runs THEN it stops with the run's reason instead of tabulating errors over nothing
   try {
     (void)run_suite(o);
@@ -329,16 +317,9 @@ TEST(Suite, GivenTheSameCommandTwiceWhenRunThenTheSummaryIsByteIdentical) {
   write(d / "tiny.toml", tiny_suite());
   std::string summaries[2];
   for (int i = 0; i < 2; ++i) {
-    SuiteOptions o;
-    o.definition = (d / "tiny.toml").string();
+    SuiteOptions o = short_run_options(d / "tiny.toml", d / ("out" + std::to_string(i)));
     o.experiments = {"static", "gonio"};
-    o.short_run = true;
-    o.out_dir = (d / ("out" + std::to_string(i))).string();
-    o.progress = 0;
-    o.plots = false;
-    o.stills = false;
     o.jobs = i + 1;  // thread count must not matter
-    o.revision = "test";
     (void)run_suite(o);
     summaries[i] = read(o.out_dir + "/summary.json");
   }

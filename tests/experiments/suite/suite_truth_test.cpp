@@ -3,6 +3,7 @@
 // stills from a run's truth.csv.
 #include "experiments/suite/report.hpp"
 #include "experiments/suite/suite.hpp"
+#include "tests/experiments/suite/suite_test_util.hpp"
 #include "tests/support/test_files.hpp"
 
 #include <gtest/gtest.h>
@@ -56,14 +57,7 @@ std::string small_suite(const std::string& extra = "") {
 }
 
 SuiteOptions options(const fs::path& def, const fs::path& out) {
-  SuiteOptions o;
-  o.definition = def.string();
-  o.short_run = true;
-  o.out_dir = out.string();
-  o.progress = 0;
-  o.plots = false;
-  o.stills = false;
-  o.revision = "test";
+  SuiteOptions o = short_run_options(def, out);
   o.algorithms = {"paper"};
   return o;
 }

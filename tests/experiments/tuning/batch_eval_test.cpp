@@ -62,6 +62,14 @@ fusion::MahonyEkfParams<float> paper_form(const fusion::MahonyEkfParams<float>& 
   return p;
 }
 
+// One recorded tick into the filter, as the stream's replay feeds it.
+void feed(fusion::MahonyEkf<float>& f, const StreamTick& tk) {
+  f.update(Vec3<float>(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]),
+           Vec3<float>(tk.f_S[0], tk.f_S[1], tk.f_S[2]),
+           Vec3<float>(tk.m_S[0], tk.m_S[1], tk.m_S[2]), 0.001f,
+           (tk.flags & StreamTick::kMagFresh) != 0);
+}
+
 // WHEN each parameter set is scored in lanes and one by one THEN the scores are the same bits.
 void expect_batch_equals_scalar(const SensorStream& s, const std::vector<FusionPair>& params) {
   ASSERT_TRUE(lanes_available()) << "this CPU has no AVX2 (or ARMTWIN_LANES=0): the lanes are "
@@ -183,10 +191,7 @@ TEST(BatchEval, GivenAStreamThatTakesEveryBranchWhenScoredInLanesThenEachEqualsI
   f.setState(s.node[0].start_state);
   int gimbal = 0, sincos_path = 0;
   for (const auto& tk : s.node[0].ticks) {
-    f.update(Vec3<float>(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]),
-             Vec3<float>(tk.f_S[0], tk.f_S[1], tk.f_S[2]),
-             Vec3<float>(tk.m_S[0], tk.m_S[1], tk.m_S[2]), 0.001f,
-             (tk.flags & StreamTick::kMagFresh) != 0);
+    feed(f, tk);
     gimbal += f.ekf().lastNearGimbal() ? 1 : 0;
     sincos_path += std::abs(tk.omega_S[0]) > 100 ? 1 : 0;
   }
@@ -237,10 +242,7 @@ TEST(BatchEval, GivenRobustSetsWhenBatchedThenTheLanesDeclineAndEachSetIsScoredE
   f.setState(s.node[0].start_state);
   int rejected = 0;
   for (const auto& tk : s.node[0].ticks) {
-    f.update(Vec3<float>(tk.omega_S[0], tk.omega_S[1], tk.omega_S[2]),
-             Vec3<float>(tk.f_S[0], tk.f_S[1], tk.f_S[2]),
-             Vec3<float>(tk.m_S[0], tk.m_S[1], tk.m_S[2]), 0.001f,
-             (tk.flags & StreamTick::kMagFresh) != 0);
+    feed(f, tk);
     rejected += f.mahony().lastAccelRejected() ? 1 : 0;
   }
   EXPECT_GT(rejected, 100);

@@ -4,6 +4,7 @@
 #include "experiments/tuning/log_streams.hpp"
 #include "experiments/tuning/tune_job.hpp"
 #include "tests/support/test_files.hpp"
+#include "tests/support/thrown.hpp"
 
 #include "experiments/recordings/log_run.hpp"
 #include "experiments/scenario/scenario.hpp"
@@ -20,6 +21,7 @@
 
 namespace armtwin::experiments::tuning {
 
+using ::armtwin::test::read_test_file;
 using firmware::tools::read_filter_file;
 using firmware::tools::read_fusion_file;
 namespace {
@@ -30,10 +32,6 @@ std::string dir() {
 
 std::string write(const std::string& name, const std::string& text) {
   return ::armtwin::test::write_test_file("log_streams_test", name, text);
-}
-
-std::string slurp(const std::string& p) {
-  return ::armtwin::test::read_test_file(p);
 }
 
 // The header and the first `rows` rows of shipped trial 02 (its reference and movement flag
@@ -47,13 +45,7 @@ std::string cut_of_trial_02(const std::string& name, int rows) {
 
 // The definition's error, or a failure if it loads.
 ScenarioError load_error(const std::string& def) {
-  try {
-    load_tune_definition(def);
-  } catch (const ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << def << " loaded";
-  return ScenarioError("", 0, 0, "", "");
+  return ::armtwin::test::config_error_of([&] { load_tune_definition(def); }, def);
 }
 
 // A definition with one [[param]] on lines 1-4 and `entry` from line 5 on.
@@ -68,6 +60,25 @@ TuneOptions quiet_options() {
   o.quiet = true;
   o.jobs = 2;
   return o;
+}
+
+struct CutTune {
+  std::string train_log;
+  std::string held_log;
+  TuneResult rep;
+};
+
+// A tune of `tables` ([tune], [search], [[param]]) trained on the first 14,000 rows of trial 02,
+// the first 13,000 held out.
+CutTune tune_on_cuts_of_trial_02(const std::string& tables) {
+  CutTune t;
+  t.train_log = cut_of_trial_02("train_cut.csv", 14000);
+  t.held_log = cut_of_trial_02("held_cut.csv", 13000);
+  const std::string def =
+      write("def.toml",
+            tables + "[[train]]\nlog = \"train_cut.csv\"\n[[held_out]]\nlog = \"held_cut.csv\"\n");
+  t.rep = run_tune(load_tune_definition(def), quiet_options());
+  return t;
 }
 
 // Objective of one log as the tuner's rule states it, from score_log's own outputs.
@@ -184,9 +195,7 @@ TEST(TuneLogTrial, GivenLog_WhenFittedToDuration_ThenCutOrRepeatedWithIncreasing
 //      bit; the held-out log is reported (scores.csv row by its stem, default score_log's with
 //      the defaults) and best.toml's comment carries both sets' values
 TEST(TuneLogJob, GivenCutTrial_WhenTuned_ThenScoresAreScoreLogsAndHeldOutIsReported) {
-  const std::string train_log = cut_of_trial_02("train_cut.csv", 14000);
-  const std::string held_log = cut_of_trial_02("held_cut.csv", 13000);
-  const std::string def = write("def.toml", R"(
+  const auto [train_log, held_log, rep] = tune_on_cuts_of_trial_02(R"(
 [tune]
 sensitivity_points = 3
 [search]
@@ -202,12 +211,7 @@ key = "ekf_r0"
 min = 1e-6
 max = 1e-1
 log = true
-[[train]]
-log = "train_cut.csv"
-[[held_out]]
-log = "held_cut.csv"
 )");
-  const TuneResult rep = run_tune(load_tune_definition(def), quiet_options());
   EXPECT_LE(rep.train_best, rep.train_default);
 
   LogFusionParams from_file{};
@@ -226,12 +230,13 @@ log = "held_cut.csv"
   EXPECT_EQ(rep.entries[1].name, "held_cut");
   EXPECT_EQ(rep.entries[1].objective_default, held_default);
   EXPECT_EQ(rep.entries[1].objective_best, held_best);
-  const std::string scores = slurp(dir() + "/out/scores.csv");
+  const std::string scores = read_test_file(dir() + "/out/scores.csv");
   char row[160];
   std::snprintf(row, sizeof row, "held_out,held_cut,,%.9g,%.9g\n", held_default, held_best);
   EXPECT_NE(scores.find(row), std::string::npos) << scores;
   std::snprintf(row, sizeof row, "held-out %.9g (defaults %.9g)", held_best, held_default);
-  EXPECT_NE(slurp(rep.best_file).find(row), std::string::npos) << slurp(rep.best_file);
+  EXPECT_NE(read_test_file(rep.best_file).find(row), std::string::npos)
+      << read_test_file(rep.best_file);
 }
 
 // GIVEN a definition tuning VQF's time constants on a cut of trial 02, one held out
@@ -239,9 +244,7 @@ log = "held_cut.csv"
 // THEN best.toml chooses VQF with the best values, and armtwin log's own scoring of VQF with that
 //      file (read_filter_file, score_log_estimate) gives the reported figures bit for bit
 TEST(TuneLogJob, GivenVqfOnACutTrial_WhenTuned_ThenBestTomlReproducesTheFiguresWithVqf) {
-  const std::string train_log = cut_of_trial_02("train_cut.csv", 14000);
-  const std::string held_log = cut_of_trial_02("held_cut.csv", 13000);
-  const std::string def = write("def.toml", R"(
+  const auto [train_log, held_log, rep] = tune_on_cuts_of_trial_02(R"(
 [tune]
 algorithm = "vqf"
 sensitivity_points = 3
@@ -258,12 +261,7 @@ key = "vqf_tau_mag"
 min = 2.0
 max = 40.0
 log = true
-[[train]]
-log = "train_cut.csv"
-[[held_out]]
-log = "held_cut.csv"
 )");
-  const TuneResult rep = run_tune(load_tune_definition(def), quiet_options());
   EXPECT_LE(rep.train_best, rep.train_default);
   LogFilter from_file{};
   read_filter_file(rep.best_file, from_file);

@@ -37,29 +37,16 @@ void expect_same(const NodeScore& a, const NodeScore& b, bool euler, bool quater
   }
 }
 
-class StreamVsRunner : public ::testing::Test {
+class StreamVsRunner : public tuning::testing::RecordedStreamTest<StreamVsRunner> {
  protected:
   static void SetUpTestSuite() {
-    sc_ = new Scenario(parse_scenario(tuning::testing::short_elbow_scenario(17),
-                                      "tests/experiments/tuning/short_elbow.toml"));
-    rc_ = new RunConfig(load_run_config(*sc_));
-    stream_ = new SensorStream(record_stream(*sc_, *rc_));
-  }
-  static void TearDownTestSuite() {
-    delete stream_;
-    delete rc_;
-    delete sc_;
+    record(parse_scenario(tuning::testing::short_elbow_scenario(17),
+                          "tests/experiments/tuning/short_elbow.toml"));
   }
   static std::array<fusion::MahonyEkfParams<float>, 2> recorded() {
     return {stream_->node[0].params, stream_->node[1].params};
   }
-  static Scenario* sc_;
-  static RunConfig* rc_;
-  static SensorStream* stream_;
 };
-Scenario* StreamVsRunner::sc_ = nullptr;
-RunConfig* StreamVsRunner::rc_ = nullptr;
-SensorStream* StreamVsRunner::stream_ = nullptr;
 
 TEST_F(StreamVsRunner, GivenTheRecordedGainsWhenReplayedThenErrorsEqualTheRunnersBitForBit) {
   const RunResult r = run_scenario(*sc_, *rc_, RunOutputs{});

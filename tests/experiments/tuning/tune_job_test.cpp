@@ -2,6 +2,7 @@
 // files, a rerun resumes from the journal, and best.toml is a [fusion] table the runner reads.
 #include "experiments/tuning/tuner.hpp"
 #include "tests/support/test_files.hpp"
+#include "tests/support/thrown.hpp"
 #include "tuning_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,8 @@
 namespace armtwin::experiments::tuning {
 namespace {
 
+using ::armtwin::test::read_test_file;
+
 // One directory per test: ctest runs the tests of this file in parallel processes.
 std::string dir() {
   return ::armtwin::test::test_dir("tune_job_test").string();
@@ -22,8 +25,13 @@ std::string write(const std::string& name, const std::string& text) {
   return ::armtwin::test::write_test_file("tune_job_test", name, text);
 }
 
-std::string slurp(const std::string& p) {
-  return ::armtwin::test::read_test_file(p);
+// No plots, no output; streams cached in the test's streams/.
+TuneOptions quiet_options() {
+  TuneOptions o;
+  o.plot = false;
+  o.quiet = true;
+  o.stream_dir = dir() + "/streams";
+  return o;
 }
 
 TuneDefinition definition() {
@@ -64,10 +72,7 @@ TEST(TuneJob, GivenTwoShardsWhenMergedThenBestTraceAndScoresEqualTheUnshardedRun
   std::filesystem::remove_all(dir());
   const TuneDefinition def = definition();
   ASSERT_EQ(def.train.size(), 2u);
-  TuneOptions o;
-  o.plot = false;
-  o.quiet = true;
-  o.stream_dir = dir() + "/streams";
+  TuneOptions o = quiet_options();
   o.out_dir = dir() + "/whole";
   const TuneResult whole = run_tune(def, o);
   for (int i = 0; i < 2; ++i) {
@@ -84,7 +89,7 @@ TEST(TuneJob, GivenTwoShardsWhenMergedThenBestTraceAndScoresEqualTheUnshardedRun
   const TuneResult merged = run_tune(def, mo);
   EXPECT_EQ(merged.result.evaluated, whole.result.evaluated - 9);  // the 3 x 3 grid came merged
   for (const char* f : {"best.toml", "trace.csv", "scores.csv", "sensitivity.csv", "journal.tsv"})
-    EXPECT_EQ(slurp(dir() + "/merged/" + f), slurp(dir() + "/whole/" + f)) << f;
+    EXPECT_EQ(read_test_file(dir() + "/merged/" + f), read_test_file(dir() + "/whole/" + f)) << f;
 
   // A rerun replays the journal: nothing new is evaluated, the same best comes out.
   const TuneResult again = run_tune(def, o);
@@ -112,10 +117,7 @@ TEST(TuneJob, GivenOnlyEkfParamsTunedWhenRunWithTheMahonyCacheThenOutputsEqualTh
   def.search.start_u.push_back(0.5);
   ASSERT_TRUE(tunes_only_ekf(def));
   ASSERT_FALSE(tunes_only_ekf(definition()));
-  TuneOptions o;
-  o.plot = false;
-  o.quiet = true;
-  o.stream_dir = dir() + "/streams";
+  TuneOptions o = quiet_options();
   // WHEN tuned with the cache and without it
   o.out_dir = dir() + "/cached";
   const TuneResult cached = run_tune(def, o);
@@ -126,21 +128,17 @@ TEST(TuneJob, GivenOnlyEkfParamsTunedWhenRunWithTheMahonyCacheThenOutputsEqualTh
   EXPECT_GT(cached.result.evaluated, 9);
   EXPECT_EQ(cached.result.evaluated, full.result.evaluated);
   for (const char* f : {"best.toml", "trace.csv", "scores.csv", "sensitivity.csv", "journal.tsv"})
-    EXPECT_EQ(slurp(dir() + "/cached/" + f), slurp(dir() + "/full/" + f)) << f;
+    EXPECT_EQ(read_test_file(dir() + "/cached/" + f), read_test_file(dir() + "/full/" + f)) << f;
 }
 
 TEST(TuneJob, GivenABadDefinitionWhenLoadedThenTheErrorNamesFileLineAndKey) {
   const std::string p = write("bad.toml",
                               "[[param]]\nkey = \"kq\"\nmin = 0\nmax = 1\n"
                               "[[train]]\nscenario = \"x.toml\"\n");
-  try {
-    (void)load_tune_definition(p);
-    FAIL() << "accepted";
-  } catch (const ScenarioError& e) {
-    EXPECT_EQ(e.file(), p);
-    EXPECT_EQ(e.line(), 2);
-    EXPECT_EQ(e.key(), "param[0].key");
-  }
+  const ScenarioError e = ::armtwin::test::config_error_of([&] { (void)load_tune_definition(p); });
+  EXPECT_EQ(e.file(), p);
+  EXPECT_EQ(e.line(), 2);
+  EXPECT_EQ(e.key(), "param[0].key");
 }
 
 }  // namespace

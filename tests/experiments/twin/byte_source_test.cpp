@@ -183,15 +183,26 @@ void receive(UdpSource& source, Session& session, uint64_t n) {
   }
 }
 
-TEST(UdpDelivery, GivenABurstWithFramesMissingAtItsStartMiddleAndEnd_WhenReceived_ThenEachIsCountedWhereItWas) {
+// The twin's session on a UDP port of its own (its feed counting the delivery), and a device
+// sending to that port.
+class UdpDelivery : public ::testing::Test {
+ protected:
+  static SessionParams params_for(const UdpSource& source) {
+    SessionParams sp;
+    sp.source = source.describe();
+    return sp;
+  }
+  UdpSource source{parse_endpoint("0")};
+  LiveFeed feed;
+  Session session{params_for(source), &feed};
+  UdpSender device{source.port()};
+};
+
+TEST_F(
+    UdpDelivery,
+    GivenABurstWithFramesMissingAtItsStartMiddleAndEnd_WhenReceived_ThenEachIsCountedWhereItWas) {
   // GIVEN the twin on a UDP port, and a device burst of frames 0..199 (one per 2 ms, from 1.5 s
   // of device time) of which 0..6, 100..109 and 190..199 never reach the host
-  UdpSource source(parse_endpoint("0"));
-  LiveFeed feed;
-  SessionParams sp;
-  sp.source = source.describe();
-  Session session(sp, &feed);
-  UdpSender device(source.port());
   const std::set<int> skipped = [] {
     std::set<int> s;
     for (int k = 0; k < 200; ++k)
@@ -231,15 +242,10 @@ TEST(UdpDelivery, GivenABurstWithFramesMissingAtItsStartMiddleAndEnd_WhenReceive
   EXPECT_EQ(e.missing(), 27u);
 }
 
-TEST(UdpDelivery, GivenABurstThatOverflowsTheSocket_WhenRead_ThenTheKernelsDropsAreTheDatagramsNotReceived) {
+TEST_F(UdpDelivery,
+       GivenABurstThatOverflowsTheSocket_WhenRead_ThenTheKernelsDropsAreTheDatagramsNotReceived) {
   // GIVEN a UDP source nobody reads while a device sends 20,000 frames at once: far more than
   // its receive buffer holds, so the kernel drops the tail of the burst
-  UdpSource source(parse_endpoint("0"));
-  LiveFeed feed;
-  SessionParams sp;
-  sp.source = source.describe();
-  Session session(sp, &feed);
-  UdpSender device(source.port());
   constexpr int kSent = 20000;
   for (int k = 0; k < kSent; ++k) device.send(host_frame(static_cast<uint16_t>(k), 2000u * k));
   // WHEN everything queued is read

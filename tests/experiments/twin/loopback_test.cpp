@@ -8,6 +8,7 @@
 #include "experiments/twin/score.hpp"
 #include "experiments/twin/session.hpp"
 #include "sim/truth/truth_io.hpp"
+#include "tests/support/test_files.hpp"
 #include "twin_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -19,8 +20,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 namespace armtwin::experiments::twin {
 namespace {
@@ -29,10 +32,7 @@ namespace fs = std::filesystem;
 constexpr double kRadToDeg = 57.29577951308232;
 
 std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return ::armtwin::test::read_test_file(p.string());
 }
 
 // Receives from `source` into a recording with the twin's own loop until the device thread is
@@ -53,9 +53,43 @@ struct Loopback : ::testing::Test {
     sc = testing::elbow_scenario(dir);
     rc = load_run_config(sc);
   }
+  // The device streaming the scenario into the sink make_sink() gives, on a thread of its own,
+  // while the twin's loop receives from `source` into `session` until the device is done.
+  template <typename MakeSink>
+  std::pair<DeviceResult, IngestCounters> stream(ByteSource& source, Session& session,
+                                                 const DeviceOptions& opt, MakeSink make_sink) {
+    std::atomic<bool> done{false};
+    DeviceResult dev;
+    std::thread device([&] {
+      auto sink = make_sink();
+      dev = run_device(sc, rc, *sink, opt);
+      done = true;
+    });
+    const IngestCounters c = receive(source, session, done);
+    device.join();
+    return {dev, c};
+  }
   fs::path dir;
   Scenario sc;
   RunConfig rc;
+};
+
+// A pseudo-terminal's other end as the device's sink, written in uneven pieces of 37 bytes.
+struct PtySink final : FrameSink {
+  int fd;
+  explicit PtySink(int f) : fd(f) {}
+  void send(const uint8_t* d, std::size_t n) override {
+    while (n > 0) {
+      const ssize_t w = ::write(fd, d, std::min<std::size_t>(n, 37));
+      if (w < 0) {
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+        continue;
+      }
+      d += w;
+      n -= static_cast<std::size_t>(w);
+    }
+  }
+  std::string describe() const override { return "pty"; }
 };
 
 TEST_F(Loopback, GivenTheSimulatedDeviceOverUdp_WhenTheTwinReceives_ThenItHasTheFirmwaresAngles) {
@@ -74,15 +108,9 @@ TEST_F(Loopback, GivenTheSimulatedDeviceOverUdp_WhenTheTwinReceives_ThenItHasThe
   opt.drop_every = 50;
   opt.keep_frames = true;
   opt.out_dir = (dir / "device").string();
-  std::atomic<bool> done{false};
-  DeviceResult dev;
-  std::thread device([&] {
-    auto sink = udp_sink(Endpoint{"127.0.0.1", source.port()});
-    dev = run_device(sc, rc, *sink, opt);
-    done = true;
+  const auto [dev, c] = stream(source, session, opt, [&] {
+    return udp_sink(Endpoint{"127.0.0.1", source.port()});
   });
-  const IngestCounters c = receive(source, session, done);
-  device.join();
 
   // THEN every frame not dropped arrived, and the drops are reported as lost, no more
   ASSERT_GT(dev.frames, 1000u);  // 500 Hz for ~2.9 s after boot and calibration
@@ -144,15 +172,9 @@ TEST_F(Loopback, GivenARecording_WhenReplayed_ThenTheSameFilesComeOutByteForByte
   DeviceOptions opt;
   opt.speed = 0.0;
   opt.corrupt_every = 97;
-  std::atomic<bool> done{false};
-  DeviceResult dev;
-  std::thread device([&] {
-    auto sink = tcp_sink(Endpoint{"127.0.0.1", source.port()});
-    dev = run_device(sc, rc, *sink, opt);
-    done = true;
+  const auto [dev, c_live] = stream(source, live, opt, [&] {
+    return tcp_sink(Endpoint{"127.0.0.1", source.port()});
   });
-  const IngestCounters c_live = receive(source, live, done);
-  device.join();
   EXPECT_EQ(c_live.link.crc_errors, dev.corrupted);
   EXPECT_EQ(c_live.accepted, dev.frames - dev.corrupted);
   EXPECT_EQ(c_live.link.lost, dev.corrupted);  // a frame the CRC threw away is missing
@@ -184,30 +206,8 @@ TEST_F(Loopback, GivenASerialLine_WhenTheDeviceWritesIntoIt_ThenTheTwinReadsEver
   DeviceOptions opt;
   opt.speed = 0.0;
   opt.keep_frames = true;
-  std::atomic<bool> done{false};
-  DeviceResult dev;
-  std::thread device([&] {
-    struct PtySink final : FrameSink {
-      int fd;
-      explicit PtySink(int f) : fd(f) {}
-      void send(const uint8_t* d, std::size_t n) override {
-        while (n > 0) {
-          const ssize_t w = ::write(fd, d, std::min<std::size_t>(n, 37));
-          if (w < 0) {
-            std::this_thread::sleep_for(std::chrono::microseconds(100));
-            continue;
-          }
-          d += w;
-          n -= static_cast<std::size_t>(w);
-        }
-      }
-      std::string describe() const override { return "pty"; }
-    } sink(master);
-    dev = run_device(sc, rc, sink, opt);
-    done = true;
-  });
-  const IngestCounters c = receive(source, session, done);
-  device.join();
+  const auto [dev, c] =
+      stream(source, session, opt, [&] { return std::make_unique<PtySink>(master); });
   ::close(master);
   // THEN
   EXPECT_GT(dev.frames, 1000u);

@@ -42,32 +42,49 @@ sim::NodeTruth level_at_rest() {
   return host::synthetic_node_truth({}, 0.0);
 }
 
+// An ICM-20602 driver on the virtual chip over SPI, the chip level at rest.
+struct ImuRig {
+  ImuRig(const sim::sensors::Icm20602Params& p, uint64_t seed) : chip(p, seed) {}
+  sim::bus::VirtualIcm20602 chip;
+  HostSpi spi{&chip};
+  ChipClock clock{&chip, nullptr, level_at_rest()};
+  Icm20602 imu{spi, clock};
+};
+
+// An AK8975 driver on the virtual chip, attached to the I2C bus before the driver is made, the
+// chip held at `truth`.
+struct MagRig {
+  MagRig(const sim::sensors::Ak8975Params& p, uint64_t seed,
+         const sim::NodeTruth& truth = level_at_rest())
+      : chip(p, seed), attached((bus.attach(chip), true)), clock(nullptr, &chip, truth) {}
+  sim::bus::VirtualAk8975 chip;
+  sim::bus::I2cBus bus;
+  bool attached;
+  HostI2c i2c{bus};
+  ChipClock clock;
+  Ak8975 mag{i2c, clock};
+};
+
 TEST(Icm20602Driver, GivenTheVirtualChipWhenInitialisedThenItIsConfiguredAsThePaperUsesIt) {
-  sim::bus::VirtualIcm20602 chip({}, 7);
-  HostSpi spi(&chip);
-  ChipClock clock(&chip, nullptr, level_at_rest());
-  Icm20602 imu(spi, clock);
-  ASSERT_EQ(imu.init(), Status::kOk);
-  EXPECT_EQ(imu.who_am_i(), 0x12);
-  EXPECT_EQ(chip.peek(icm20602::kPwrMgmt1), 0x01);      // awake, CLKSEL = 1
-  EXPECT_EQ(chip.peek(icm20602::kI2cIf) & 0x40, 0x40);  // I2C disabled
-  EXPECT_EQ(chip.peek(icm20602::kGyroConfig), 0x18);    // FS_SEL 3: +-2000 dps
-  EXPECT_EQ(chip.peek(icm20602::kAccelConfig), 0x10);   // ACCEL_FS_SEL 2: +-8 g
-  EXPECT_EQ(chip.peek(icm20602::kConfig) & 0x07, 1);    // DLPF_CFG 1
-  EXPECT_EQ(chip.peek(icm20602::kSmplrtDiv), 0);        // 1 kHz
-  EXPECT_FALSE(chip.asleep());
+  ImuRig rig(sim::sensors::Icm20602Params{}, 7);
+  ASSERT_EQ(rig.imu.init(), Status::kOk);
+  EXPECT_EQ(rig.imu.who_am_i(), 0x12);
+  EXPECT_EQ(rig.chip.peek(icm20602::kPwrMgmt1), 0x01);      // awake, CLKSEL = 1
+  EXPECT_EQ(rig.chip.peek(icm20602::kI2cIf) & 0x40, 0x40);  // I2C disabled
+  EXPECT_EQ(rig.chip.peek(icm20602::kGyroConfig), 0x18);    // FS_SEL 3: +-2000 dps
+  EXPECT_EQ(rig.chip.peek(icm20602::kAccelConfig), 0x10);   // ACCEL_FS_SEL 2: +-8 g
+  EXPECT_EQ(rig.chip.peek(icm20602::kConfig) & 0x07, 1);    // DLPF_CFG 1
+  EXPECT_EQ(rig.chip.peek(icm20602::kSmplrtDiv), 0);        // 1 kHz
+  EXPECT_FALSE(rig.chip.asleep());
 }
 
 TEST(Icm20602Driver, GivenALevelChipAtRestWhenReadThenCountsMatchTheChipAndSiValuesShowGravity) {
-  sim::bus::VirtualIcm20602 chip({}, 11);
-  HostSpi spi(&chip);
-  ChipClock clock(&chip, nullptr, level_at_rest());
-  Icm20602 imu(spi, clock);
-  ASSERT_EQ(imu.init(), Status::kOk);
-  clock.run_to(200000000);  // 200 ms: the DLPF has settled
+  ImuRig rig(sim::sensors::Icm20602Params{}, 11);
+  ASSERT_EQ(rig.imu.init(), Status::kOk);
+  rig.clock.run_to(200000000);  // 200 ms: the DLPF has settled
   ImuSample s;
-  ASSERT_EQ(imu.read(s), Status::kOk);
-  const auto& shown = chip.shown();
+  ASSERT_EQ(rig.imu.read(s), Status::kOk);
+  const auto& shown = rig.chip.shown();
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(s.raw[i], shown.accel_counts[i]);  // big-endian decode
     EXPECT_EQ(s.raw[4 + i], shown.gyro_counts[i]);
@@ -86,13 +103,10 @@ TEST(Icm20602Driver, GivenALevelChipAtRestWhenReadThenCountsMatchTheChipAndSiVal
 TEST(Icm20602Driver, GivenAChipWithAnotherWhoAmIWhenInitialisedThenWrongIdIsReported) {
   sim::sensors::Icm20602Params p;
   p.who_am_i = 0x11;
-  sim::bus::VirtualIcm20602 chip(p, 7);
-  HostSpi spi(&chip);
-  ChipClock clock(&chip, nullptr, level_at_rest());
-  Icm20602 imu(spi, clock);
-  EXPECT_EQ(imu.init(), Status::kWrongId);
+  ImuRig rig(p, 7);
+  EXPECT_EQ(rig.imu.init(), Status::kWrongId);
   ImuSample s;
-  EXPECT_EQ(imu.read(s), Status::kNotInitialised);  // never used after a failed init
+  EXPECT_EQ(rig.imu.read(s), Status::kNotInitialised);  // never used after a failed init
 }
 
 TEST(Icm20602Driver, GivenNoChipOnTheBusWhenInitialisedThenNoDeviceIsReported) {
@@ -105,30 +119,20 @@ TEST(Icm20602Driver, GivenNoChipOnTheBusWhenInitialisedThenNoDeviceIsReported) {
 }
 
 TEST(Ak8975Driver, GivenTheVirtualChipWhenInitialisedThenWiaAndTheFuseRomAreRead) {
-  sim::bus::VirtualAk8975 chip({}, 3);
-  sim::bus::I2cBus bus;
-  bus.attach(chip);
-  HostI2c i2c(bus);
-  ChipClock clock(nullptr, &chip, level_at_rest());
-  Ak8975 mag(i2c, clock);
-  ASSERT_EQ(mag.init(), Status::kOk);
-  EXPECT_EQ(mag.wia(), 0x48);
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(mag.asa()[i], chip.model().fuse_asa()[i]);
-  EXPECT_EQ(chip.mode(), ak8975::kModePowerDown);
+  MagRig rig(sim::sensors::Ak8975Params{}, 3);
+  ASSERT_EQ(rig.mag.init(), Status::kOk);
+  EXPECT_EQ(rig.mag.wia(), 0x48);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(rig.mag.asa()[i], rig.chip.model().fuse_asa()[i]);
+  EXPECT_EQ(rig.chip.mode(), ak8975::kModePowerDown);
 }
 
 TEST(Ak8975Driver, GivenAChipWithAnotherWiaWhenInitialisedThenWrongIdIsReported) {
   sim::sensors::Ak8975Params p;
   p.wia = 0x49;
-  sim::bus::VirtualAk8975 chip(p, 3);
-  sim::bus::I2cBus bus;
-  bus.attach(chip);
-  HostI2c i2c(bus);
-  ChipClock clock(nullptr, &chip, level_at_rest());
-  Ak8975 mag(i2c, clock);
-  EXPECT_EQ(mag.init(), Status::kWrongId);
+  MagRig rig(p, 3);
+  EXPECT_EQ(rig.mag.init(), Status::kWrongId);
   MagSample m;
-  EXPECT_FALSE(mag.poll(20000, m));
+  EXPECT_FALSE(rig.mag.poll(20000, m));
 }
 
 TEST(Ak8975Driver, GivenNoChipAtTheAddressWhenInitialisedThenNoDeviceIsReported) {
@@ -152,21 +156,16 @@ std::vector<MagSample> run_cycle(Ak8975& mag, ChipClock& clock, int64_t t0_us, i
 }
 
 TEST(Ak8975Driver, GivenA1kHzLoopWhenPolledForOneSecondThenItMeasuresAboutEvery10msInSAxes) {
-  sim::bus::VirtualAk8975 chip({}, 5);
-  sim::bus::I2cBus bus;
-  bus.attach(chip);
-  HostI2c i2c(bus);
   const sim::NodeTruth truth = level_at_rest();
-  ChipClock clock(nullptr, &chip, truth);
-  Ak8975 mag(i2c, clock);
-  ASSERT_EQ(mag.init(), Status::kOk);
-  const auto samples = run_cycle(mag, clock, 1000, 1000);
+  MagRig rig(sim::sensors::Ak8975Params{}, 5, truth);
+  ASSERT_EQ(rig.mag.init(), Status::kOk);
+  const auto samples = run_cycle(rig.mag, rig.clock, 1000, 1000);
   // Start at tick k, first DRDY poll 9 ms later (conversion takes 7.3 ms), restart next tick:
   // one sample per 10 ticks.
   EXPECT_EQ(samples.size(), 100u);
-  EXPECT_EQ(mag.counters().timeouts + mag.counters().bus_errors, 0u);
+  EXPECT_EQ(rig.mag.counters().timeouts + rig.mag.counters().bus_errors, 0u);
   // The last sample equals the chip's own decoding (ASA, then the mounting matrix into S).
-  const auto& chip_sample = chip.last_sample();
+  const auto& chip_sample = rig.chip.last_sample();
   for (int i = 0; i < 3; ++i) {
     EXPECT_EQ(samples.back().raw[i], chip_sample.counts[i]);
     EXPECT_NEAR(samples.back().m_S[i], chip_sample.m_S_uT[i], 1e-3);
@@ -177,18 +176,13 @@ TEST(Ak8975Driver, GivenA1kHzLoopWhenPolledForOneSecondThenItMeasuresAboutEvery1
 }
 
 TEST(Ak8975Driver, GivenAFieldBeyondTheRangeWhenMeasuredThenTheOverflowIsCountedAndNotUsed) {
-  sim::bus::VirtualAk8975 chip({}, 5);
-  sim::bus::I2cBus bus;
-  bus.attach(chip);
-  HostI2c i2c(bus);
   sim::NodeTruth truth = level_at_rest();
   truth.m_S = Eigen::Vector3d(3000.0, 3000.0, 3000.0);  // far beyond +-1229 uT
-  ChipClock clock(nullptr, &chip, truth);
-  Ak8975 mag(i2c, clock);
-  ASSERT_EQ(mag.init(), Status::kOk);
-  const auto samples = run_cycle(mag, clock, 1000, 100);
+  MagRig rig(sim::sensors::Ak8975Params{}, 5, truth);
+  ASSERT_EQ(rig.mag.init(), Status::kOk);
+  const auto samples = run_cycle(rig.mag, rig.clock, 1000, 100);
   EXPECT_EQ(samples.size(), 0u);
-  EXPECT_GE(mag.counters().overflows, 9u);
+  EXPECT_GE(rig.mag.counters().overflows, 9u);
 }
 
 }  // namespace

@@ -27,38 +27,48 @@ void collect_seq(const DecodedFrame& f, void* user) {
   static_cast<Seqs*>(user)->seq.push_back(f.header.seq);
 }
 
-TEST(Decoder, GivenOneFrameWithAFlippedPayloadBitWhenDecodedThenItIsCountedAndTheRestArrive) {
+// Frames 0 to 4 back to back, frame 2 changed by `damage`.
+template <typename F>
+std::vector<uint8_t> five_frames_damaging_frame_2(F damage) {
   std::vector<uint8_t> s;
   for (uint16_t k = 0; k < 5; ++k) {
     auto f = euler_frame(k);
-    if (k == 2) f[15] ^= 0x10;
+    if (k == 2) damage(f);
     append(s, f);
   }
+  return s;
+}
+
+struct Decoded {
+  std::vector<uint16_t> seq;  // of the frames delivered, in order
+  DecoderCounters counters;
+};
+
+// The whole stream pushed at once into a fresh decoder, then finished if `finish`.
+Decoded decode(const std::vector<uint8_t>& s, bool finish) {
   Seqs got;
   Decoder d(collect_seq, &got);
   d.push(s.data(), s.size());
-  d.finish();
-  EXPECT_EQ(got.seq, (std::vector<uint16_t>{0, 1, 3, 4}));
-  EXPECT_EQ(d.counters().crc_errors, 1u);
-  EXPECT_EQ(d.counters().truncated, 0u);
-  EXPECT_EQ(d.counters().lost, 1u);  // the sequence gap 1 -> 3
+  if (finish) d.finish();
+  return {got.seq, d.counters()};
+}
+
+TEST(Decoder, GivenOneFrameWithAFlippedPayloadBitWhenDecodedThenItIsCountedAndTheRestArrive) {
+  const Decoded d =
+      decode(five_frames_damaging_frame_2([](std::vector<uint8_t>& f) { f[15] ^= 0x10; }), true);
+  EXPECT_EQ(d.seq, (std::vector<uint16_t>{0, 1, 3, 4}));
+  EXPECT_EQ(d.counters.crc_errors, 1u);
+  EXPECT_EQ(d.counters.truncated, 0u);
+  EXPECT_EQ(d.counters.lost, 1u);  // the sequence gap 1 -> 3
 }
 
 TEST(Decoder, GivenAFrameCutShortWhenTheNextFrameFollowsThenItIsCountedAsTruncated) {
-  std::vector<uint8_t> s;
-  for (uint16_t k = 0; k < 5; ++k) {
-    auto f = euler_frame(k);
-    if (k == 2) f.resize(20);
-    append(s, f);
-  }
-  Seqs got;
-  Decoder d(collect_seq, &got);
-  d.push(s.data(), s.size());
-  d.finish();
-  EXPECT_EQ(got.seq, (std::vector<uint16_t>{0, 1, 3, 4}));
-  EXPECT_EQ(d.counters().truncated, 1u);
-  EXPECT_EQ(d.counters().crc_errors, 0u);
-  EXPECT_EQ(d.counters().lost, 1u);
+  const Decoded d =
+      decode(five_frames_damaging_frame_2([](std::vector<uint8_t>& f) { f.resize(20); }), true);
+  EXPECT_EQ(d.seq, (std::vector<uint16_t>{0, 1, 3, 4}));
+  EXPECT_EQ(d.counters.truncated, 1u);
+  EXPECT_EQ(d.counters.crc_errors, 0u);
+  EXPECT_EQ(d.counters.lost, 1u);
 }
 
 TEST(Decoder, GivenAStreamEndingMidFrameWhenFinishedThenTheTailIsCountedAsTruncated) {
@@ -77,38 +87,31 @@ TEST(Decoder, GivenAStreamEndingMidFrameWhenFinishedThenTheTailIsCountedAsTrunca
 TEST(Decoder, GivenSwappedAndMissingSequenceNumbersWhenDecodedThenLossAndDisorderAreCounted) {
   std::vector<uint8_t> s;
   for (uint16_t k : {0, 1, 3, 2, 4, 4, 9}) append(s, euler_frame(k));
-  Seqs got;
-  Decoder d(collect_seq, &got);
-  d.push(s.data(), s.size());
-  EXPECT_EQ(got.seq.size(), 7u);  // every frame is valid and delivered
+  const Decoded d = decode(s, false);
+  EXPECT_EQ(d.seq.size(), 7u);  // every frame is valid and delivered
   // 1 -> 3 skips one; 3 -> 2 goes back; 2 is ignored as reference, 3 -> 4 fine; 4 -> 4 repeats;
   // 4 -> 9 skips four.
-  EXPECT_EQ(d.counters().out_of_order, 2u);
-  EXPECT_EQ(d.counters().lost, 1u + 4u);
+  EXPECT_EQ(d.counters.out_of_order, 2u);
+  EXPECT_EQ(d.counters.lost, 1u + 4u);
 }
 
 TEST(Decoder, GivenSequenceWrapAroundWhenDecodedThenNothingIsCountedLost) {
   std::vector<uint8_t> s;
   for (uint16_t k : {65534, 65535, 0, 1}) append(s, euler_frame(k));
-  Seqs got;
-  Decoder d(collect_seq, &got);
-  d.push(s.data(), s.size());
-  EXPECT_EQ(got.seq.size(), 4u);
-  EXPECT_EQ(d.counters().lost, 0u);
-  EXPECT_EQ(d.counters().out_of_order, 0u);
+  const Decoded d = decode(s, false);
+  EXPECT_EQ(d.seq.size(), 4u);
+  EXPECT_EQ(d.counters.lost, 0u);
+  EXPECT_EQ(d.counters.out_of_order, 0u);
 }
 
 TEST(Decoder, GivenAMegabyteOfRandomBytesWhenDecodedThenNoFrameIsInventedAndNothingCrashes) {
   std::mt19937_64 rng(20260413);
   std::vector<uint8_t> s(1 << 20);
   for (auto& b : s) b = static_cast<uint8_t>(rng());
-  Seqs got;
-  Decoder d(collect_seq, &got);
-  d.push(s.data(), s.size());
-  d.finish();
+  const Decoded d = decode(s, true);
   // A false frame needs a start pair, a valid type/length and a 16-bit CRC match: ~1e-14 per byte.
-  EXPECT_EQ(got.seq.size(), 0u);
-  EXPECT_GT(d.counters().garbage_bytes, s.size() / 2);
+  EXPECT_EQ(d.seq.size(), 0u);
+  EXPECT_GT(d.counters.garbage_bytes, s.size() / 2);
 }
 
 TEST(Decoder,

@@ -15,6 +15,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "models/arm_model.hpp"
+#include "tests/support/fuzz_contract.hpp"
 
 namespace armtwin::models::fuzz {
 
@@ -73,20 +74,14 @@ inline std::string check_model(const ArmModel& arm) {
 // Runs one input through parse_arm_urdf. Returns "" if it kept its contract, else what broke.
 inline std::string check_urdf(const uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  ArmModel arm;
-  try {
-    arm = parse_arm_urdf(text, kSource);
-  } catch (const ModelError& e) {
-    if (std::string(e.what()).rfind(kSource + ":", 0) != 0)
-      return std::string("ModelError not naming the source: ") + e.what();
-    return {};
-  } catch (const std::exception& e) {
-    return std::string("threw ") + typeid(e).name() + " instead of ModelError: " + e.what();
-  } catch (...) {
-    return "threw something that is not a std::exception";
-  }
-  const std::string bad = check_model(arm);
-  return bad.empty() ? bad : "accepted, but " + bad;
+  return test::reader_contract<ModelError>(
+      "ModelError", "", [&] { return parse_arm_urdf(text, kSource); },
+      [](const ModelError& e) -> std::string {
+        if (std::string(e.what()).rfind(kSource + ":", 0) != 0)
+          return std::string("ModelError not naming the source: ") + e.what();
+        return {};
+      },
+      check_model);
 }
 
 }  // namespace armtwin::models::fuzz

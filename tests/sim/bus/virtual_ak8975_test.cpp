@@ -1,4 +1,5 @@
 #include "sim/bus/virtual_ak8975.hpp"
+#include "tests/sim/bus/chip_time.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,14 +15,9 @@ struct Rig {
   explicit Rig(const Ak8975Params& p = Ak8975Params{}) : dev(p, 1) { bus.attach(dev); }
   VirtualAk8975 dev;
   I2cBus bus;
-  NodeTruth truth;
-  int64_t t_ns = 0;
-  void run_ms(int ms) {
-    for (int i = 0; i < ms; ++i) {
-      t_ns += 1'000'000;
-      dev.advance(truth, t_ns);
-    }
-  }
+  testing::ChipTime<VirtualAk8975> time{dev};
+  NodeTruth& truth = time.truth;
+  void run_ms(int ms) { time.run_ms(ms); }
   bool wr(uint8_t reg, uint8_t v) {
     const uint8_t b[2] = {reg, v};
     return bus.write(r::kAddress, b, 2);

@@ -1,5 +1,6 @@
 #include "sim/bus/virtual_icm20602.hpp"
 
+#include "tests/sim/bus/chip_time.hpp"
 #include "tests/sim/bus/icm_access.hpp"
 
 #include <gtest/gtest.h>
@@ -29,18 +30,7 @@ Icm20602Params ideal() {
   return p;
 }
 
-struct Clock {
-  explicit Clock(VirtualIcm20602& d) : dev(d) {}
-  VirtualIcm20602& dev;
-  NodeTruth truth;
-  int64_t t_ns = 0;
-  void run_ms(int ms) {
-    for (int i = 0; i < ms; ++i) {
-      t_ns += 1'000'000;
-      dev.advance(truth, t_ns);
-    }
-  }
-};
+using Clock = testing::ChipTime<VirtualIcm20602>;
 
 // The init sequence of a typical driver: reset, wait, wake with CLKSEL = 1, ranges and filters,
 // WHO_AM_I.

@@ -1,4 +1,5 @@
 #include "sim/io/toml_reader.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,17 +14,7 @@ toml::table parse(std::string_view text) {
   return toml::parse(text, std::string_view("inline.toml"));
 }
 
-// Runs `f` and returns the ConfigError it throws (fails the test if it throws nothing).
-template <typename F>
-ConfigError error_of(F&& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no ConfigError thrown";
-  return ConfigError("", 0, 0, "", "");
-}
+using ::armtwin::test::config_error_of;
 
 TEST(TableReader, GivenUnknownKeyWhenFinishedThenErrorNamesFileLineAndKey) {
   const auto t = parse("[motion]\nrate = \"5 deg/s\"\nraet = 3\n");
@@ -31,7 +22,7 @@ TEST(TableReader, GivenUnknownKeyWhenFinishedThenErrorNamesFileLineAndKey) {
   auto motion = root.sub("motion");
   ASSERT_TRUE(motion);
   EXPECT_DOUBLE_EQ(motion->quantity("rate", Dimension::kAngularRate), 5.0 * std::numbers::pi / 180);
-  const auto e = error_of([&] { motion->finish(); });
+  const auto e = config_error_of([&] { motion->finish(); });
   EXPECT_EQ(e.file(), "s.toml");
   EXPECT_EQ(e.line(), 3);
   EXPECT_EQ(e.key(), "motion.raet");
@@ -41,7 +32,7 @@ TEST(TableReader, GivenUnknownKeyWhenFinishedThenErrorNamesFileLineAndKey) {
 TEST(TableReader, GivenWrongUnitWhenReadThenErrorAtItsLine) {
   const auto t = parse("a = 1\n\nduration = \"10 deg\"\n");
   TableReader root(t, "s.toml", "");
-  const auto e = error_of([&] { root.quantity("duration", Dimension::kTime); });
+  const auto e = config_error_of([&] { root.quantity("duration", Dimension::kTime); });
   EXPECT_EQ(e.line(), 3);
   EXPECT_EQ(e.key(), "duration");
 }
@@ -58,21 +49,21 @@ TEST(TableReader, GivenMissingRequiredKeyWhenReadThenErrorNamesIt) {
   const auto t = parse("[truth]\nscene = \"arm\"\n");
   TableReader root(t, "s.toml", "");
   auto truth = root.sub("truth");
-  const auto e = error_of([&] { truth->string("urdf"); });
+  const auto e = config_error_of([&] { truth->string("urdf"); });
   EXPECT_NE(std::string(e.what()).find("truth.urdf"), std::string::npos) << e.what();
 }
 
 TEST(TableReader, GivenChoiceOutsideSetWhenReadThenErrorListsChoices) {
   const auto t = parse("scene = \"table\"\n");
   TableReader root(t, "s.toml", "");
-  const auto e = error_of([&] { root.choice("scene", {"arm", "rig"}); });
+  const auto e = config_error_of([&] { root.choice("scene", {"arm", "rig"}); });
   EXPECT_NE(std::string(e.what()).find("\"arm\", \"rig\""), std::string::npos) << e.what();
 }
 
 TEST(TableReader, GivenVectorWithBadElementWhenReadThenErrorAtElement) {
   const auto t = parse("m = [\"1 uT\",\n \"2 uT\",\n \"3 deg\"]\n");
   TableReader root(t, "s.toml", "");
-  const auto e = error_of([&] { root.vector3("m", Dimension::kMagneticField); });
+  const auto e = config_error_of([&] { root.vector3("m", Dimension::kMagneticField); });
   EXPECT_EQ(e.line(), 3);
   const auto ok = parse("m = [\"1 uT\", \"-2 nT\", \"0.5 G\"]\n");
   TableReader r2(ok, "s.toml", "");
@@ -123,7 +114,7 @@ TEST(TableReader, GivenAKeyOutsideTheAllowedWhenCheckedThenUnknownKeyAtTheKey) {
   TableReader root(t, "t.toml", "");
   auto train = root.sub("train");
   ASSERT_TRUE(train);
-  const auto e = error_of([&] { train->only({"log", "weight"}); });
+  const auto e = config_error_of([&] { train->only({"log", "weight"}); });
   EXPECT_EQ(e.line(), 3);
   EXPECT_EQ(e.column(), 3);  // the key, after its indent
   EXPECT_EQ(e.key(), "train.wieght");
@@ -152,7 +143,7 @@ TEST(TableReader, GivenOneTableOrAnArrayOfThemWhenReadThenOneReaderEach) {
   a2->finish();  // `b` was read
   const auto bad = parse("b = [\n{ x = 1 },\n3]\n");
   TableReader r3(bad, "s.toml", "");
-  const auto e = error_of([&] { r3.tables("b"); });
+  const auto e = config_error_of([&] { r3.tables("b"); });
   EXPECT_EQ(e.line(), 3);
   EXPECT_EQ(e.key(), "b[1]");
 }
@@ -164,7 +155,7 @@ TEST(ParseTomlFile, GivenSyntaxErrorWhenParsedThenConfigErrorWithLine) {
     std::fputs("a = 1\nb = = 2\n", f);
     std::fclose(f);
   }
-  const auto e = error_of([&] { parse_toml_file(path); });
+  const auto e = config_error_of([&] { parse_toml_file(path); });
   EXPECT_EQ(e.file(), path);
   EXPECT_EQ(e.line(), 2);
 }

@@ -1,10 +1,11 @@
 // PNG files, the ffmpeg video writer and the render job over truth / estimate CSVs.
 #include "render_test_util.hpp"
+#include "sim/io/text_io.hpp"
 #include "sim/render/image.hpp"
 #include "sim/render/render_job.hpp"
-#include "sim/io/text_io.hpp"
 #include "sim/render/video_writer.hpp"
 #include "sim/truth/truth_io.hpp"
+#include "tests/support/test_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,11 +21,7 @@ using io::shell_quote;
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("armtwin_render_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return ::armtwin::test::fresh_process_dir("render_", name);
 }
 
 std::string run(const std::string& cmd) {

@@ -7,6 +7,7 @@
 #include "sim/sensors/icm20602.hpp"
 #include "sim/sensors/param_file.hpp"
 #include "tests/sim/sensors/test_util.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
@@ -302,21 +303,13 @@ TEST(Identify, GivenBadSensorFileWhenLoadedThenErrorNamesLineAndKey) {
   const std::string path = temp_path("bad.toml");
   io::write_file_atomically(
       path, "[ak8975]\nnoise = \"0.3 uT\"\n[field]\nfield_W = [\"1 uT\", \"2 deg\", \"3 uT\"]\n");
-  try {
-    load_sensor_file(path);
-    FAIL() << "no error";
-  } catch (const ParamError& e) {
-    EXPECT_EQ(e.line(), 4);
-    EXPECT_EQ(e.key(), "field.field_W");
-  }
+  const ParamError e = ::armtwin::test::config_error_of([&] { load_sensor_file(path); });
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(e.key(), "field.field_W");
   io::write_file_atomically(path, "[ak8975]\nnoise = \"0.3 uT\"\n\n[magnet]\nx = 1\n");
-  try {
-    load_sensor_file(path);
-    FAIL() << "no error";
-  } catch (const ParamError& e) {
-    EXPECT_EQ(e.line(), 4);
-    EXPECT_EQ(e.key(), "magnet");
-  }
+  const ParamError e2 = ::armtwin::test::config_error_of([&] { load_sensor_file(path); });
+  EXPECT_EQ(e2.line(), 4);
+  EXPECT_EQ(e2.key(), "magnet");
 }
 
 // GIVEN rest segments with different sample periods, or one too short

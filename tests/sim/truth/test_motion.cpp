@@ -1,5 +1,6 @@
 // sim/truth/motion: validation messages and the stepper's trapezoidal profile.
 #include "sim/truth/motion.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -31,14 +32,10 @@ TEST(Motion, GivenAnglesOutsideOrUnknownJointsWhenValidatedThenMessageNamesJoint
   const auto arm = models::load_arm_urdf(kUrdf);
   ElbowRamp e;
   e.to_rad = 150 * kDeg;
-  try {
-    validate_motion(e, &arm, nullptr);
-    FAIL();
-  } catch (const std::invalid_argument& ex) {
-    const std::string msg = ex.what();
-    EXPECT_NE(msg.find("motion.elbow_ramp.to"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("[0, 140] deg"), std::string::npos) << msg;
-  }
+  const std::string msg = ::armtwin::test::message_of<std::invalid_argument>(
+      [&] { validate_motion(e, &arm, nullptr); });
+  EXPECT_NE(msg.find("motion.elbow_ramp.to"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("[0, 140] deg"), std::string::npos) << msg;
   ElbowRamp slow;
   slow.rate_rad_s = 0;
   EXPECT_THROW(validate_motion(slow, &arm, nullptr), std::invalid_argument);

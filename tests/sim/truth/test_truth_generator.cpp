@@ -1,5 +1,6 @@
 // sim/truth/truth_generator: truth against MuJoCo's sensors, finite differences, and rest physics.
 #include "sim/truth/truth_generator.hpp"
+#include "tests/support/thrown.hpp"
 
 #include <gtest/gtest.h>
 
@@ -238,14 +239,10 @@ TEST(TruthGenerator, GivenSmoothRandomMotionWhenGeneratedThenJointsStayInLimitsA
 TEST(TruthGenerator, GivenAngleOutsideLimitWhenConstructedThenErrorNamesJointAndLimit) {
   Hold h;
   h.q_rad = {{"elbow_flexion", 150 * kDeg}};
-  try {
-    TruthGenerator g(arm_config(h, 1.0));
-    FAIL();
-  } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("elbow_flexion"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("140"), std::string::npos) << msg;
-  }
+  const std::string msg = ::armtwin::test::message_of<std::invalid_argument>(
+      [&] { TruthGenerator g(arm_config(h, 1.0)); });
+  EXPECT_NE(msg.find("elbow_flexion"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("140"), std::string::npos) << msg;
   Hold u;
   u.q_rad = {{"wrist_flexion", 0.1}};
   EXPECT_THROW(TruthGenerator(arm_config(u, 1.0)), std::invalid_argument);

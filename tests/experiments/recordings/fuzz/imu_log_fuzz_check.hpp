@@ -18,6 +18,7 @@
 
 #include "experiments/recordings/imu_log.hpp"
 #include "sim/io/toml_reader.hpp"
+#include "tests/support/fuzz_contract.hpp"
 #include "tests/support/fuzz_files.hpp"
 
 namespace armtwin::experiments::fuzz {
@@ -112,29 +113,15 @@ inline std::string check_imu_log_contract(const uint8_t* data, std::size_t size)
   }
 
   test::write_scratch(csv_path, csv_text.data(), csv_text.size());
-  ImuLog log;
-  try {
-    log = read_imu_log(csv_path, format);
-  } catch (const std::runtime_error& e) {
-    return exception_problem(e, csv_path);
-  } catch (const std::exception& e) {
-    return std::string("log: threw ") + typeid(e).name() +
-           " instead of std::runtime_error: " + e.what();
-  } catch (...) {
-    return "log: threw something that is not a std::exception";
-  }
-  const std::string bad = check_log(log);
-  return bad.empty() ? bad : "log accepted, but " + bad;
+  return test::reader_contract<std::runtime_error>(
+      "std::runtime_error", "log", [&] { return read_imu_log(csv_path, format); },
+      [&](const std::runtime_error& e) { return exception_problem(e, csv_path); }, check_log);
 }
 
 // Runs one input through load_imu_log_format and read_imu_log. Returns "" if both kept their
 // contract and left no file open, else what broke.
 inline std::string check_imu_log(const uint8_t* data, std::size_t size) {
-  const int fd = test::lowest_free_fd();
-  const std::string error = check_imu_log_contract(data, size);
-  if (!error.empty()) return error;
-  if (test::lowest_free_fd() != fd) return "a file was left open";
-  return {};
+  return test::closing_its_files([&] { return check_imu_log_contract(data, size); });
 }
 
 }  // namespace armtwin::experiments::fuzz

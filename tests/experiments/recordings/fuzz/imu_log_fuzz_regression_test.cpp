@@ -7,6 +7,7 @@
 #include <string>
 
 #include "tests/experiments/recordings/fuzz/imu_log_fuzz_check.hpp"
+#include "tests/support/fuzz_corpus.hpp"
 #include "tests/support/fuzz_files.hpp"
 
 namespace armtwin::experiments::fuzz {
@@ -17,9 +18,7 @@ std::string check_text(const std::string& text) {
 }
 
 TEST(ImuLogFuzzCorpus, GivenEveryCorpusFileWhenReadThenTheReadersKeepTheirContract) {
-  const auto files = test::corpus_files(ARMTWIN_IMU_LOG_FUZZ_CORPUS);
-  for (const auto& [name, bytes] : files)
-    EXPECT_EQ(check_imu_log(bytes.data(), bytes.size()), "") << name;
+  const auto files = test::expect_corpus_passes(ARMTWIN_IMU_LOG_FUZZ_CORPUS, check_imu_log);
   EXPECT_GE(files.size(), 5u);
 }
 

@@ -17,6 +17,7 @@
 #include <variant>
 
 #include "experiments/scenario/scenario.hpp"
+#include "tests/support/fuzz_contract.hpp"
 
 namespace armtwin::experiments::fuzz {
 
@@ -91,21 +92,16 @@ inline std::string check_scenario(const Scenario& sc) {
 // Runs one input through parse_scenario. Returns "" if it kept its contract, else what broke.
 inline std::string check_scenario_text(const uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
-  Scenario sc;
-  try {
-    sc = parse_scenario(text, kScenarioPath);
-  } catch (const ScenarioError& e) {
-    if (e.file() != kScenarioPath) return "ScenarioError names " + e.file() + ", not the scenario";
-    if (std::string(e.what()).rfind(kScenarioPath + ":", 0) != 0)
-      return std::string("ScenarioError not naming the scenario: ") + e.what();
-    return {};
-  } catch (const std::exception& e) {
-    return std::string("threw ") + typeid(e).name() + " instead of ScenarioError: " + e.what();
-  } catch (...) {
-    return "threw something that is not a std::exception";
-  }
-  const std::string bad = check_scenario(sc);
-  return bad.empty() ? bad : "accepted, but " + bad;
+  return test::reader_contract<ScenarioError>(
+      "ScenarioError", "", [&] { return parse_scenario(text, kScenarioPath); },
+      [](const ScenarioError& e) -> std::string {
+        if (e.file() != kScenarioPath)
+          return "ScenarioError names " + e.file() + ", not the scenario";
+        if (std::string(e.what()).rfind(kScenarioPath + ":", 0) != 0)
+          return std::string("ScenarioError not naming the scenario: ") + e.what();
+        return {};
+      },
+      check_scenario);
 }
 
 }  // namespace armtwin::experiments::fuzz

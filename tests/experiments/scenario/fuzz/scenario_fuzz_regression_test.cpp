@@ -10,7 +10,9 @@
 #include <string>
 
 #include "tests/experiments/scenario/fuzz/scenario_fuzz_check.hpp"
+#include "tests/support/fuzz_corpus.hpp"
 #include "tests/support/fuzz_files.hpp"
+#include "tests/support/test_files.hpp"
 
 // urdfdom 3.0 leaks parts of a model it gives up on (inside urdf::parseURDF, not armtwin's code);
 // a scenario may name any file as its URDF.
@@ -22,9 +24,7 @@ namespace armtwin::experiments::fuzz {
 namespace {
 
 TEST(ScenarioFuzzCorpus, GivenEveryCorpusFileWhenParsedThenTheReaderKeepsItsContract) {
-  const auto files = test::corpus_files(ARMTWIN_SCENARIO_FUZZ_CORPUS);
-  for (const auto& [name, bytes] : files)
-    EXPECT_EQ(check_scenario_text(bytes.data(), bytes.size()), "") << name;
+  const auto files = test::expect_corpus_passes(ARMTWIN_SCENARIO_FUZZ_CORPUS, check_scenario_text);
   EXPECT_GE(files.size(), 19u);
 }
 
@@ -33,10 +33,7 @@ TEST(ScenarioFuzzCheck, GivenEveryShippedScenarioWhenParsedThenItIsAcceptedAndRu
   for (const auto& e : std::filesystem::directory_iterator(std::string(ARMTWIN_SOURCE_DIR) +
                                                            "/experiments/scenarios")) {
     if (e.path().extension() != ".toml") continue;
-    std::ifstream in(e.path());
-    std::ostringstream text;
-    text << in.rdbuf();
-    const Scenario sc = parse_scenario(text.str(), kScenarioPath);
+    const Scenario sc = parse_scenario(test::read_test_file(e.path().string()), kScenarioPath);
     EXPECT_EQ(check_scenario(sc), "") << e.path();
     ++n;
   }

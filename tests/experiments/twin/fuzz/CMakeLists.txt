@@ -3,16 +3,16 @@
 # deterministic fuzz run as a test, and the same checks replaying their corpora in the normal suite
 # (docs/fuzzing.md).
 include(fuzz)
+include(${PROJECT_SOURCE_DIR}/tests/support/fuzz_replay.cmake)
 set(fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 set(raw_log_corpus ${CMAKE_CURRENT_SOURCE_DIR}/raw_log_corpus)
 
 # The replays, with the project's compiler (and under ASan/UBSan in the sanitized build).
-armtwin_add_test(NAME twin_fuzz_regression_test
+armtwin_add_corpus_replay(NAME twin_fuzz_regression_test
   SOURCES ingest_fuzz_regression_test.cpp raw_log_fuzz_regression_test.cpp
   LIBS armtwin::experiments_twin
-  LABELS experiments twin)
-target_compile_definitions(twin_fuzz_regression_test PRIVATE
-  ARMTWIN_TWIN_FUZZ_CORPUS="${fuzz_corpus}" ARMTWIN_RAW_LOG_FUZZ_CORPUS="${raw_log_corpus}")
+  LABELS experiments twin
+  CORPORA ARMTWIN_TWIN_FUZZ_CORPUS=${fuzz_corpus} ARMTWIN_RAW_LOG_FUZZ_CORPUS=${raw_log_corpus})
 
 # Regenerates the seeds: twin_fuzz_make_seeds tests/experiments/twin/fuzz/corpus
 add_executable(twin_fuzz_make_seeds EXCLUDE_FROM_ALL make_seeds.cpp)

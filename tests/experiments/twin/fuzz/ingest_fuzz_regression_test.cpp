@@ -10,6 +10,7 @@
 
 #include "tests/experiments/twin/fuzz/ingest_fuzz_check.hpp"
 #include "tests/experiments/twin/fuzz/seeds.hpp"
+#include "tests/support/fuzz_corpus.hpp"
 
 namespace armtwin::experiments::twin::fuzz {
 namespace {
@@ -22,14 +23,8 @@ std::vector<uint8_t> read_file(const std::filesystem::path& p) {
 }
 
 TEST(IngestFuzzCorpus, GivenEveryCorpusFileWhenReplayedThenEveryInvariantHolds) {
-  int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(kCorpus)) {
-    if (!e.is_regular_file()) continue;
-    const std::vector<uint8_t> bytes = read_file(e.path());
-    EXPECT_EQ(check_ingest(bytes.data(), bytes.size()), "") << e.path();
-    ++files;
-  }
-  EXPECT_GE(files, 5);
+  const auto files = test::expect_corpus_passes(kCorpus, check_ingest);
+  EXPECT_GE(files.size(), 5u);
 }
 
 TEST(IngestFuzzCorpus, GivenTheSeedGeneratorWhenRunThenTheCommittedSeedsAreItsOutput) {

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "experiments/twin/raw_log.hpp"
-#include "tests/support/fuzz_files.hpp"
+#include "tests/support/fuzz_contract.hpp"
 
 namespace armtwin::experiments::twin::fuzz {
 
@@ -144,11 +144,7 @@ inline std::string check_raw_log_contract(const uint8_t* data, std::size_t size)
 // Runs one input through RawLogReader (and the chunks back through RawLogWriter). Returns "" if the
 // reader matched the reference and left no file open, else the first difference.
 inline std::string check_raw_log(const uint8_t* data, std::size_t size) {
-  const int fd = test::lowest_free_fd();
-  const std::string error = check_raw_log_contract(data, size);
-  if (!error.empty()) return error;
-  if (test::lowest_free_fd() != fd) return "a file was left open";
-  return {};
+  return test::closing_its_files([&] { return check_raw_log_contract(data, size); });
 }
 
 }  // namespace armtwin::experiments::twin::fuzz

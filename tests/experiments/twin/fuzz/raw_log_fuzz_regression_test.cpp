@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "tests/experiments/twin/fuzz/raw_log_fuzz_check.hpp"
+#include "tests/support/fuzz_corpus.hpp"
 #include "tests/support/fuzz_files.hpp"
 
 namespace armtwin::experiments::twin::fuzz {
@@ -25,9 +26,7 @@ void put_chunk(std::vector<uint8_t>& b, int64_t rx_ns, uint32_t n, uint8_t fill)
 }
 
 TEST(RawLogFuzzCorpus, GivenEveryCorpusFileWhenReadThenTheReaderMatchesTheReference) {
-  const auto files = test::corpus_files(ARMTWIN_RAW_LOG_FUZZ_CORPUS);
-  for (const auto& [name, bytes] : files)
-    EXPECT_EQ(check_raw_log(bytes.data(), bytes.size()), "") << name;
+  const auto files = test::expect_corpus_passes(ARMTWIN_RAW_LOG_FUZZ_CORPUS, check_raw_log);
   EXPECT_GE(files.size(), 5u);
 }
 

@@ -192,34 +192,44 @@ TEST(SimulatedSystem, GivenARecordedRunWhenReplayedOnTheHostThenTheOutputsAreBit
   EXPECT_EQ(out.v[6], static_cast<uint8_t>(drivers::Status::kOk));
 }
 
-TEST(SimulatedSystem, GivenARecordShortOfOneInitByteWhenReplayedThenTheMismatchIsReported) {
+// The default system, recording its nodes' inputs.
+SimulatedSystemParams recording_params() {
   auto p = default_params();
   p.record = true;
+  return p;
+}
+
+// The forearm's record of a run of 300 ticks at rest.
+std::vector<uint8_t> forearm_record_of_300_ticks(const SimulatedSystemParams& p) {
   SimulatedSystem sys(p);
   run(sys, {}, {}, 300);
-  std::vector<uint8_t> rec = sys.record(sim::Node::kForearm);
+  return sys.record(sim::Node::kForearm);
+}
+
+// The forearm's firmware replaying `rec` on the host; its outputs are discarded.
+record::ReplayError replay_forearm(const std::vector<uint8_t>& rec,
+                                   const SimulatedSystemParams& p) {
+  VecSource src(rec);
+  VecSink out;
+  return record::run_replay(src, out, nullptr, p.node[1].firmware, nullptr);
+}
+
+TEST(SimulatedSystem, GivenARecordShortOfOneInitByteWhenReplayedThenTheMismatchIsReported) {
+  const SimulatedSystemParams p = recording_params();
+  std::vector<uint8_t> rec = forearm_record_of_300_ticks(p);
   // The init block starts after the 8-byte file header; drop its last byte.
   ASSERT_EQ(rec[8], record::kKindInit);
   const uint16_t n = record::get_u16(&rec[8 + 5]);
   record::put_u16(&rec[8 + 5], static_cast<uint16_t>(n - 1));
   rec.erase(rec.begin() + 8 + 7 + n - 1);
-  VecSource src(rec);
-  VecSink out;
-  EXPECT_EQ(record::run_replay(src, out, nullptr, p.node[1].firmware, nullptr),
-            record::ReplayError::kMismatch);
+  EXPECT_EQ(replay_forearm(rec, p), record::ReplayError::kMismatch);
 }
 
 TEST(SimulatedSystem, GivenARecordCutInsideItsEndBlockWhenReplayedThenItIsReported) {
-  auto p = default_params();
-  p.record = true;
-  SimulatedSystem sys(p);
-  run(sys, {}, {}, 300);
-  std::vector<uint8_t> rec = sys.record(sim::Node::kForearm);
+  const SimulatedSystemParams p = recording_params();
+  std::vector<uint8_t> rec = forearm_record_of_300_ticks(p);
   rec.resize(rec.size() - 1);
-  VecSource src(rec);
-  VecSink out;
-  EXPECT_EQ(record::run_replay(src, out, nullptr, p.node[1].firmware, nullptr),
-            record::ReplayError::kBadBlock);
+  EXPECT_EQ(replay_forearm(rec, p), record::ReplayError::kBadBlock);
 }
 
 }  // namespace

@@ -3,25 +3,23 @@
 # normal suite (docs/fuzzing.md). yaml-cpp and toml++ are linked as the project links them
 # (Debian's shared libraries), so only armtwin's code is instrumented.
 include(fuzz)
+include(${PROJECT_SOURCE_DIR}/tests/support/fuzz_replay.cmake)
 set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 
-armtwin_add_test(NAME sim_sensors_kalibr_fuzz_regression_test
+armtwin_add_corpus_replay(NAME sim_sensors_kalibr_fuzz_regression_test
   SOURCES kalibr_fuzz_regression_test.cpp
   LIBS armtwin::sim_sensors
-  LABELS sim)
-target_compile_definitions(sim_sensors_kalibr_fuzz_regression_test PRIVATE
-  ARMTWIN_KALIBR_FUZZ_CORPUS="${corpus}")
+  LABELS sim
+  CORPORA ARMTWIN_KALIBR_FUZZ_CORPUS=${corpus})
 
 set(src ${PROJECT_SOURCE_DIR})
 armtwin_add_fuzzer(NAME kalibr_fuzzer TEST sim_sensors_kalibr_fuzz CORPUS ${corpus}
   RUNS 60000 MAX_LEN 2048
   SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/kalibr_fuzzer.cpp ${src}/sim/sensors/kalibr_yaml.cpp
           ${src}/sim/sensors/param_file.cpp ${src}/sim/sensors/icm20602.cpp ${src}/sim/sensors/ak8975.cpp
-          ${src}/sim/sensors/dlpf.cpp ${src}/sim/io/toml_reader.cpp ${src}/sim/io/data_dir.cpp
-          ${src}/sim/io/quantity.cpp ${src}/sim/io/config_error.cpp ${src}/sim/io/text_io.cpp
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kalibr_fuzz_check.hpp ${src}/tests/support/fuzz_files.hpp
+          ${src}/sim/sensors/dlpf.cpp ${ARMTWIN_FUZZ_TOML_SOURCES} ${src}/sim/io/text_io.cpp
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kalibr_fuzz_check.hpp
           ${src}/sim/sensors/kalibr_yaml.hpp ${src}/sim/sensors/param_file.hpp
-          ${src}/sim/sensors/icm20602.hpp ${src}/sim/io/toml_reader.hpp ${src}/sim/io/data_dir.hpp
-          ${src}/sim/io/quantity.hpp
-  DEFINES -isystem ${EIGEN3_INCLUDE_DIRS} -DTOML_HEADER_ONLY=0 -DTOML_SHARED_LIB=1
+          ${src}/sim/sensors/icm20602.hpp ${ARMTWIN_FUZZ_TOML_HEADERS}
+  DEFINES ${ARMTWIN_FUZZ_TOML_DEFINES}
   LINK -lyaml-cpp -ltomlplusplus)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "sim/sensors/kalibr_yaml.hpp"
+#include "tests/support/fuzz_contract.hpp"
 
 #include <cmath>
 #include <cstddef>
@@ -29,21 +30,15 @@ inline std::string check_kalibr_params(const Icm20602Params& p) {
 // Runs one input through parse_kalibr_imu_yaml. Returns "" if it kept its contract.
 inline std::string check_kalibr_text(const uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  Icm20602Params p;
-  try {
-    p = parse_kalibr_imu_yaml(text, kKalibrPath);
-  } catch (const ParamError& e) {
-    if (e.file() != kKalibrPath) return "ParamError names " + e.file() + ", not the file";
-    if (std::string(e.what()).rfind(kKalibrPath, 0) != 0)
-      return std::string("ParamError not naming the file: ") + e.what();
-    return {};
-  } catch (const std::exception& e) {
-    return std::string("threw ") + typeid(e).name() + " instead of ParamError: " + e.what();
-  } catch (...) {
-    return "threw something that is not a std::exception";
-  }
-  const std::string bad = check_kalibr_params(p);
-  return bad.empty() ? bad : "accepted, but " + bad;
+  return test::reader_contract<ParamError>(
+      "ParamError", "", [&] { return parse_kalibr_imu_yaml(text, kKalibrPath); },
+      [](const ParamError& e) -> std::string {
+        if (e.file() != kKalibrPath) return "ParamError names " + e.file() + ", not the file";
+        if (std::string(e.what()).rfind(kKalibrPath, 0) != 0)
+          return std::string("ParamError not naming the file: ") + e.what();
+        return {};
+      },
+      check_kalibr_params);
 }
 
 }  // namespace armtwin::sim::sensors::fuzz

@@ -6,15 +6,14 @@
 #include <string>
 
 #include "tests/sim/sensors/fuzz/kalibr_fuzz_check.hpp"
+#include "tests/support/fuzz_corpus.hpp"
 #include "tests/support/fuzz_files.hpp"
 
 namespace armtwin::sim::sensors::fuzz {
 namespace {
 
 TEST(KalibrFuzzCorpus, GivenEveryCorpusFileWhenParsedThenTheReaderKeepsItsContract) {
-  const auto files = test::corpus_files(ARMTWIN_KALIBR_FUZZ_CORPUS);
-  for (const auto& [name, bytes] : files)
-    EXPECT_EQ(check_kalibr_text(bytes.data(), bytes.size()), "") << name;
+  const auto files = test::expect_corpus_passes(ARMTWIN_KALIBR_FUZZ_CORPUS, check_kalibr_text);
   EXPECT_GE(files.size(), 4u);
 }
 

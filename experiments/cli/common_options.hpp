@@ -1,8 +1,7 @@
 // The options every armtwin command spells the same way (docs/cli.md "Common options"):
 // the scenario argument, -o/--out (where the command writes), -q/--quiet (no progress, no table:
 // only what a script needs) and --json FILE (the command's result as JSON). One place adds them, so
-// their names, short forms and wording agree across commands. Header-only: the test drivers that
-// compile a command's source need nothing more.
+// their names, short forms and wording agree across commands.
 #pragma once
 
 #include "sim/io/text_io.hpp"

@@ -103,15 +103,7 @@ class Madgwick : public FilterParts<MadgwickParams<T>, MadgwickState<T>, Madgwic
   // horizontal part (turned by the declination), else heading 0. Clears the bias. Returns false
   // (state unchanged) if the accelerometer sample is not usable.
   bool initialise(const Vec3<T>& f_S, const Vec3<T>& m_S, bool m_valid = true) {
-    if (!coeffs_.accel.contains(f_S)) {
-      return false;
-    }
-    state_.q_WS =
-        restingAttitude(f_S, m_S, m_valid && params_.use_magnetometer && coeffs_.mag.contains(m_S),
-                        params_.declination_rad);
-    state_.bias_rad_s = Vec3<T>::Zero();
-    state_.initialised = true;
-    return true;
+    return startAtRest(params_, coeffs_, f_S, m_S, m_valid, state_, state_.bias_rad_s);
   }
 
   // One step. omega_S [rad/s], f_S [m/s^2], m_S [uT], dt_s [s]; m_fresh: m_S is a new sample

@@ -140,15 +140,7 @@ class Mahony : public FilterParts<MahonyParams<T>, MahonyState<T>, MahonyCoeffic
   // yaw from the tilt-compensated field if the magnetometer is used and valid, else yaw = 0.
   // Clears the integral. Returns false (state unchanged) if the accelerometer sample is invalid.
   bool initialise(const Vec3<T>& f_S, const Vec3<T>& m_S, bool m_valid = true) {
-    if (!coeffs_.accel.contains(f_S)) {
-      return false;
-    }
-    state_.q_WS =
-        restingAttitude(f_S, m_S, m_valid && params_.use_magnetometer && coeffs_.mag.contains(m_S),
-                        params_.declination_rad);
-    state_.integral_e = Vec3<T>::Zero();
-    state_.initialised = true;
-    return true;
+    return startAtRest(params_, coeffs_, f_S, m_S, m_valid, state_, state_.integral_e);
   }
 
   // The state's probe (finite_guard.hpp): attitude, integral and rest bias.

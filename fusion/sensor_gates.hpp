@@ -60,6 +60,24 @@ inline Quat<T> restingAttitude(const Vec3<T>& f_S, const Vec3<T>& m_S, bool use_
   return fromEuler(e);
 }
 
+// A gated filter's start from one resting sample: state.q_WS from restingAttitude(), using the
+// field only if m_valid, the filter uses its magnetometer and m_S passes its gate; `correction`
+// (the filter's bias or integral, a member of state) cleared; the state marked initialised.
+// Returns false (state unchanged) if f_S fails the accelerometer gate.
+template <typename P, typename C, typename S, typename T>
+inline bool startAtRest(const P& params, const C& coeffs, const Vec3<T>& f_S, const Vec3<T>& m_S,
+                        bool m_valid, S& state, Vec3<T>& correction) {
+  if (!coeffs.accel.contains(f_S)) {
+    return false;
+  }
+  state.q_WS =
+      restingAttitude(f_S, m_S, m_valid && params.use_magnetometer && coeffs.mag.contains(m_S),
+                      params.declination_rad);
+  correction = Vec3<T>::Zero();
+  state.initialised = true;
+  return true;
+}
+
 // The gates' coefficients of a filter from its Params (accel_min_mps2, accel_max_mps2,
 // mag_min_uT, mag_max_uT, declination_rad) into its Coefficients (accel, mag, sin_decl,
 // cos_decl).

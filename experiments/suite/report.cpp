@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 namespace armtwin::experiments::suite {
@@ -23,8 +22,7 @@ namespace {
 
 
 std::string read_tail(const std::string& path, size_t max_chars) {
-  std::ifstream in(path);
-  std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string s = sim::io::read_whole_file(path).value_or("");
   return s.size() > max_chars ? s.substr(s.size() - max_chars) : s;
 }
 

@@ -5,7 +5,7 @@
 #include "sim/io/text_io.hpp"
 
 #include <cstdio>
-#include <fstream>
+#include <optional>
 #include <stdexcept>
 
 namespace armtwin::experiments::tuning {
@@ -42,9 +42,9 @@ std::vector<double> parse_list(const std::string& s) {
 }  // namespace
 
 void Journal::load() {
-  std::ifstream in(path_, std::ios::binary);
-  if (!in) return;
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::optional<std::string> file = sim::io::read_whole_file(path_);
+  if (!file) return;
+  const std::string& text = *file;
   size_t pos = 0;
   int line = 0;
   static const std::string kDefinition = "# definition ";

@@ -5,13 +5,12 @@
 #include "firmware/tools/fusion_file.hpp"
 #include "sim/io/toml_reader.hpp"
 #include "sim/io/data_dir.hpp"
+#include "sim/io/text_io.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 
 namespace armtwin::experiments::tuning {
 
@@ -208,8 +207,7 @@ uint64_t fnv1a(std::string_view text) {
 }
 
 uint64_t file_fnv1a(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return fnv1a(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  return fnv1a(sim::io::read_whole_file(path).value_or(""));
 }
 
 std::string journal_fingerprint(const TuneDefinition& def) {

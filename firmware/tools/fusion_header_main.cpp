@@ -7,8 +7,6 @@
 #include "sim/io/text_io.hpp"
 
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <stdexcept>
 
 int main(int argc, char** argv) {
@@ -21,9 +19,7 @@ int main(int argc, char** argv) {
     armtwin::fusion::MahonyEkfParams<float> p{};
     if (!file.empty()) armtwin::firmware::tools::read_fusion_file(file, p);
     const std::string text = armtwin::firmware::tools::fusion_params_header(p, file);
-    std::ifstream in(out, std::ios::binary);
-    const std::string old((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (old != text) armtwin::sim::io::write_file_atomically(out, text);
+    if (armtwin::sim::io::read_whole_file(out) != text) armtwin::sim::io::write_file_atomically(out, text);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ARMTWIN_FUSION_PARAMS: %s\n", e.what());

@@ -8,8 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
-#include <fstream>
-#include <iterator>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -21,9 +20,9 @@
 namespace armtwin::firmware::tools {
 
 inline std::vector<uint8_t> read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open");
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+  const std::optional<std::string> bytes = sim::io::read_whole_file(path);
+  if (!bytes) throw std::runtime_error(path + ": cannot open");
+  return {bytes->begin(), bytes->end()};
 }
 
 inline void write_bytes(const std::string& path, const std::vector<uint8_t>& data) {

@@ -29,6 +29,12 @@ bool read_line(std::FILE* f, std::string& line) {
   return any;
 }
 
+std::optional<std::string> read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 void split_csv(std::string_view line, std::vector<std::string_view>& cells) {
   cells.clear();
   size_t b = 0;
@@ -168,9 +174,7 @@ void write_file_atomically(const std::string& path, std::string_view text) {
 }
 
 void copy_file_atomically(const std::string& from, const std::string& to) {
-  std::ifstream src(from, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(src)), std::istreambuf_iterator<char>());
-  write_file_atomically(to, text);
+  write_file_atomically(to, read_whole_file(from).value_or(""));
 }
 
 std::string shell_quote(const std::string& s) {

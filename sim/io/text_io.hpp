@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +13,9 @@ namespace armtwin::sim::io {
 
 // Reads one line without its "\n" / "\r\n"; false at end of file with nothing read.
 bool read_line(std::FILE* f, std::string& line);
+
+// The bytes of file `path`; std::nullopt if it cannot be opened.
+std::optional<std::string> read_whole_file(const std::string& path);
 
 // Splits a CSV line at commas (no quoting: our streams never quote). Views point into `line`.
 void split_csv(std::string_view line, std::vector<std::string_view>& cells);

@@ -1,10 +1,9 @@
 #include "experiments/twin/web/web_json.hpp"
 
 #include "models/arm_model.hpp"
+#include "sim/io/text_io.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <iterator>
 
 namespace armtwin::experiments::twin::web_json {
 
@@ -96,12 +95,6 @@ json points_json(const std::vector<LivePoint>& points) {
   return out;
 }
 
-std::string read_whole_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
 namespace {
 
 json vec_json(const Eigen::Vector3d& v) {
@@ -130,7 +123,7 @@ json arm_json(const std::string& urdf_path, const models::NodeMount& upper,
               const models::NodeMount& fore) {
   if (urdf_path.empty()) return json{{"available", false}};
   const models::ArmModel arm = models::load_arm_urdf(urdf_path);
-  const std::string urdf = read_whole_file(urdf_path);
+  const std::string urdf = sim::io::read_whole_file(urdf_path).value_or("");
   const std::vector<double> zero(arm.joints.size(), 0.0);
   const std::string ua(models::kUpperArmLink), fa(models::kForearmLink);
   const Eigen::Isometry3d X_WU = models::fk_link(arm, ua, zero);

@@ -24,8 +24,6 @@ json counters_json(const IngestCounters& c);
 json server_json(const WebViewCounters& c);
 // Column arrays, one entry per point; angles [deg], t [s] since the session's first frame.
 json points_json(const std::vector<LivePoint>& points);
-// The file's bytes; empty if it cannot be read.
-std::string read_whole_file(const std::string& path);
 // The arm as the page draws it: the URDF text, each link's segment and pose in it, the segments'
 // frames and the nodes' sensor frames (available: false for an empty path).
 json arm_json(const std::string& urdf_path, const models::NodeMount& upper,

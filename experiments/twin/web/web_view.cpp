@@ -205,7 +205,7 @@ json WebView::Impl::status_json() const {
 void WebView::Impl::load_assets() {
   for (const Script& sc : kScripts) {
     const std::string path = params.javascript_dir + "/" + sc.file;
-    std::string text = read_whole_file(path);
+    std::string text = sim::io::read_whole_file(path).value_or("");
     if (text.empty())
       throw std::runtime_error("web view: cannot read " + path + " (Debian's " + sc.package +
                                " package installs it: apt-get install " + sc.package +

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -207,6 +208,24 @@ TEST(AtomicFile, GivenACopyWhenTheSourceIsBinaryThenTheBytesAreTheSame) {
   { std::ofstream(from, std::ios::binary) << bytes; }
   copy_file_atomically(from, to);
   EXPECT_EQ(read_test_file(to), bytes);
+}
+
+TEST(ReadWholeFile, GivenABinaryFileWhenReadThenEveryByteComesBackAndAMissingFileReadsAsNothing) {
+  // GIVEN every byte value, a NUL and a "\r\n" among them, in a file
+  const fs::path dir = test_dir("io", true);
+  const std::string path = (dir / "all.bin").string();
+  std::string bytes;
+  for (int i = 0; i < 256; ++i) bytes += static_cast<char>(i);
+  bytes += "\r\n";
+  { std::ofstream(path, std::ios::binary) << bytes; }
+  // WHEN it is read whole, and a file that does not exist is read
+  const std::optional<std::string> read = read_whole_file(path);
+  const std::optional<std::string> missing = read_whole_file((dir / "none.bin").string());
+  // THEN the first gives the 258 bytes unchanged, the second nothing (not an empty text)
+  ASSERT_TRUE(read.has_value());
+  EXPECT_EQ(read->size(), 258u);
+  EXPECT_EQ(*read, bytes);
+  EXPECT_FALSE(missing.has_value());
 }
 
 }  // namespace

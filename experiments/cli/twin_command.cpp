@@ -2,6 +2,7 @@
 
 #include "experiments/runner/run_config.hpp"
 #include "experiments/scenario/scenario.hpp"
+#include "experiments/twin/arm_mirror.hpp"
 #include "experiments/twin/byte_source.hpp"
 #include "experiments/twin/device.hpp"
 #include "experiments/twin/live_feed.hpp"
@@ -108,6 +109,9 @@ int run_twin(const TwinOpts& o) {
     scene = scen.truth.scene_options;
     urdf = scen.truth.arm_urdf_path;
   }
+  // The live picture and the page turn the arm as mirror.csv does (heading_alignment.hpp).
+  if (o.align_heading && arm)
+    feed.align_heading(tw::ArmMirror(models::load_arm_urdf(urdf), scene).zero_pose_sites());
   std::unique_ptr<tw::WebView> web;
   if (!o.no_http) {
     tw::WebViewParams wp = tw::web_view_params(o.http, arm ? urdf : "", scene);
@@ -120,7 +124,6 @@ int run_twin(const TwinOpts& o) {
   if (!o.no_render && web && arm) {
     tw::LiveMirrorParams mp;
     mp.fps = o.fps;
-    mp.align_heading = o.align_heading;
     mirror = std::make_unique<tw::LiveMirror>(feed, models::load_arm_urdf(urdf), scene, mp);
   }
   tw::Session session(sp, &feed);

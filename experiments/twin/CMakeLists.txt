@@ -2,11 +2,12 @@
 find_package(Threads REQUIRED)
 # The receiving core (no MuJoCo, no GL): what the fuzzer and the web view build on.
 add_library(armtwin_experiments_twin_ingest
+  heading_alignment.cpp
   ingest.cpp
   live_feed.cpp)
 add_library(armtwin::experiments_twin_ingest ALIAS armtwin_experiments_twin_ingest)
 target_link_libraries(armtwin_experiments_twin_ingest PUBLIC armtwin::root armtwin::firmware Threads::Threads
-                      nlohmann_json::nlohmann_json)
+                      nlohmann_json::nlohmann_json Eigen3::Eigen)
 
 # Sources, the receive loop, recording, the MuJoCo mirror, the simulated device and scoring.
 add_library(armtwin_experiments_twin

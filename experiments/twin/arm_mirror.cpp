@@ -96,26 +96,18 @@ MirrorSolution ArmMirror::solve(const Eigen::Quaterniond& q_WS_upper,
   return s;
 }
 
+ZeroPoseSites ArmMirror::zero_pose_sites() {
+  kinematics({});
+  ZeroPoseSites out;
+  for (int n = 0; n < 2; ++n)
+    out[n] = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(data_->site_xmat +
+                                                                             9 * site_[n]);
+  return out;
+}
+
 Eigen::Quaterniond ArmMirror::heading_alignment(const Eigen::Quaterniond& q_WS_upper,
                                                 const Eigen::Quaterniond& q_WS_fore) {
-  kinematics({});
-  const Eigen::Quaterniond q_meas[2] = {q_WS_upper.normalized(), q_WS_fore.normalized()};
-  // Mean of the two heading offsets as a unit vector, so +-180 deg average correctly.
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  for (int n = 0; n < 2; ++n) {
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_zero(data_->site_xmat +
-                                                                                9 * site_[n]);
-    // The rotation from measured to zero pose, as seen in W; its heading part is the yaw of the
-    // image of a horizontal reference axis (the one of the sensor's x, y least vertical).
-    const Eigen::Matrix3d R = Eigen::Matrix3d(R_zero) * q_meas[n].toRotationMatrix().transpose();
-    const Eigen::Vector3d x = std::fabs(R(2, 0)) < std::fabs(R(2, 1)) ? Eigen::Vector3d::UnitX()
-                                                                      : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d rx = R * x;
-    const double yaw = std::atan2(rx.y(), rx.x()) - std::atan2(x.y(), x.x());
-    sum += Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
-  }
-  const double psi = std::atan2(sum.y(), sum.x());
-  return Eigen::Quaterniond(Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()));
+  return twin::heading_alignment(zero_pose_sites(), q_WS_upper, q_WS_fore);
 }
 
 sim::TruthSample ArmMirror::pose_sample(const MirrorSolution& s, int64_t k, int64_t t_ns) {

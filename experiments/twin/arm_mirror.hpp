@@ -5,6 +5,7 @@
 // fixed by the model, so whatever of it the estimate claims stays in the residual.
 #pragma once
 
+#include "experiments/twin/heading_alignment.hpp"
 #include "models/arm_model.hpp"
 #include "models/scene.hpp"
 #include "sim/truth/truth_sample.hpp"
@@ -41,10 +42,11 @@ class ArmMirror {
   MirrorSolution solve(const Eigen::Quaterniond& q_WS_upper, const Eigen::Quaterniond& q_WS_fore);
   void reset(const std::array<double, 5>& q_joint = {});
 
-  // For a real device, whose wearer faces any compass direction: the rotation about W's vertical
-  // that best takes the two node attitudes, measured while the wearer holds the model's zero pose,
-  // onto the zero-pose IMU site attitudes (the mean of the two nodes' heading offsets). Applied
-  // to every later frame (q_aligned = q_align * q_WS), it turns the arm to face the model's way.
+  // The IMU sites' attitudes in the zero pose (heading_alignment.hpp). Moves the model to it.
+  ZeroPoseSites zero_pose_sites();
+  // heading_alignment() (heading_alignment.hpp) against this model's zero pose: the rotation about
+  // W's vertical that takes the two node attitudes, measured while the wearer holds the zero pose,
+  // onto the zero-pose IMU site attitudes.
   Eigen::Quaterniond heading_alignment(const Eigen::Quaterniond& q_WS_upper,
                                        const Eigen::Quaterniond& q_WS_fore);
 

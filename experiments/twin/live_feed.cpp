@@ -153,6 +153,13 @@ void LiveFeed::publish(const TwinSample& s, const FrameTruth* truth) {
     p.elbow_flexion_true_deg = static_cast<float>(truth->elbow_flexion_rad * kRadToDeg);
     p.pronation_true_deg = static_cast<float>(truth->pronation_rad * kRadToDeg);
   }
+  if (zero_WS_ && !q_align_ && p.t_s >= kAlignAfterS) {
+    const float* u = s.frame.q_WU;
+    const float* f = s.frame.q_WF;
+    q_align_ = twin::heading_alignment(*zero_WS_, Eigen::Quaterniond(u[0], u[1], u[2], u[3]),
+                                       Eigen::Quaterniond(f[0], f[1], f[2], f[3]));
+    status_.heading_alignment_deg = heading_alignment_deg(*q_align_);
+  }
   ring_[published_ % ring_.size()] = p;
   ++published_;
   last_publish_ns_ = steady_ns();
@@ -242,6 +249,17 @@ bool LiveFeed::latest(LivePoint& out) const {
 LiveImage LiveFeed::image() const {
   std::lock_guard<std::mutex> lock(mu_);
   return image_;
+}
+
+void LiveFeed::align_heading(const ZeroPoseSites& zero_WS) {
+  std::lock_guard<std::mutex> lock(mu_);
+  zero_WS_ = zero_WS;
+  status_.align_heading = true;
+}
+
+std::optional<Eigen::Quaterniond> LiveFeed::heading_alignment() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return q_align_;
 }
 
 LiveStatus LiveFeed::status() const {

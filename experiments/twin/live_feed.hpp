@@ -5,6 +5,7 @@
 // on a reader, and the ring never grows.
 #pragma once
 
+#include "experiments/twin/heading_alignment.hpp"
 #include "experiments/twin/ingest.hpp"
 
 #include <nlohmann/json_fwd.hpp>
@@ -109,6 +110,10 @@ struct LiveStatus {
   // once this passes 1 s: no frame came in the last second.
   std::optional<double> frame_age_s;
   DeliveryCounts delivery;
+  bool align_heading = false;  // align_heading() was called
+  // The turn about the vertical every reader applies to the attitudes it draws [deg]; empty
+  // without align_heading() and until the frame kAlignAfterS into the stream came.
+  std::optional<double> heading_alignment_deg;
 };
 
 class LiveFeed {
@@ -124,6 +129,10 @@ class LiveFeed {
   void set_running(bool running);
   void set_expected_frames(uint64_t n);
   void set_kernel_drops(std::optional<uint64_t> drops);
+  // `--align-heading`: the first point published kAlignAfterS or more into the stream is taken
+  // as the wearer holding the model's zero pose (heading_alignment.hpp), and its turn is kept
+  // for every reader that draws the arm. Call before the first publish().
+  void align_heading(const ZeroPoseSites& zero_WS);
   // Mirror side.
   void publish_image(std::shared_ptr<const std::vector<uint8_t>> png, uint64_t sample_index);
 
@@ -138,6 +147,8 @@ class LiveFeed {
   bool latest(LivePoint& out) const;  // false before the first frame
   LiveImage image() const;
   LiveStatus status() const;
+  // The turn from align_heading(), once known.
+  std::optional<Eigen::Quaterniond> heading_alignment() const;
   std::size_t capacity() const { return ring_.size(); }
 
  private:
@@ -149,6 +160,8 @@ class LiveFeed {
   int64_t t0_us_ = 0;
   int64_t last_publish_ns_ = 0;  // steady clock
   DeliveryTally delivery_;
+  std::optional<ZeroPoseSites> zero_WS_;          // set by align_heading()
+  std::optional<Eigen::Quaterniond> q_align_;     // found from the zero pose
   LiveStatus status_;
   LiveImage image_;
 };

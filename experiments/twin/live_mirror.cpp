@@ -35,8 +35,6 @@ void LiveMirror::run() {
     sim::render::Image image;
     const auto period = std::chrono::duration<double>(1.0 / params_.fps);
     uint64_t last_index = UINT64_MAX;
-    Eigen::Quaterniond q_align = Eigen::Quaterniond::Identity();
-    bool aligned = false;
     auto next = std::chrono::steady_clock::now();
     while (!stop_) {
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
@@ -45,10 +43,9 @@ void LiveMirror::run() {
         last_index = p.index;
         Eigen::Quaterniond q_U(p.q_WU[0], p.q_WU[1], p.q_WU[2], p.q_WU[3]);
         Eigen::Quaterniond q_F(p.q_WF[0], p.q_WF[1], p.q_WF[2], p.q_WF[3]);
-        if (params_.align_heading && !aligned && p.t_s >= kAlignAfterS) {
-          q_align = mirror.heading_alignment(q_U, q_F);
-          aligned = true;
-        }
+        // The feed's heading turn (LiveFeed::align_heading), once known; the page applies the same.
+        const Eigen::Quaterniond q_align =
+            feed_.heading_alignment().value_or(Eigen::Quaterniond::Identity());
         q_U = q_align * q_U;
         q_F = q_align * q_F;
         const MirrorSolution s = mirror.solve(q_U, q_F);

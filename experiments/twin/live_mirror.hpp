@@ -1,6 +1,7 @@
 // The live picture: a thread that, a few times a second, takes the newest frame from the feed,
 // fits the MuJoCo arm to it (ArmMirror), renders the fitted arm offscreen (OSMesa) with the raw
-// node attitudes as a translucent ghost, and publishes the PNG back into the feed. It reads only
+// node attitudes as a translucent ghost, and publishes the PNG back into the feed. Both are turned
+// by the feed's heading alignment when it has one (LiveFeed::align_heading). It reads only
 // the newest point, so however slow rendering is, it never queues work or holds up the receiver.
 #pragma once
 
@@ -17,7 +18,6 @@ namespace armtwin::experiments::twin {
 struct LiveMirrorParams {
   double fps = 10.0;              // pictures per second at most
   int width = 480, height = 360;  // [px], even
-  bool align_heading = false;     // as SessionParams::align_heading (session.hpp)
 };
 
 class LiveMirror {

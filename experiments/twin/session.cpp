@@ -152,7 +152,7 @@ MirrorCsvResult write_mirror_csv(const std::string& dir_text, int every_n_frames
     std::size_t k = 0;  // the zero pose is read kAlignAfterS into the stream (filters settled)
     while (k + 1 < frames.size() && frames[k].t_s < frames[0].t_s + kAlignAfterS) ++k;
     q_align = mirror.heading_alignment(frames[k].q_after_WS[0], frames[k].q_after_WS[1]);
-    result.heading_alignment_deg = 2.0 * std::atan2(q_align.z(), q_align.w()) * 180.0 / M_PI;
+    result.heading_alignment_deg = twin::heading_alignment_deg(q_align);
   }
   const auto step = static_cast<std::size_t>(std::max(every_n_frames, 1));
   for (std::size_t i = 0; i < frames.size(); i += step) {

@@ -4,6 +4,7 @@
 // the recording: stats.json, the scenario, and mirror.csv (the MuJoCo arm fitted to the frames).
 #pragma once
 
+#include "experiments/twin/heading_alignment.hpp"
 #include "experiments/twin/ingest.hpp"
 #include "experiments/twin/live_feed.hpp"
 #include "experiments/twin/raw_log.hpp"
@@ -17,10 +18,6 @@
 #include <string>
 
 namespace armtwin::experiments::twin {
-
-// With heading alignment, the wearer holds the model's zero pose from the start; the frame this
-// long after the first (the filters have settled) is taken as that pose [s].
-inline constexpr double kAlignAfterS = 0.5;
 
 struct SessionParams {
   std::string out_dir;        // the recording directory; empty: record nothing

@@ -130,10 +130,33 @@ async function loadArm() {
   state.arm.loaded = true;
   state.arm.links = Object.keys(arm.links).length;
   state.arm.meshes = models.estimate.meshes;
-  $('view-note').textContent = arm.urdf_path;
+  showViewNote();
   showLegend(false);
   dirty = true;
   showShown();
+}
+
+// `armtwin twin --align-heading`: the turn about the vertical the server took from the held zero
+// pose (/api/status heading_alignment_deg). Both arms are drawn turned by it, as the MuJoCo
+// picture and mirror.csv are; the attitudes in the history stay as received.
+let headingQ = [1, 0, 0, 0];
+function setHeadingAlignment(asked, deg) {
+  const d = deg === null || deg === undefined ? null : Number(deg);
+  if (asked === state.align_heading && d === state.heading_alignment_deg) return;
+  state.align_heading = asked;
+  state.heading_alignment_deg = d;
+  const half = (d || 0) / DEG / 2;
+  headingQ = [Math.cos(half), 0, 0, Math.sin(half)];
+  showViewNote();
+  showShown();
+}
+
+function showViewNote() {
+  if (!state.arm.loaded) return;
+  const d = state.heading_alignment_deg;
+  $('view-note').textContent = arm.urdf_path + (d !== null
+    ? ' · turned ' + d.toFixed(1) + '° about the vertical (--align-heading)'
+    : state.align_heading ? ' · --align-heading: hold the zero pose' : '');
 }
 
 function showLegend(truth) {
@@ -172,16 +195,17 @@ function applyPose(i) {
   const qU = H.qU[i], qF = H.qF[i], qUt = H.qUt[i], qFt = H.qFt[i];
   const truth = !!(qUt && qFt);
   const pose = { index: H.index[i], t_s: H.t[i], upper_q_WS: qU, fore_q_WS: qF,
+                 heading_alignment_deg: state.heading_alignment_deg,
                  upper_q_WB: null, fore_q_WB: null, elbow_W_m: null, truth: null };
   if (state.arm.loaded) {
-    poseModel(models.estimate, qU, qF);
+    poseModel(models.estimate, qmul(headingQ, qU), qmul(headingQ, qF));
     pose.upper_q_WB = worldQuat(models.estimate.segs.upper_arm);
     pose.fore_q_WB = worldQuat(models.estimate.segs.forearm);
     pose.elbow_W_m = models.estimate.segs.forearm.getWorldPosition(new THREE.Vector3()).toArray();
     const withGhost = truth && $('show-ghost').checked;
     models.truth.root.visible = withGhost;
     if (withGhost) {
-      poseModel(models.truth, qUt, qFt);
+      poseModel(models.truth, qmul(headingQ, qUt), qmul(headingQ, qFt));
       pose.truth = { upper_q_WS: qUt, fore_q_WS: qFt,
                      upper_q_WB: worldQuat(models.truth.segs.upper_arm),
                      fore_q_WB: worldQuat(models.truth.segs.forearm) };

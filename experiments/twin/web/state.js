@@ -20,6 +20,7 @@ const state = window.armtwinState = {
   arm: { loaded: false, available: null, links: 0, meshes: 0 },
   pose: null, charts: { updates: 0, joint_points: 0, error_points: 0, health_points: 0 },
   image_id: 0, errors: [],
+  align_heading: false, heading_alignment_deg: null,
 };
 
 function showError(e) {

@@ -30,6 +30,7 @@ function showStatus(s) {
     set('kernel-drops', n(d.kernel_drops), d.kernel_drops > 0);
   }
   showNodes(s.node_status);
+  setHeadingAlignment(!!s.align_heading, s.heading_alignment_deg);
   running = s.running;
   frameAgeS = s.frame_age_s === undefined ? null : s.frame_age_s;
   frameAgeAt = performance.now();

@@ -197,6 +197,10 @@ json WebView::Impl::status_json() const {
               {"frame_age_s", s.frame_age_s ? json(rounded(*s.frame_age_s, 1e3)) : json(nullptr)},
               {"counters", counters_json(s.counters)},
               {"delivery", delivery_json(s.delivery)},
+              {"align_heading", s.align_heading},
+              {"heading_alignment_deg", s.heading_alignment_deg
+                                            ? json(rounded(*s.heading_alignment_deg, 1e6))
+                                            : json(nullptr)},
               {"node_status", s.counters.accepted > 0 ? node_status_json(s.counters)
                                                        : json(nullptr)},  // stats.json's
               {"server", server_json(server.counters())}};

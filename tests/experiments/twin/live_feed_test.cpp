@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
+#include <cmath>
+
 #include <atomic>
 #include <thread>
 
@@ -15,6 +19,63 @@ TwinSample sample(uint64_t index, int64_t t_us, float elbow_rad) {
   s.t_device_us = t_us;
   s.frame.joint_relative[1] = -elbow_rad;  // flexion = -b
   return s;
+}
+
+void put(const Eigen::Quaterniond& q, float* out) {
+  out[0] = static_cast<float>(q.w());
+  out[1] = static_cast<float>(q.x());
+  out[2] = static_cast<float>(q.y());
+  out[3] = static_cast<float>(q.z());
+}
+
+TEST(LiveFeed, GivenHeadingAlignment_WhenTheWearerHoldsTheZeroPoseTurned_ThenTheTurnBackIsKeptFromHalfASecondOn) {
+  // GIVEN a feed told the zero-pose site attitudes (two tilted sensors), and a wearer holding
+  // that pose while facing 130 deg from the model's +x: every frame is Rz(130 deg) * zero
+  constexpr double kDeg = M_PI / 180.0;
+  const Eigen::Quaterniond zero_U(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  const Eigen::Quaterniond zero_F(Eigen::AngleAxisd(-0.4, Eigen::Vector3d(0, 1, 1).normalized()));
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(130 * kDeg, Eigen::Vector3d::UnitZ()));
+  LiveFeed feed(1000);
+  feed.align_heading({zero_U.toRotationMatrix(), zero_F.toRotationMatrix()});
+  auto held = [&](uint64_t i) {
+    TwinSample s = sample(i, 1000000 + 2000 * static_cast<int64_t>(i), 0.0f);
+    put(turn * zero_U, s.frame.q_WU);
+    put(turn * zero_F, s.frame.q_WF);
+    return s;
+  };
+  // WHEN frames up to 0.498 s into the stream are published
+  for (uint64_t i = 0; i < 250; ++i) feed.publish(held(i));
+  // THEN the turn is asked for but not yet known
+  EXPECT_TRUE(feed.status().align_heading);
+  EXPECT_FALSE(feed.status().heading_alignment_deg.has_value());
+  EXPECT_FALSE(feed.heading_alignment().has_value());
+  // WHEN the frame at 0.5 s and more come, the wearer now turned elsewhere
+  feed.publish(held(250));
+  TwinSample other = held(251);
+  put(Eigen::Quaterniond(Eigen::AngleAxisd(-20 * kDeg, Eigen::Vector3d::UnitZ())) * zero_U, other.frame.q_WU);
+  feed.publish(other);
+  // THEN the turn is -130 deg about +z, taken from the 0.5 s frame alone, and it brings that
+  // frame's attitudes back onto the zero pose (float frames: 1e-6 rad)
+  ASSERT_TRUE(feed.heading_alignment().has_value());
+  const Eigen::Quaterniond q_align = *feed.heading_alignment();
+  EXPECT_NEAR(*feed.status().heading_alignment_deg, -130.0, 1e-4);
+  EXPECT_LT(q_align.angularDistance(turn.conjugate()), 1e-6);
+  EXPECT_LT((q_align * (turn * zero_U)).angularDistance(zero_U), 1e-6);
+  EXPECT_LT((q_align * (turn * zero_F)).angularDistance(zero_F), 1e-6);
+  // and the points keep the attitudes as received
+  const auto points = feed.points_from(250, 1);
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_NEAR(points[0].q_WU[3], static_cast<float>((turn * zero_U).z()), 1e-7);
+}
+
+TEST(LiveFeed, GivenNoHeadingAlignment_WhenFramesCome_ThenNoTurnIsReported) {
+  // GIVEN a feed not told to align, WHEN a second of frames comes
+  LiveFeed feed(1000);
+  for (uint64_t i = 0; i < 500; ++i) feed.publish(sample(i, 2000 * static_cast<int64_t>(i), 0.0f));
+  // THEN
+  EXPECT_FALSE(feed.status().align_heading);
+  EXPECT_FALSE(feed.status().heading_alignment_deg.has_value());
+  EXPECT_FALSE(feed.heading_alignment().has_value());
 }
 
 TEST(LiveFeed, GivenMorePointsThanItsCapacity_WhenRead_ThenTheNewestAreKeptInOrder) {

@@ -332,5 +332,63 @@ TEST_F(WebBrowser, GivenAStreamThatStoppedWithoutTruthOrArm_WhenThePageRuns_Then
   EXPECT_TRUE(browser_->errors().empty()) << describe(browser_->errors());
 }
 
+TEST_F(WebBrowser, GivenHeadingAlignment_WhenTheWearerHoldsTheZeroPoseTurned_ThenTheArmIsDrawnFacingTheModelsWay) {
+  // GIVEN a feed told the model's zero pose (both segments along W's axes, so each site's
+  // attitude is its mount's q_BS), and a wearer holding that pose facing 40 deg from +x: the
+  // first 0.4 s of frames only
+  constexpr double kTurnDeg = 40.0;
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(kTurnDeg / kRadToDeg, Eigen::Vector3d::UnitZ()));
+  const Eigen::Quaterniond zero_U = rpy_q(kUpperMountRpy), zero_F = rpy_q(kForeMountRpy);
+  LiveFeed& feed = feed_;
+  feed.set_source("synthetic://aligned");
+  feed.align_heading({zero_U.toRotationMatrix(), zero_F.toRotationMatrix()});
+  auto publish_held = [&](uint64_t from, uint64_t to) {
+    for (uint64_t i = from; i < to; ++i) {
+      TwinSample s = synthetic_sample(i, 0.0);
+      put(turn * zero_U, s.frame.q_WU);
+      put(turn * zero_F, s.frame.q_WF);
+      feed.publish(s);
+    }
+  };
+  publish_held(0, 200);
+  // WHEN the page opens
+  open(view_params(true));
+  ASSERT_TRUE(browser_->wait_for("window.armtwinState && armtwinState.arm.loaded && "
+                                 "armtwinState.last_index === 199 && armtwinState.align_heading"))
+      << describe(browser_->messages()) << log_tail(dir_);
+  // THEN it waits for the zero pose: the arm is drawn as received, 40 deg off the model's way
+  json s = state();
+  EXPECT_TRUE(s["heading_alignment_deg"].is_null());
+  EXPECT_NEAR(angle_deg(s["pose"]["upper_q_WB"], Eigen::Quaterniond::Identity()), kTurnDeg, 1e-3);
+  EXPECT_NE(browser_->evaluate("document.getElementById('view-note').textContent")
+                .get<std::string>()
+                .find("hold the zero pose"),
+            std::string::npos);
+
+  // WHEN the stream passes 0.5 s
+  publish_held(200, 500);
+  ASSERT_TRUE(browser_->wait_for("armtwinState.last_index === 499 && "
+                                 "armtwinState.pose.heading_alignment_deg !== null"))
+      << state().dump();
+  // THEN the turn is -40 deg, both segments are drawn along W's axes with the elbow on +x
+  // (models/arm.urdf: 0.3255 m), and the attitudes the page holds stay as received
+  s = state();
+  SCOPED_TRACE("pose " + s["pose"].dump());
+  EXPECT_NEAR(s["heading_alignment_deg"].get<double>(), -kTurnDeg, 1e-4);
+  EXPECT_EQ(s["pose"]["index"], 499);
+  EXPECT_LT(angle_deg(s["pose"]["upper_q_WB"], Eigen::Quaterniond::Identity()), 1e-3);
+  EXPECT_LT(angle_deg(s["pose"]["fore_q_WB"], Eigen::Quaterniond::Identity()), 1e-3);
+  EXPECT_NEAR(s["pose"]["elbow_W_m"][0].get<double>(), 0.3255, 1e-5);
+  EXPECT_NEAR(s["pose"]["elbow_W_m"][1].get<double>(), 0.0, 1e-5);
+  EXPECT_NEAR(s["pose"]["elbow_W_m"][2].get<double>(), 0.0, 1e-5);
+  EXPECT_LT(angle_deg(s["pose"]["upper_q_WS"], turn * zero_U), 1e-3);
+  EXPECT_NE(browser_->evaluate("document.getElementById('view-note').textContent")
+                .get<std::string>()
+                .find("turned -40.0"),
+            std::string::npos);
+  EXPECT_TRUE(s["errors"].empty()) << s["errors"].dump();
+  EXPECT_TRUE(browser_->errors().empty()) << describe(browser_->errors());
+}
+
 }  // namespace
 }  // namespace armtwin::experiments::twin

@@ -10,6 +10,7 @@
 #include "experiments/twin/receive_loop.hpp"
 #include "experiments/twin/recording.hpp"
 #include "experiments/twin/score.hpp"
+#include "experiments/twin/truth_match.hpp"
 #include "experiments/twin/session.hpp"
 #include "experiments/cli/common_options.hpp"
 #include "experiments/twin/web/device_view.hpp"
@@ -37,7 +38,7 @@ void on_signal(int) {
 
 struct TwinOpts {
   tw::SourceChoice source;
-  std::string out, scenario;
+  std::string out, scenario, truth;
   std::string http = "9760";
   bool no_http = false, no_render = false, quiet = false, align_heading = false;
   double duration_s = 0.0, idle_timeout_s = 0.0, fps = 10.0;
@@ -88,6 +89,7 @@ int run_twin(const TwinOpts& o) {
   sp.scenario_path = o.scenario;
   sp.source = source->describe();
   sp.align_heading = o.align_heading;
+  sp.truth_csv = o.truth;
   if (!sc.replay.empty() &&
       (fs::absolute(sc.replay).parent_path() / "").lexically_normal() ==
           (fs::absolute(sp.out_dir) / "").lexically_normal()) {
@@ -154,13 +156,20 @@ int run_twin(const TwinOpts& o) {
   std::printf("armtwin twin: %s; %s\n", tw::describe(why_end), sp.source.c_str());
   print_counters(c);
   print_delivery(feed.status().delivery);
+  if (!o.truth.empty())
+    std::printf("truth: %llu of %llu accepted frames had a sample of %s within %.0f ms\n",
+                static_cast<unsigned long long>(session.frames_with_truth()),
+                static_cast<unsigned long long>(c.accepted), o.truth.c_str(),
+                tw::kTruthMatchS * 1e3);
+  if (!session.truth_error().empty())
+    std::fprintf(stderr, "armtwin twin: the truth stopped: %s\n", session.truth_error().c_str());
   std::string files;
   for (const std::string& f : tw::recording_files(sp.out_dir))
     files += (files.empty() ? "" : ", ") + f;
   std::printf("wrote %s/ (%s)\n", sp.out_dir.c_str(), files.c_str());
   if (mirror && !mirror->error().empty())
     std::fprintf(stderr, "armtwin twin: the live picture stopped: %s\n", mirror->error().c_str());
-  return 0;
+  return session.truth_error().empty() ? 0 : 2;
 }
 
 struct DeviceOpts {
@@ -267,6 +276,10 @@ void register_twin_commands(CLI::App& app, AddAction add) {
     sub->add_option("--scenario", o->scenario,
                     "Scenario giving the arm model and node mounts (default: models/arm.urdf, "
                     "default mounts)")
+        ->check(CLI::ExistingFile);
+    sub->add_option("--truth", o->truth,
+                    "A truth CSV of the run (`armtwin device -o`): the live view draws the truth "
+                    "sample nearest each frame's device time beside the estimate, with the errors")
         ->check(CLI::ExistingFile);
     sub->add_option("--http", o->http,
                     "Serve the live view on [HOST:]PORT (127.0.0.1 unless a host is given)")

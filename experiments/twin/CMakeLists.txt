@@ -20,7 +20,8 @@ add_library(armtwin_experiments_twin
   arm_mirror.cpp
   live_mirror.cpp
   device.cpp
-  score.cpp)
+  score.cpp
+  truth_match.cpp)
 add_library(armtwin::experiments_twin ALIAS armtwin_experiments_twin)
 target_link_libraries(armtwin_experiments_twin PUBLIC armtwin::experiments_twin_ingest
                       armtwin::experiments_runner armtwin::sim_render armtwin::sim_io)

@@ -3,8 +3,8 @@
 #include "experiments/runner/runner.hpp"
 #include "experiments/scoring/tick_score.hpp"
 #include "experiments/twin/recording.hpp"
+#include "experiments/twin/truth_match.hpp"
 #include "sim/io/text_io.hpp"
-#include "sim/truth/truth_io.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -18,36 +18,22 @@ nlohmann::json score_recording(const std::string& dir_text, const std::string& t
   namespace fs = std::filesystem;
   const fs::path dir(dir_text);
   const auto frames = read_frames_csv((dir / kFramesFile).string());
-  sim::TruthCsvReader truth(truth_csv);
-  const auto& names = truth.joint_names();
-  auto index_of = [&](const char* j) {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == j) return static_cast<int>(i);
-    return -1;
-  };
-  const int i_elbow = index_of("elbow_flexion"), i_pron = index_of("forearm_pronation");
+  TruthMatcher truth(truth_csv, opt.max_time_mismatch_s);
+  const int i_elbow = truth.elbow_index(), i_pron = truth.pronation_index();
 
   std::array<NodeScore, 4> att;                      // [node * 2 + method], quaternion part
   std::array<std::array<RunningStats, 2>, 2> joint;  // [way][elbow, pronation]
   int64_t scored = 0, unmatched = 0;
   double worst_dt = 0.0;
-  sim::TruthSample cur, next;
-  bool have_cur = truth.next(cur), have_next = have_cur && truth.next(next);
   for (const RecordedFrame& f : frames) {
     if (!opt.window.contains(f.t_s)) continue;
-    const int64_t t_ns = std::llround(f.t_s * 1e9);
-    // Walk the truth forward to the sample nearest the frame (both in time order).
-    while (have_next && std::llabs(next.t_ns - t_ns) <= std::llabs(cur.t_ns - t_ns)) {
-      cur = next;
-      have_next = truth.next(next);
-    }
-    if (!have_cur) break;
-    const double dt = std::fabs(static_cast<double>(cur.t_ns - t_ns)) * 1e-9;
-    if (dt > opt.max_time_mismatch_s) {
+    const sim::TruthSample* match = truth.nearest(std::llround(f.t_s * 1e9));
+    if (!match) {
       ++unmatched;
       continue;
     }
-    worst_dt = std::max(worst_dt, dt);
+    const sim::TruthSample& cur = *match;
+    worst_dt = std::max(worst_dt, truth.last_mismatch_s());
     ++scored;
     for (int n = 0; n < 2; ++n) {
       const Eigen::Quaterniond* q[2] = {&f.q_before_WS[n], &f.q_after_WS[n]};

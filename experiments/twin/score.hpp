@@ -4,6 +4,7 @@
 #pragma once
 
 #include "experiments/scoring/metrics.hpp"
+#include "experiments/twin/truth_match.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -13,7 +14,7 @@ namespace armtwin::experiments::twin {
 
 struct TwinScoreOptions {
   Window window;                      // device time window scored [s]
-  double max_time_mismatch_s = 1e-3;  // a frame with no truth sample this close is not scored
+  double max_time_mismatch_s = kTruthMatchS;  // a frame with no truth sample this close is not scored
 };
 
 // Reads <dir>/frames.csv and truth_csv; returns the metrics and writes <dir>/metrics.json.

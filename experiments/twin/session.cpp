@@ -2,6 +2,7 @@
 
 #include "experiments/scenario/scenario.hpp"
 #include "experiments/twin/arm_mirror.hpp"
+#include "experiments/twin/truth_match.hpp"
 #include "sim/io/data_dir.hpp"
 #include "sim/io/text_io.hpp"
 #include "sim/truth/truth_io.hpp"
@@ -20,6 +21,11 @@ Session::Session(const SessionParams& params, LiveFeed* feed)
     : params_(params),
       feed_(feed),
       ingest_([this](const TwinSample& s) { accept(s); }, params.ingest) {
+  // The truth first, every row of it: a bad file stops the session before anything is written.
+  if (!params_.truth_csv.empty()) {
+    TruthMatcher::check_file(params_.truth_csv);
+    truth_ = std::make_unique<TruthMatcher>(params_.truth_csv, kTruthMatchS);
+  }
   if (!params_.out_dir.empty()) {
     sim::io::prepare_output_dir(params_.out_dir);
     raw_.emplace((fs::path(params_.out_dir) / kRawLogFile).string());
@@ -43,7 +49,21 @@ void Session::on_bytes(const uint8_t* data, std::size_t n, int64_t rx_ns) {
 
 void Session::accept(const TwinSample& s) {
   if (frames_) frames_->write(s);
-  if (feed_) feed_->publish(s);
+  const sim::TruthSample* truth = nullptr;
+  try {
+    if (truth_) truth = truth_->nearest(s.t_device_us * 1000);
+  } catch (const std::exception& e) {
+    // The file changed after it was checked: the recording goes on without the truth.
+    truth_error_ = e.what();
+    truth_.reset();
+  }
+  if (truth) ++frames_with_truth_;
+  if (feed_ && truth) {
+    const FrameTruth t = frame_truth(*truth, truth_->elbow_index(), truth_->pronation_index());
+    feed_->publish(s, &t);
+  } else if (feed_) {
+    feed_->publish(s);
+  }
   if (on_sample_) on_sample_(s);
 }
 
@@ -126,6 +146,10 @@ IngestCounters Session::finish() {
       stats_json(c, params_.source, raw_->bytes(), static_cast<double>(last_rx_ns_) * 1e-9);
   if (params_.align_heading) stats["mirror"] = {{"heading_alignment_deg", m.heading_alignment_deg}};
   if (feed_) stats["delivery"] = delivery_json(feed_->status().delivery);
+  if (!params_.truth_csv.empty()) {
+    stats["truth"] = {{"file", params_.truth_csv}, {"frames_with_truth", frames_with_truth_}};
+    if (!truth_error_.empty()) stats["truth"]["error"] = truth_error_;
+  }
   sim::io::write_file_atomically((dir / kStatsFile).string(), stats.dump(2) + "\n");
   return c;
 }

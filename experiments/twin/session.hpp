@@ -27,7 +27,12 @@ struct SessionParams {
   int mirror_every = 5;        // mirror.csv keeps every n-th frame (5: 100 Hz of a 500 Hz stream)
   bool align_heading = false;  // mirror.csv: turn the wearer to face the model's way, taking the
                                // frame kAlignAfterS into the stream as the model's zero pose
+  // A truth CSV of the run (`armtwin device -o`): each frame goes to the live feed with the truth
+  // sample nearest its device time (truth_match.hpp); empty: none.
+  std::string truth_csv;
 };
+
+class TruthMatcher;
 
 class Session {
  public:
@@ -43,6 +48,10 @@ class Session {
   // Ends the stream and writes the recording's remaining files. Safe to call once.
   IngestCounters finish();
   IngestCounters counters() const { return ingest_.counters(); }
+  // Accepted frames that found a sample of SessionParams::truth_csv.
+  uint64_t frames_with_truth() const { return frames_with_truth_; }
+  // Why the truth stopped during the session (its file failed to read on); empty if it did not.
+  const std::string& truth_error() const { return truth_error_; }
   const std::string& out_dir() const { return params_.out_dir; }
 
  private:
@@ -54,6 +63,9 @@ class Session {
   std::optional<RawLogWriter> raw_;
   std::optional<FramesCsvWriter> frames_;
   std::function<void(const TwinSample&)> on_sample_;
+  std::unique_ptr<TruthMatcher> truth_;
+  uint64_t frames_with_truth_ = 0;
+  std::string truth_error_;
   int64_t last_rx_ns_ = 0;
   int64_t last_counters_ns_ = 0;
   bool finished_ = false;

@@ -1,9 +1,16 @@
 #include "experiments/twin/web/device_view.hpp"
 
 #include "experiments/twin/byte_source.hpp"
+#include "experiments/twin/truth_match.hpp"
 #include "models/arm_model.hpp"
 
 namespace armtwin::experiments::twin {
+namespace {
+// The elbow's joints in models::kArmJointNames.
+constexpr int kElbowJoint = 3, kPronationJoint = 4;
+static_assert(models::kArmJointNames[kElbowJoint] == "elbow_flexion" &&
+              models::kArmJointNames[kPronationJoint] == "forearm_pronation");
+}  // namespace
 
 WebViewParams web_view_params(const std::string& http, const std::string& urdf_path,
                               const models::SceneOptions& scene) {
@@ -39,20 +46,8 @@ void DeviceLiveView::on_frame(const firmware::host::HostFrame& f, const sim::Tru
   s.seq = f.header.seq;
   s.t_device_us = t_us_;
   s.frame = f.payload;
-  FrameTruth t;
-  const auto put = [](const Eigen::Quaterniond& q, double* out) {
-    out[0] = q.w();
-    out[1] = q.x();
-    out[2] = q.y();
-    out[3] = q.z();
-  };
-  put(truth.node[0].q_WS, t.q_WU);
-  put(truth.node[1].q_WS, t.q_WF);
   // The arm's joints in models::kArmJointNames order; a rig scene has one joint and no elbow.
-  if (truth.joint_count >= static_cast<int>(models::kArmJointNames.size())) {
-    t.elbow_flexion_rad = truth.q_joint[3];
-    t.pronation_rad = truth.q_joint[4];
-  }
+  const FrameTruth t = frame_truth(truth, kElbowJoint, kPronationJoint);
   feed_.publish(s, &t);
   ++counters_.link.frames;
   ++counters_.accepted;

@@ -40,6 +40,17 @@ add_test(NAME Cli.GivenADeviceCaptureWhenTheTwinReplaysItThenTheRecordingScoresA
 set_tests_properties(Cli.GivenADeviceCaptureWhenTheTwinReplaysItThenTheRecordingScoresAndRenders PROPERTIES
                      LABELS "experiments;cli;twin" TIMEOUT 300)
 
+# The twin given the device's truth: every accepted frame finds its truth sample (the device's
+# frames are stamped on the scenario's clock), stats.json and the summary say how many, and a
+# truth that is not a truth CSV is refused with exit 2 before a recording is started.
+set(twin_truth_out ${CMAKE_CURRENT_BINARY_DIR}/twin_truth_out)
+add_test(NAME Cli.GivenTheDevicesTruthWhenTheTwinReplaysWithItThenEveryFrameHasItsTruth
+         COMMAND sh -c "set -e; rm -rf \"$2\"; mkdir -p \"$2\"; \"$0\" device \"$1\" --file \"$2/capture.bin\" --speed 0 -q -o \"$2/dev\"; \"$0\" twin --replay \"$2/capture.bin\" --speed 0 --no-http -q -o \"$2/rec\" --truth \"$2/dev/truth.csv\" | tee \"$2/twin.txt\"; python3 -c 'import json,re,sys; s=json.load(open(sys.argv[1])); n=s[\"truth\"][\"frames_with_truth\"]; m=re.search(r\"truth: ([0-9]+) of ([0-9]+) accepted frames\", open(sys.argv[2]).read()); print(n, m.groups()); sys.exit(not (n > 1000 and int(m.group(1)) == n and int(m.group(2)) == n == s[\"frames\"][\"accepted\"]))' \"$2/rec/stats.json\" \"$2/twin.txt\"; if \"$0\" twin --replay \"$2/capture.bin\" --speed 0 --no-http -q -o \"$2/bad\" --truth \"$1\" 2> \"$2/bad.txt\"; then exit 1; else test $? -eq 2; fi; cat \"$2/bad.txt\"; grep -q 'not a truth CSV header' \"$2/bad.txt\"; test ! -e \"$2/bad\""
+                 $<TARGET_FILE:armtwin> ${CMAKE_CURRENT_BINARY_DIR}/twin_elbow.toml ${twin_truth_out}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Cli.GivenTheDevicesTruthWhenTheTwinReplaysWithItThenEveryFrameHasItsTruth PROPERTIES
+                     LABELS "experiments;cli;twin" TIMEOUT 300)
+
 # A worn scenario (calibrated lying on a table, then donned, with level calibration) through the
 # simulated device: its chips see the worn nodes as `armtwin run`'s do, so the twin's scores of
 # the device's frames against the device's truth equal the run's within 0.05 deg (over the worn

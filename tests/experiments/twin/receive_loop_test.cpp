@@ -66,8 +66,8 @@ TEST(ReceiveLoop, GivenAStopAlreadyAsked_WhenReceived_ThenTheSourceIsNotRead) {
 
 TEST(ReceiveLoop, GivenTwoSourcesChosen_WhenOpened_ThenItIsAnError) {
   SourceChoice choice;
-  choice.udp = "0";
-  choice.tcp = "0";
+  choice.udp = std::string("0");
+  choice.tcp = std::string("0");
   EXPECT_THROW(open_source(choice), std::invalid_argument);
 }
 

@@ -158,7 +158,6 @@ void LiveFeed::publish(const TwinSample& s, const FrameTruth* truth) {
     const float* f = s.frame.q_WF;
     q_align_ = twin::heading_alignment(*zero_WS_, Eigen::Quaterniond(u[0], u[1], u[2], u[3]),
                                        Eigen::Quaterniond(f[0], f[1], f[2], f[3]));
-    status_.heading_alignment_deg = heading_alignment_deg(*q_align_);
   }
   ring_[published_ % ring_.size()] = p;
   ++published_;
@@ -254,7 +253,6 @@ LiveImage LiveFeed::image() const {
 void LiveFeed::align_heading(const ZeroPoseSites& zero_WS) {
   std::lock_guard<std::mutex> lock(mu_);
   zero_WS_ = zero_WS;
-  status_.align_heading = true;
 }
 
 std::optional<Eigen::Quaterniond> LiveFeed::heading_alignment() const {
@@ -268,6 +266,8 @@ LiveStatus LiveFeed::status() const {
   const std::optional<uint64_t> kernel_drops = status_.delivery.kernel_drops;
   s.delivery = delivery_.counts();
   s.delivery.kernel_drops = kernel_drops;
+  s.align_heading = zero_WS_.has_value();
+  if (q_align_) s.heading_alignment_deg = heading_alignment_deg(*q_align_);
   if (published_ > 0) {
     s.frame_age_s = static_cast<double>(steady_ns() - last_publish_ns_) * 1e-9;
     if (*s.frame_age_s > 1.0) s.rate_hz = 0.0;

@@ -160,8 +160,8 @@ class LiveFeed {
   int64_t t0_us_ = 0;
   int64_t last_publish_ns_ = 0;  // steady clock
   DeliveryTally delivery_;
-  std::optional<ZeroPoseSites> zero_WS_;          // set by align_heading()
-  std::optional<Eigen::Quaterniond> q_align_;     // found from the zero pose
+  std::optional<ZeroPoseSites> zero_WS_;       // set by align_heading()
+  std::optional<Eigen::Quaterniond> q_align_;  // found from the zero pose
   LiveStatus status_;
   LiveImage image_;
 };

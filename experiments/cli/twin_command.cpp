@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace armtwin::experiments::cli {
 namespace {
@@ -111,9 +112,13 @@ int run_twin(const TwinOpts& o) {
     scene = scen.truth.scene_options;
     urdf = scen.truth.arm_urdf_path;
   }
+  // The arm the live views draw, read once; mirror.csv reads its own at the end.
+  std::optional<models::ArmModel> arm_model;
+  if (arm && !o.no_http && (o.align_heading || !o.no_render))
+    arm_model = models::load_arm_urdf(urdf);
   // The live picture and the page turn the arm as mirror.csv does (heading_alignment.hpp).
-  if (o.align_heading && arm)
-    feed.align_heading(tw::ArmMirror(models::load_arm_urdf(urdf), scene).zero_pose_sites());
+  if (o.align_heading && arm_model)
+    feed.align_heading(tw::ArmMirror(*arm_model, scene).zero_pose_sites());
   std::unique_ptr<tw::WebView> web;
   if (!o.no_http) {
     tw::WebViewParams wp = tw::web_view_params(o.http, arm ? urdf : "", scene);
@@ -123,10 +128,10 @@ int run_twin(const TwinOpts& o) {
   if (!arm && !o.no_render)
     std::fprintf(stderr, "armtwin twin: %s is a rig scenario: no arm to mirror, no picture\n",
                  o.scenario.c_str());
-  if (!o.no_render && web && arm) {
+  if (!o.no_render && web && arm_model) {
     tw::LiveMirrorParams mp;
     mp.fps = o.fps;
-    mirror = std::make_unique<tw::LiveMirror>(feed, models::load_arm_urdf(urdf), scene, mp);
+    mirror = std::make_unique<tw::LiveMirror>(feed, *arm_model, scene, mp);
   }
   tw::Session session(sp, &feed);
   std::signal(SIGINT, on_signal);
